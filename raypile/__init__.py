@@ -1,0 +1,56 @@
+"""raypile: stresses in static sandpiles from light-ray Green functions.
+
+Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static sandpiles"
+(J. Phys. I France 7, 39 (1997)), with the corrections of ERRATA.md.
+"""
+
+from .closure import BCC, FPA, IFE, OSL, Closure
+from .errors import (
+    AngleRangeError,
+    ConvergenceError,
+    CoulombBoundsError,
+    HistoryError,
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidGeometryError,
+    InvalidInputError,
+    NonFiniteInputError,
+    OutsideMaterialError,
+    RaypileError,
+)
+from .green import Rays
+from .history import History
+from .material import Material
+from .medium import Interface, Medium
+from .pile import Pile
+from .stress import Stress, psi, upsilon
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Material",
+    "Closure",
+    "IFE",
+    "OSL",
+    "BCC",
+    "FPA",
+    "Medium",
+    "Interface",
+    "History",
+    "Pile",
+    "Rays",
+    "Stress",
+    "upsilon",
+    "psi",
+    "RaypileError",
+    "InvalidInputError",
+    "InputTypeError",
+    "NonFiniteInputError",
+    "AngleRangeError",
+    "CoulombBoundsError",
+    "InvalidGeometryError",
+    "OutsideMaterialError",
+    "HistoryError",
+    "InadmissibleShapeError",
+    "ConvergenceError",
+]

@@ -1,0 +1,205 @@
+"""Constitutive closures among stresses: IFE, BCC, FPA and the OSL family (paper Sec. 2).
+
+A closure gives ``s_rr/s_zz = C(U)`` with ``U = s_zr/s_zz`` in the polar coordinates of a
+normal pile (eq. (eqmemory)); ``r`` is the distance from the centreline. The linear ones
+(OSL, with BCC and FPA as special cases) make the stress equations hyperbolic with
+straight characteristics; they expose their :class:`~raypile.medium.Medium` on each side.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._validate import real_scalar
+from .errors import CoulombBoundsError, InputTypeError, InvalidInputError
+from .material import Material
+from .medium import Interface, Medium
+
+__all__ = ["Closure", "IFE", "OSL", "BCC", "FPA"]
+
+
+def _material(material):
+    if not isinstance(material, Material):
+        raise InputTypeError(
+            f"material must be a raypile.Material, got {type(material).__name__}; "
+            "use e.g. rp.Material(30) for an angle of repose of 30 degrees."
+        )
+    return material
+
+
+class Closure:
+    """Base class: a primary constitutive relation ``s_rr/s_zz = C(U)``."""
+
+    name = "closure"
+    linear = False
+
+    def __init__(self, material: Material):
+        self.material = _material(material)
+
+    def C(self, U):
+        raise NotImplementedError
+
+    def dC(self, U):
+        raise NotImplementedError
+
+    def upsilon(self, U):
+        """Coulomb yield function as a function of U (eq. (eqCoulomb3))."""
+        U = np.asarray(U, dtype=float)
+        c = self.C(U)
+        return np.sqrt((1.0 - c) ** 2 + 4.0 * U**2) / ((1.0 + c) * self.material.sin_phi)
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self.material!r})"
+
+
+class IFE(Closure):
+    """Incipient failure everywhere: ``Upsilon = 1`` throughout (eq. (eqgrrIFE)).
+
+    ``C(U) = (1 + sin^2 phi - 2 sin phi sqrt(1 - (U cot phi)^2)) / cos^2 phi``, the root
+    corresponding to downward incipient slip. Defined for ``|U| <= tan phi``.
+    """
+
+    name = "IFE"
+
+    def _root(self, U):
+        U = np.asarray(U, dtype=float)
+        return np.sqrt(np.clip(1.0 - (self.material.c * U) ** 2, 0.0, None))
+
+    def C(self, U):
+        m = self.material
+        return (1.0 + m.sin_phi**2 - 2.0 * m.sin_phi * self._root(U)) / math.cos(m.phi) ** 2
+
+    def dC(self, U):
+        m = self.material
+        U = np.asarray(U, dtype=float)
+        return 2.0 * U / (m.sin_phi * self._root(U))
+
+
+class OSL(Closure):
+    """Oriented stress linearity: ``C(U) = eta + mu U`` (eqs. (eqlinclosure), (eqstabline)).
+
+    A normal pile needs the IFS boundary condition, which puts ``(mu, eta)`` on the IFS
+    line ``eta = eta0 (1 - mu tan phi)``; give either ``eta`` or ``mu`` and the other is
+    derived. Parameters outside the Coulomb-admissible segment
+    ``eta_min <= eta <= eta_max`` (Rankine bounds, eq. (limits)) are refused.
+
+    Parameters
+    ----------
+    material : Material
+    eta : float, optional
+        ``s_rr/s_zz`` on the centreline.
+    mu : float, optional
+        Coefficient of ``U``; ``mu < 0`` gives a dip, ``mu > 0`` a hump.
+
+    Attributes
+    ----------
+    c1, c2 : float
+        Characteristic slopes ``dx/dz`` on the right of the pile (eq. (eqvelocities)).
+    A1, A2 : float
+        Amplitudes of the outward and inward rays.
+    R, T : float
+        Reflection and transmission coefficients at the centreline (eq. (reftrans)).
+    """
+
+    name = "OSL"
+    linear = True
+
+    def __init__(self, material: Material, eta: float | None = None, mu: float | None = None):
+        super().__init__(material)
+        m = self.material
+        if (eta is None) == (mu is None):
+            raise InvalidInputError(
+                "OSL needs exactly one of eta or mu; the other follows from the IFS line "
+                "eta = eta0 (1 - mu tan phi)."
+            )
+        if eta is not None:
+            eta = real_scalar(eta, "eta")
+            mu = (1.0 - eta / m.eta0) / m.tan_phi
+        else:
+            mu = real_scalar(mu, "mu")
+            eta = m.eta0 * (1.0 - mu * m.tan_phi)
+        tol = 1e-12
+        if not (m.eta_min * (1 - tol) <= eta <= m.eta_max * (1 + tol)):
+            raise CoulombBoundsError(
+                f"OSL eta = {eta:.6g} (mu = {mu:.6g}) violates the Coulomb bounds for "
+                f"phi = {m.phi_deg:g} deg: need {m.eta_min:.6g} <= eta <= {m.eta_max:.6g} "
+                "(Rankine's coefficients); outside them the centre of the pile yields."
+            )
+        self.eta = float(eta)
+        self.mu = float(mu)
+
+    def C(self, U):
+        return self.eta + self.mu * np.asarray(U, dtype=float)
+
+    def dC(self, U):
+        return np.full_like(np.asarray(U, dtype=float), self.mu)
+
+    @property
+    def right_medium(self) -> Medium:
+        return Medium(self.eta, self.mu)
+
+    @property
+    def left_medium(self) -> Medium:
+        return Medium(self.eta, -self.mu)
+
+    def interface(self, x: float = 0.0) -> Interface:
+        return Interface(x, self.left_medium, self.right_medium)
+
+    @property
+    def c1(self) -> float:
+        return self.right_medium.v_plus
+
+    @property
+    def c2(self) -> float:
+        return self.right_medium.v_minus
+
+    @property
+    def A1(self) -> float:
+        return self.right_medium.a_plus
+
+    @property
+    def A2(self) -> float:
+        return self.right_medium.a_minus
+
+    @property
+    def R(self) -> float:
+        return self.interface().coefficients("right")[0]
+
+    @property
+    def T(self) -> float:
+        return self.interface().coefficients("right")[1]
+
+    @property
+    def S0(self) -> float:
+        """Scaling variable ``c1/c`` of the characteristic through the apex."""
+        return self.c1 / self.material.c
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self.material!r}, eta={self.eta:.6g}, mu={self.mu:.6g})"
+
+
+class BCC(OSL):
+    """Bouchaud-Cates-Claudin: ``s_rr = eta0 s_zz`` (eq. (bccclos)); ``mu = 0``."""
+
+    name = "BCC"
+
+    def __init__(self, material: Material):
+        super().__init__(_material(material), mu=0.0)
+
+    def __repr__(self):
+        return f"BCC({self.material!r})"
+
+
+class FPA(OSL):
+    """Fixed principal axes: ``Psi = psi`` everywhere (eq. (fixedpa)); ``eta = 1``,
+    ``mu = -2 tan phi``, ``c1 = tan psi``, ``c2 = -cot psi``."""
+
+    name = "FPA"
+
+    def __init__(self, material: Material):
+        super().__init__(_material(material), eta=1.0)
+
+    def __repr__(self):
+        return f"FPA({self.material!r})"

@@ -1,0 +1,90 @@
+"""Errors raised by raypile.
+
+Every error derives from :class:`RaypileError` and from the built-in exception that
+matches it (``ValueError`` or ``TypeError``), so ``except ValueError`` keeps working.
+Each message says what was wrong and how to fix it.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "RaypileError",
+    "InvalidInputError",
+    "InputTypeError",
+    "NonFiniteInputError",
+    "AngleRangeError",
+    "CoulombBoundsError",
+    "InvalidGeometryError",
+    "OutsideMaterialError",
+    "HistoryError",
+    "InadmissibleShapeError",
+    "ConvergenceError",
+]
+
+
+class RaypileError(Exception):
+    """Base class of every error raised by raypile."""
+
+
+class InvalidInputError(RaypileError, ValueError):
+    """A value has the right type but is not acceptable."""
+
+
+class InputTypeError(RaypileError, TypeError):
+    """A value has the wrong type (e.g. a LineString where a polygon is needed)."""
+
+
+class NonFiniteInputError(InvalidInputError):
+    """A NaN or infinite number was given."""
+
+
+class AngleRangeError(InvalidInputError):
+    """An angle lies outside the range the model accepts."""
+
+
+class CoulombBoundsError(InvalidInputError):
+    """Closure parameters that put the centre of a normal pile beyond Coulomb yield.
+
+    OSL parameters must lie on the segment of the IFS line bounded by Rankine's
+    coefficients, ``eta_min <= eta <= eta_max`` (paper, eq. (limits), Fig. 4).
+    """
+
+
+class InvalidGeometryError(InvalidInputError):
+    """A polygon that is empty or invalid (the message carries ``shapely.is_valid_reason``)."""
+
+
+class OutsideMaterialError(InvalidInputError):
+    """A polygon or point that is not inside the material the history contains."""
+
+
+class HistoryError(InvalidInputError):
+    """A construction history that the engine cannot represent or evaluate."""
+
+
+class InadmissibleShapeError(InvalidInputError):
+    """A shape that cannot stand under its history.
+
+    A characteristic ("light ray") of the material beside a free surface points out of
+    the material through it, so weight would leave the pile through a free surface.
+    The error names the offending edge, the medium and the ray.
+
+    Attributes
+    ----------
+    edge : tuple of two (x, y) points
+        The free-surface edge through which the ray leaves.
+    slope : float
+        ``dx/dz`` of the offending ray (z pointing down).
+    side : str
+        ``'left'`` or ``'right'`` of the parent centreline.
+    """
+
+    def __init__(self, message, *, edge=None, slope=None, side=None):
+        super().__init__(message)
+        self.edge = edge
+        self.slope = slope
+        self.side = side
+
+
+class ConvergenceError(RaypileError, ArithmeticError):
+    """A numerical solution (shooting, root finding) did not converge."""

@@ -1,0 +1,105 @@
+"""Construction history: which medium holds where in a pile.
+
+A history divides the plane into vertical bands, each holding one linear
+:class:`~raypile.medium.Medium`, separated by vertical interfaces (for a normal pile: the
+centreline of the original pile, Sec. 2.9). Carving a pile later (Sec. 4) does not change
+its history: the grains that remain keep the medium they were buried with, and the
+centreline of the parent stays where it was even if it is no longer inside the pile.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import real_scalar
+from .closure import Closure
+from .errors import HistoryError, InputTypeError
+from .material import Material
+from .medium import Interface, Medium
+
+__all__ = ["History"]
+
+
+@dataclass(frozen=True)
+class History:
+    """Media in vertical bands ``media[0] | x0 | media[1] | x1 | ...``.
+
+    Parameters
+    ----------
+    media : tuple of Medium
+        One medium per band, left to right.
+    interfaces : tuple of float
+        Sorted x positions of the interfaces; one fewer than ``media``.
+    material : Material
+        Sets the friction angle used by the yield function.
+    description : str
+        Human-readable account of how the pile was built.
+    """
+
+    media: tuple
+    interfaces: tuple
+    material: Material
+    description: str = ""
+
+    def __post_init__(self):
+        media = tuple(self.media)
+        if not media or not all(isinstance(m, Medium) for m in media):
+            raise InputTypeError("History.media must be a non-empty sequence of Medium.")
+        interfaces = tuple(real_scalar(x, "interface x") for x in self.interfaces)
+        if len(interfaces) != len(media) - 1:
+            raise HistoryError(
+                f"a history with {len(media)} media needs {len(media) - 1} interfaces, "
+                f"got {len(interfaces)}."
+            )
+        if any(b <= a for a, b in zip(interfaces, interfaces[1:])):
+            raise HistoryError(f"interfaces must be strictly increasing, got {interfaces}.")
+        if len(interfaces) > 1:
+            raise HistoryError(
+                "the ray engine handles at most one interface (the centreline of a normal "
+                f"pile); this history has {len(interfaces)}."
+            )
+        if not isinstance(self.material, Material):
+            raise InputTypeError("History.material must be a raypile.Material.")
+        object.__setattr__(self, "media", media)
+        object.__setattr__(self, "interfaces", interfaces)
+
+    @classmethod
+    def normal(cls, closure: Closure, apex_x: float = 0.0) -> History:
+        """A normal pile poured from a point source above ``apex_x`` (Fig. 1a)."""
+        if not isinstance(closure, Closure):
+            raise InputTypeError(
+                f"closure must be a raypile closure (FPA, BCC, OSL), got {type(closure).__name__}."
+            )
+        if not closure.linear:
+            raise HistoryError(
+                f"{closure.name} is not a linear closure, so stress does not travel along "
+                "straight light rays and the ray engine cannot build its pile; use "
+                "rp.normal_profile for its radial stress field, or choose FPA, BCC or OSL."
+            )
+        apex_x = real_scalar(apex_x, "apex_x")
+        return cls(
+            (closure.left_medium, closure.right_medium),
+            (apex_x,),
+            closure.material,
+            f"normal pile, {closure!r}, poured at x = {apex_x:g}",
+        )
+
+    @classmethod
+    def uniform(cls, medium: Medium, material: Material, description: str = "") -> History:
+        """One medium everywhere (no interface)."""
+        return cls((medium,), (), material, description or f"uniform {medium!r}")
+
+    @property
+    def interface(self) -> Interface | None:
+        if not self.interfaces:
+            return None
+        return Interface(self.interfaces[0], self.media[0], self.media[1])
+
+    def band(self, x):
+        """Index of the band holding each x (``x`` on an interface belongs to the right)."""
+        return np.searchsorted(np.asarray(self.interfaces), np.asarray(x, dtype=float), side="right")
+
+    def medium_at(self, x: float) -> Medium:
+        return self.media[int(self.band(x))]

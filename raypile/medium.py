@@ -1,0 +1,140 @@
+"""Linear media: wave speeds, ray amplitudes, and reflection/transmission at interfaces.
+
+A linear medium closes the 2D stress equations (z down, x to the right, compression
+positive, paper eq. (eqpde))::
+
+    d_x sxx + d_z sxz = 0
+    d_x sxz + d_z szz = rho g
+
+with the Cartesian relation ``sxx = eta szz + mu sxz`` (eq. (eqlinclosurexz): on the right
+of a normal pile ``mu`` is the OSL ``mu``, on the left it is ``-mu``). Stress then travels
+along two straight characteristics with slopes ``dx/dz`` equal to the roots of
+``v**2 - mu v - eta = 0`` (eq. (eqvelocities)). A ray of slope ``v`` carrying ``szz``
+carries ``sxz = v szz`` and ``sxx = v**2 szz``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ._validate import real_scalar
+from .errors import InvalidInputError
+
+__all__ = ["Medium", "Interface"]
+
+
+@dataclass(frozen=True)
+class Medium:
+    """A linear medium ``sxx = eta szz + mu sxz`` in Cartesian coordinates.
+
+    Parameters
+    ----------
+    eta : float
+        Ratio ``sxx/szz`` where ``sxz = 0``; must be positive so that the two
+        characteristics lean to opposite sides of the vertical.
+    mu : float
+        Coupling of ``sxx`` to the shear ``sxz`` (sign as in the paper for ``x > 0``).
+
+    Attributes
+    ----------
+    v_plus, v_minus : float
+        Characteristic slopes ``dx/dz`` (z down), ``v_plus > 0 > v_minus``. On the right of
+        a normal pile these are the paper's ``c1`` (outward) and ``c2`` (inward).
+    a_plus, a_minus : float
+        Fractions of a point weight sent down each ray (``A1, A2`` on the right of a
+        normal pile): ``a_plus + a_minus = 1`` (weight) and
+        ``a_plus v_plus + a_minus v_minus = 0`` (no net shear), so
+        ``a_plus/a_minus = |v_minus/v_plus|``.
+    """
+
+    eta: float
+    mu: float
+
+    def __post_init__(self):
+        eta = real_scalar(self.eta, "eta")
+        mu = real_scalar(self.mu, "mu")
+        if eta <= 0:
+            raise InvalidInputError(
+                f"eta = {eta!r} must be positive: with eta <= 0 both characteristics lean "
+                "the same way and a point weight cannot be carried without net shear."
+            )
+        object.__setattr__(self, "eta", eta)
+        object.__setattr__(self, "mu", mu)
+
+    @classmethod
+    def principal_axis(cls, psi_deg: float) -> Medium:
+        """FPA medium whose major principal axis is at ``psi_deg`` to the downward vertical.
+
+        Isotropic where ``sxz = 0`` (eta = 1) with ``mu = -2 cot(2 Psi)``; the
+        characteristics are the principal axes. ``psi_deg > 0`` tilts the axis towards +x.
+        """
+        psi = math.radians(real_scalar(psi_deg, "psi_deg"))
+        if not 0 < abs(psi) < math.pi / 2:
+            raise InvalidInputError(f"psi_deg = {psi_deg!r} must satisfy 0 < |psi_deg| < 90.")
+        return cls(1.0, -2.0 / math.tan(2.0 * psi)) if abs(psi) != math.pi / 4 else cls(1.0, 0.0)
+
+    @property
+    def _root(self) -> float:
+        return math.sqrt(self.mu * self.mu + 4.0 * self.eta)
+
+    @property
+    def v_plus(self) -> float:
+        return 0.5 * (self.mu + self._root)
+
+    @property
+    def v_minus(self) -> float:
+        # written so that it does not cancel when mu >> eta
+        return -2.0 * self.eta / (self.mu + self._root) if self.mu > 0 else 0.5 * (self.mu - self._root)
+
+    @property
+    def slopes(self) -> tuple[float, float]:
+        return self.v_plus, self.v_minus
+
+    @property
+    def a_plus(self) -> float:
+        return -self.v_minus / (self.v_plus - self.v_minus)
+
+    @property
+    def a_minus(self) -> float:
+        return self.v_plus / (self.v_plus - self.v_minus)
+
+    def mirrored(self) -> Medium:
+        """The same medium seen in a mirror ``x -> -x`` (slopes change sign)."""
+        return Medium(self.eta, -self.mu)
+
+    def sxx(self, szz, sxz):
+        """The closure itself: ``sxx = eta szz + mu sxz``."""
+        return self.eta * szz + self.mu * sxz
+
+
+@dataclass(frozen=True)
+class Interface:
+    """A vertical interface at ``x = x`` between two linear media (paper Sec. 2.9).
+
+    A ray arriving from one side (the incoming characteristic of that side) splits into a
+    reflected ray (the outgoing characteristic of the same side) and a transmitted ray (the
+    outgoing characteristic of the other side). Conservation of ``int szz dx`` and of
+    ``int sxz dx`` across the depth of incidence (equivalently continuity of ``sxx`` and
+    ``sxz`` at the interface) gives::
+
+        R + T = 1,   R v_reflected + T v_transmitted = v_incident
+
+    For the centreline of a normal OSL pile this is eq. (reftrans):
+    ``R = (1 - |c2/c1|)/2`` and ``T = (1 + |c2/c1|)/2``.
+    """
+
+    x: float
+    left: Medium
+    right: Medium
+
+    def coefficients(self, from_side: str) -> tuple[float, float]:
+        """``(R, T)`` for a ray arriving from ``'right'`` or ``'left'``."""
+        if from_side == "right":
+            vi, vr, vt = self.right.v_minus, self.right.v_plus, self.left.v_minus
+        elif from_side == "left":
+            vi, vr, vt = self.left.v_plus, self.left.v_minus, self.right.v_plus
+        else:
+            raise InvalidInputError(f"from_side must be 'left' or 'right', got {from_side!r}.")
+        r = (vi - vt) / (vr - vt)
+        return r, 1.0 - r

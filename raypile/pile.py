@@ -1,0 +1,268 @@
+"""Piles: a shapely polygon of material, the history that made it, and its stresses.
+
+Coordinates: ``x`` to the right, ``y`` up, the base on ``y = 0``. Stress components follow
+the paper (z down, compression positive); ``sxz`` is positive under the right flank of a
+normal pile. Stresses are in units of ``rho_g`` times length (``rho_g = 1`` by default; pass
+``rho_g`` in N/m^3 with lengths in metres to get pascals).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from ._validate import positive_scalar, real_array, real_scalar
+from .closure import Closure
+from .errors import (
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidGeometryError,
+    OutsideMaterialError,
+)
+from .green import Rays, trace_point
+from .history import History
+from .strips import StripIntegrator, rings_of
+from .stress import Stress, psi, upsilon
+
+__all__ = ["Pile"]
+
+#: relative tolerance (of the pile's size) for touching the parent outline and the base
+GEOMETRY_RTOL = 1e-9
+
+
+def _check_geometry(polygon, what="polygon"):
+    if not isinstance(polygon, BaseGeometry):
+        raise InputTypeError(
+            f"{what} must be a shapely Polygon or MultiPolygon, got {type(polygon).__name__}."
+        )
+    if not isinstance(polygon, (Polygon, MultiPolygon)):
+        raise InputTypeError(
+            f"{what} must be a Polygon or MultiPolygon, got a {polygon.geom_type}; "
+            "a pile is a region of material."
+        )
+    if polygon.is_empty or polygon.area == 0.0:
+        raise InvalidGeometryError(f"{what} is empty (zero area): there is no material to carve.")
+    coords = shapely.get_coordinates(polygon)
+    if not np.all(np.isfinite(coords)):
+        raise InvalidGeometryError(f"{what} has NaN or infinite coordinates.")
+    if not shapely.is_valid(polygon):
+        raise InvalidGeometryError(
+            f"{what} is not a valid polygon: {shapely.is_valid_reason(polygon)}. "
+            "Repair it explicitly (e.g. shapely.make_valid) if that is what you mean."
+        )
+    return polygon
+
+
+def _free_edges(geom, xc, tol):
+    """Boundary edges (split at the interface) that are not on the base, with outward normals."""
+    for ring in rings_of(geom):
+        a, b = ring[:-1], ring[1:]
+        for (xa, ya), (xb, yb) in zip(a, b):
+            pieces = [((xa, ya), (xb, yb))]
+            if xc is not None and (xa - xc) * (xb - xc) < 0:
+                s = (xc - xa) / (xb - xa)
+                m = (xc, ya + s * (yb - ya))
+                pieces = [((xa, ya), m), (m, (xb, yb))]
+            for p, q in pieces:
+                dx, dy = q[0] - p[0], q[1] - p[1]
+                length = math.hypot(dx, dy)
+                if length <= tol:
+                    continue
+                n = (dy / length, -dx / length)  # outward: material is on the left
+                if abs(p[1]) <= tol and abs(q[1]) <= tol and n[1] < 0:
+                    continue  # resting on the base
+                yield p, q, n
+
+
+class Pile:
+    """Material occupying a polygon, with the history that fixed its constitutive relation.
+
+    Build one with :meth:`Pile.normal` and change its shape with :meth:`carve`.
+
+    Parameters
+    ----------
+    polygon : shapely Polygon or MultiPolygon
+        The material, base on ``y = 0``.
+    history : History
+        Which medium holds where (e.g. ``History.normal(FPA(Material(30)))``).
+    rho_g : float, optional
+        Weight per unit volume; stresses scale with it.
+    outline : shapely Polygon, optional
+        Region inside which the history defines the material (the parent pile). Defaults
+        to ``polygon``.
+
+    Raises
+    ------
+    InadmissibleShapeError
+        If a characteristic ray of the material would leave it through a free surface.
+    """
+
+    def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None):
+        if not isinstance(history, History):
+            raise InputTypeError(f"history must be a raypile.History, got {type(history).__name__}.")
+        self.polygon = _check_geometry(polygon)
+        self.history = history
+        self.rho_g = positive_scalar(rho_g, "rho_g")
+        self.outline = self.polygon if outline is None else outline
+        minx, miny, maxx, maxy = self.polygon.bounds
+        self._tol = GEOMETRY_RTOL * max(maxx - minx, maxy - miny, 1e-300)
+        if miny < -self._tol:
+            raise OutsideMaterialError(
+                f"the polygon reaches y = {miny:g}, below the base y = 0; piles rest on y = 0."
+            )
+        if miny > self._tol:
+            raise InadmissibleShapeError(
+                f"the polygon does not rest on the base (its lowest point is at y = {miny:g}); "
+                "its weight would have nowhere to go. Extend it down to y = 0."
+            )
+        self._check_admissible()
+        self._engine = StripIntegrator(self.polygon, history)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def normal(cls, closure: Closure, height: float = 1.0, apex_x: float = 0.0, *, rho_g=1.0):
+        """The symmetric pile poured from a point source above ``apex_x`` (Fig. 1a).
+
+        Its flanks are at the angle of repose; base on ``y = 0``, apex at ``(apex_x, height)``.
+        """
+        history = History.normal(closure, apex_x)
+        height = positive_scalar(height, "height")
+        half = height * closure.material.c
+        ax = history.interfaces[0]
+        tri = Polygon([(ax - half, 0.0), (ax + half, 0.0), (ax, height)])
+        return cls(tri, history, rho_g=rho_g, outline=tri)
+
+    def carve(self, polygon) -> Pile:
+        """Remove material grain by grain, leaving ``polygon`` (Sec. 4).
+
+        The history is unchanged: what remains keeps the medium it was buried with.
+        ``polygon`` must lie inside this pile (up to rounding, so shapely operations on
+        ``pile.polygon`` are fine).
+        """
+        polygon = _check_geometry(polygon)
+        outside = polygon.difference(self.polygon)
+        scale = max(self.polygon.area, 1e-300)
+        far = 0.0
+        if not outside.is_empty:
+            far = float(np.max(shapely.distance(shapely.points(shapely.get_coordinates(polygon)),
+                                                self.polygon)))
+        if outside.area > GEOMETRY_RTOL * scale or far > self._tol:
+            raise OutsideMaterialError(
+                f"the polygon holds material outside the pile (area {outside.area:.3g} outside, "
+                f"up to {far:.3g} beyond its outline); one can only carve material that "
+                "exists. Intersect it with pile.polygon first if that is what you mean."
+            )
+        return Pile(polygon, self.history, rho_g=self.rho_g, outline=self.outline)
+
+    def _check_admissible(self):
+        xc = self.history.interfaces[0] if self.history.interfaces else None
+        for p, q, n in _free_edges(self.polygon, xc, self._tol):
+            mx, my = 0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])
+            if xc is not None and abs(mx - xc) <= self._tol:
+                mx = xc + (1.0 if n[0] < 0 else -1.0) * self._tol  # material side
+            band = int(self.history.band(mx))
+            medium = self.history.media[band]
+            for v in medium.slopes:
+                d = np.array([v, -1.0]) / math.hypot(v, 1.0)
+                if d[0] * n[0] + d[1] * n[1] > 1e-9:
+                    side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
+                    face = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
+                    ray = math.degrees(math.atan2(-1.0, v))
+                    raise InadmissibleShapeError(
+                        f"the free surface from ({p[0]:.6g}, {p[1]:.6g}) to ({q[0]:.6g}, "
+                        f"{q[1]:.6g}) (direction {face:.2f} deg) cannot stand under this "
+                        f"history: the ray dx/dz = {v:.6g} of the {side} medium (pointing "
+                        f"{ray:.2f} deg from +x) leaves the material through it, so weight "
+                        "would leave the pile there. Make that face gentler or keep the "
+                        "material beyond it.",
+                        edge=(p, q),
+                        slope=v,
+                        side=side,
+                    )
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def material(self):
+        return self.history.material
+
+    @property
+    def area(self) -> float:
+        return float(self.polygon.area)
+
+    @property
+    def weight(self) -> float:
+        """Total weight per unit thickness, ``rho_g * area``."""
+        return self.rho_g * self.area
+
+    @property
+    def height(self) -> float:
+        return float(self.polygon.bounds[3])
+
+    def __repr__(self):
+        return (
+            f"Pile({self.polygon.geom_type}, area={self.area:.6g}, "
+            f"history={self.history.description!r})"
+        )
+
+    # ------------------------------------------------------------------ stresses
+    def _stress(self, x, y):
+        szz, sxz, sxx = self._engine.evaluate(x, y)
+        g = self.rho_g
+        return Stress(g * szz, g * sxz, g * sxx)
+
+    def base_stress(self, x) -> Stress:
+        """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
+
+        ``szz`` is piecewise linear in ``x`` and may jump under the centreline of an
+        asymmetric pile (Fig. 11); ``sxz`` and ``sxx`` do not.
+        """
+        x = real_array(x, "x")
+        return self._stress(x, np.zeros_like(x))
+
+    def stress(self, x, y) -> Stress:
+        """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material."""
+        x = real_array(x, "x")
+        y = real_array(y, "y")
+        x, y = np.broadcast_arrays(x, y)
+        inside = shapely.intersects_xy(self.polygon, x, y)
+        st = self._stress(np.where(inside, x, 0.0), np.where(inside, y, 0.0))
+        nan = lambda a: np.where(inside, a, np.nan)  # noqa: E731
+        return Stress(nan(st.szz), nan(st.sxz), nan(st.sxx))
+
+    def upsilon(self, x, y):
+        """Coulomb yield function ``R/(P sin phi)`` at ``(x, y)``; ``> 1`` means slip."""
+        st = self.stress(x, y)
+        return upsilon(st.szz, st.sxz, st.sxx, self.material.phi_deg)
+
+    def psi(self, x, y):
+        """Angle (degrees) of the major principal axis to the downward vertical."""
+        st = self.stress(x, y)
+        return psi(st.szz, st.sxz, st.sxx)
+
+    def base_breakpoints(self):
+        """x positions on the base between which the base stress is exactly linear."""
+        b = self._engine.base_breakpoints()
+        minx, _, maxx, _ = self.polygon.bounds
+        return b[(b >= minx - self._tol) & (b <= maxx + self._tol)]
+
+    def base_force(self):
+        """``(int szz dx, int sxz dx)`` over the base, integrated exactly piece by piece."""
+        b = self.base_breakpoints()
+        mid = 0.5 * (b[1:] + b[:-1])
+        st = self.base_stress(mid)
+        w = np.diff(b)
+        return float(np.sum(w * st.szz)), float(np.sum(w * st.sxz))
+
+    def green(self, x0, y0) -> Rays:
+        """Rays of a unit point weight at ``(x0, y0)`` inside the pile (Fig. 5a)."""
+        x0 = real_scalar(x0, "x0")
+        y0 = real_scalar(y0, "y0")
+        if not shapely.intersects_xy(self.polygon, x0, y0):
+            raise OutsideMaterialError(
+                f"the point ({x0:g}, {y0:g}) is not inside the pile's material."
+            )
+        return trace_point(self.history, x0, y0)

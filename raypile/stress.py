@@ -1,0 +1,70 @@
+"""Stress results and the quantities derived from them: yield function and principal angle.
+
+Conventions (paper Sec. 2.1): ``z`` points down, ``x`` to the right, compression positive.
+``sxz`` is positive under the right flank of a normal pile. The principal angle ``psi`` is
+the angle of the major principal axis to the downward vertical, positive when the axis
+leans towards +x going down; it lies in ``(-90, 90]`` degrees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Stress", "upsilon", "psi", "mohr"]
+
+
+def mohr(szz, sxz, sxx):
+    """Mean stress ``P`` and Mohr radius ``R`` (eq. (eqPRPsitosigma))."""
+    szz, sxz, sxx = (np.asarray(a, dtype=float) for a in (szz, sxz, sxx))
+    return 0.5 * (szz + sxx), np.hypot(0.5 * (szz - sxx), sxz)
+
+
+def upsilon(szz, sxz, sxx, phi_deg):
+    """Coulomb yield function ``R / (P sin phi)`` (eq. (eqCoulomb2)); ``<= 1`` is stable.
+
+    Where the stress vanishes (``P = 0``) the result is NaN.
+    """
+    p, r = mohr(szz, sxz, sxx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = r / (p * np.sin(np.radians(phi_deg)))
+    return np.where(p > 0, out, np.nan)
+
+
+def psi(szz, sxz, sxx):
+    """Angle (degrees) of the major principal axis to the downward vertical."""
+    szz, sxz, sxx = (np.asarray(a, dtype=float) for a in (szz, sxz, sxx))
+    ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
+    return np.where(ang <= -90.0, ang + 180.0, ang)
+
+
+@dataclass(frozen=True)
+class Stress:
+    """Stress components at a set of points (same shape as the query).
+
+    Attributes
+    ----------
+    szz, sxz, sxx : ndarray
+        Vertical normal, shear and horizontal normal stress (units of ``rho_g`` times length;
+        with the default ``rho_g = 1`` the scale is the weight of a unit column).
+    """
+
+    szz: np.ndarray
+    sxz: np.ndarray
+    sxx: np.ndarray
+
+    @property
+    def P(self):
+        return mohr(self.szz, self.sxz, self.sxx)[0]
+
+    @property
+    def R(self):
+        return mohr(self.szz, self.sxz, self.sxx)[1]
+
+    def upsilon(self, phi_deg):
+        return upsilon(self.szz, self.sxz, self.sxx, phi_deg)
+
+    @property
+    def psi(self):
+        return psi(self.szz, self.sxz, self.sxx)
