@@ -1,0 +1,156 @@
+"""Direct numerical solution of the 2D stress equations, without light rays.
+
+An independent route to the stresses of :class:`~raypile.pile.Pile`: march the
+conservation laws (paper eq. (eqpde), Cartesian form)::
+
+    d_z szz + d_x sxz = rho g chi(x, z)       (chi = 1 in the material)
+    d_z sxz + d_x sxx = 0,   sxx = eta szz + mu sxz   (the medium of each band)
+
+downwards in ``z`` with a second-order, conservative finite-volume scheme (LeVeque's
+f-wave method with an MC limiter). Nothing here uses ray amplitudes or reflection and
+transmission coefficients: at the centreline the scheme only enforces what conservation
+requires (continuous fluxes ``sxz`` and ``sxx``), so agreement with the ray construction
+checks eq. (reftrans) and the whole Green-function picture.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .strips import rings_of
+
+__all__ = ["MarchResult", "march"]
+
+
+@dataclass(frozen=True)
+class MarchResult:
+    """Cell averages on the base after a finite-volume march.
+
+    Attributes
+    ----------
+    x : ndarray
+        Cell centres.
+    edges : ndarray
+        Cell faces (``len(x) + 1``).
+    szz, sxz, sxx : ndarray
+        Cell-averaged base stresses (``sxx`` from the medium of each cell).
+    nz : int
+        Number of steps in z.
+    """
+
+    x: np.ndarray
+    edges: np.ndarray
+    szz: np.ndarray
+    sxz: np.ndarray
+    sxx: np.ndarray
+    nz: int
+
+
+def _column_material(rings, xs, levels):
+    """Length of material below each y level on vertical lines ``x = xs``: (len(levels), len(xs))."""
+    a = np.concatenate([r[:-1] for r in rings])
+    b = np.concatenate([r[1:] for r in rings])
+    x0, y0, x1, y1 = a[:, 0], a[:, 1], b[:, 0], b[:, 1]
+    X = xs[:, None]
+    cross = ((x0 <= X) & (X < x1)) | ((x1 <= X) & (X < x0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        yc = y0 + (X - x0) * (y1 - y0) / (x1 - x0)
+    yc = np.where(cross, yc, np.inf)
+    yc.sort(axis=1)
+    k = int(cross.sum(axis=1).max()) if xs.size else 0
+    yc = yc[:, :k]
+    lo, hi = yc[:, 0::2], yc[:, 1::2]
+    lo = np.where(np.isfinite(lo), lo, 0.0)
+    hi = np.where(np.isfinite(hi), hi, lo)
+    out = np.zeros((levels.size, xs.size))
+    for i in range(lo.shape[1]):
+        out += np.clip(levels[:, None] - lo[None, :, i], 0.0, (hi - lo)[None, :, i])
+    return out
+
+
+def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchResult:
+    """Solve the stress equations of ``pile`` by marching in depth; return base stresses.
+
+    Parameters
+    ----------
+    pile : Pile
+    nx : int
+        Cells across the pile's footprint (the interface is put on a cell face).
+    cfl : float
+        Courant number, ``dz max|v| / dx``.
+    subsamples : int
+        Sub-columns per cell used to integrate the weight source exactly in z.
+    """
+    hist = pile.history
+    minx, _, maxx, ymax = pile.polygon.bounds
+    pad = 0.02 * (maxx - minx)
+    lo, hi = minx - pad, maxx + pad
+    dx = (hi - lo) / nx
+    if hist.interfaces:
+        xc = hist.interfaces[0]
+        lo = xc + np.floor((lo - xc) / dx) * dx
+        nx = int(np.ceil((hi - lo) / dx))
+    edges = lo + dx * np.arange(nx + 1)
+    xm = 0.5 * (edges[1:] + edges[:-1])
+    band = hist.band(xm)
+    eta = np.array([m.eta for m in hist.media])[band]
+    mu = np.array([m.mu for m in hist.media])[band]
+    vp = np.array([m.v_plus for m in hist.media])[band]
+    vm = np.array([m.v_minus for m in hist.media])[band]
+    vmax = float(np.max(np.abs(np.concatenate([vp, vm]))))
+    nz = int(np.ceil(ymax / (cfl * dx / vmax)))
+    dz = ymax / nz
+    lam = dz / dx
+
+    sub = lo + dx * (np.arange(nx * subsamples) + 0.5) / subsamples
+    levels = ymax - dz * np.arange(nz + 1)
+    below = _column_material(rings_of(pile.polygon), sub, levels)
+    source = (below[:-1] - below[1:]).reshape(nz, nx, subsamples).mean(axis=2)  # per step
+
+    szz = np.zeros(nx)
+    sxz = np.zeros(nx)
+    # face f between cells f and f+1 (interior faces only; the ends stay empty)
+    vl, vr = vm[:-1], vp[1:]  # left-going speed of left cell, right-going of right cell
+
+    def limiter(theta):
+        return np.maximum(0.0, np.minimum.reduce([2.0 * theta, 0.5 * (1.0 + theta), 2.0 * np.ones_like(theta)]))
+
+    for n in range(nz):
+        szz += 0.5 * source[n] * pile.rho_g
+        fz = sxz
+        fx = eta * szz + mu * sxz
+        d1 = fz[1:] - fz[:-1]
+        d2 = fx[1:] - fx[:-1]
+        # dF = b1 (1, vl) + b2 (1, vr)
+        b2 = (d2 - vl * d1) / (vr - vl)
+        b1 = d1 - b2
+        # first-order fluctuations
+        dq_zz = np.zeros(nx)
+        dq_xz = np.zeros(nx)
+        dq_zz[:-1] -= lam * b1
+        dq_xz[:-1] -= lam * b1 * vl
+        dq_zz[1:] -= lam * b2
+        dq_xz[1:] -= lam * b2 * vr
+        # second-order corrections with limited waves (f-wave form: Z = b r, speed s)
+        th1 = np.ones_like(b1)
+        th2 = np.ones_like(b2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            th1[:-1] = np.where(b1[:-1] != 0, b1[1:] / b1[:-1], 0.0)  # upwind is to the right
+            th2[1:] = np.where(b2[1:] != 0, b2[:-1] / b2[1:], 0.0)  # upwind is to the left
+        th1[-1] = th2[0] = 0.0
+        z1 = limiter(th1) * b1
+        z2 = limiter(th2) * b2
+        c1 = 0.5 * (-1.0) * (1.0 - lam * np.abs(vl)) * z1
+        c2 = 0.5 * (1.0) * (1.0 - lam * np.abs(vr)) * z2
+        corr_zz = c1 + c2
+        corr_xz = c1 * vl + c2 * vr
+        dq_zz[:-1] -= lam * corr_zz
+        dq_zz[1:] += lam * corr_zz
+        dq_xz[:-1] -= lam * corr_xz
+        dq_xz[1:] += lam * corr_xz
+        szz += dq_zz
+        sxz += dq_xz
+        szz += 0.5 * source[n] * pile.rho_g
+    return MarchResult(xm, edges, szz, sxz, eta * szz + mu * sxz, nz)
