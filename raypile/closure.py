@@ -203,3 +203,7 @@ class FPA(OSL):
 
     def __repr__(self):
         return f"FPA({self.material!r})"
+
+
+IFE.U_max = property(lambda self: self.material.tan_phi)
+IFE.U_max.__doc__ = "Largest |U| for which the IFE closure is defined (tan phi)."

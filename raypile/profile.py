@@ -1,0 +1,349 @@
+"""Radial stress fields of the normal 2D pile (paper Secs. 2.3-2.8).
+
+With RSF scaling ``sigma_ij = rho g z s_ij(S)``, ``S = r/(c z)``, the stress equations become
+the ODEs (eq. (eqDE))::
+
+    s_rr'/c + s_zr - S s_zr' = 0
+    s_zr'/c + s_zz - S s_zz' = 1
+
+closed by ``s_rr = s_zz C(U)``, ``U = s_zr/s_zz``, and solved here numerically for any
+closure (eq. (eqRK)). Two singular points matter:
+
+* the characteristic through the apex (``det = 0`` of eq. (eqRK); ``S0 = c1/c`` for OSL),
+  where the solution has a kink. The outer solution is integrated in from the IFS surface
+  up to that point; the inner one is shot from the centreline (``s_zr(0) = 0``) and matched
+  to it there, never stepping across.
+* the free surface itself for IFE (a slip line, so a characteristic). Then the solution is
+  shot from the centre, bisecting ``s_zz(0)`` between trajectories that reach the edge of the
+  closure's domain and trajectories that hit ``det = 0``, until it reaches the surface.
+
+:func:`closed_form` gives the exact piecewise-linear OSL solution (ERRATA item 1).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ._validate import choice, real_array
+from .closure import OSL, Closure
+from .errors import ConvergenceError, InputTypeError, InvalidInputError
+from .stress import psi as _psi
+from .stress import upsilon as _upsilon
+
+__all__ = ["Profile", "normal_profile", "closed_form"]
+
+_RTOL, _ATOL = 1e-13, 1e-15
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Scaled stresses of a normal pile along ``S = r/(c z)`` (``0 <= S <= 1``).
+
+    Attributes
+    ----------
+    S, szz, szr, srr : ndarray
+        ``s_ij = sigma_ij / (rho g z)``. ``szr >= 0`` in the right half (r = x).
+    upsilon : ndarray
+        Coulomb yield function ``R/(P sin phi)``.
+    psi : ndarray
+        Angle of the major principal axis to the vertical, degrees.
+    S0 : float or None
+        The kink (characteristic through the apex), if any.
+    b0 : float
+        ``s_zz(0)``.
+    """
+
+    S: np.ndarray
+    szz: np.ndarray
+    szr: np.ndarray
+    srr: np.ndarray
+    upsilon: np.ndarray
+    psi: np.ndarray
+    S0: float | None
+    b0: float
+
+
+def _check(closure, S):
+    if not isinstance(closure, Closure):
+        raise InputTypeError(
+            f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got {type(closure).__name__}."
+        )
+    S = real_array(S, "S")
+    if np.any(S < 0):
+        raise InvalidInputError("S = r/(c z) is a distance from the centreline: it cannot be negative.")
+    return S
+
+
+def _surface(m):
+    """IFS surface slopes ``(a1, b1, d1)`` of ``(s_rr, s_zz, s_zr)`` against ``1 - S``."""
+    t2 = m.tan_phi**2
+    return 1.0 / (1.0 + t2), (1.0 + 2.0 * t2) / (1.0 + t2), m.tan_phi / (1.0 + t2)
+
+
+def _finish(closure, S, szz, szr, S0, b0):
+    m = closure.material
+    a1, b1, d1 = _surface(m)
+    out = S > 1.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        U = np.where(szz != 0, szr / np.where(szz != 0, szz, 1.0), d1 / b1)
+    srr = szz * closure.C(U)
+    szz = np.where(out, 0.0, szz)
+    szr = np.where(out, 0.0, szr)
+    srr = np.where(out, 0.0, srr)
+    # at S = 1 the stresses vanish; report the IFS limits of the ratios there
+    at_edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
+    ups = np.where(at_edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
+    ang = np.where(at_edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
+    ups = np.where(out, np.nan, ups)
+    ang = np.where(out, np.nan, ang)
+    return Profile(S, szz, szr, srr, ups, ang, S0, b0)
+
+
+def closed_form(closure: OSL, S) -> Profile:
+    """Exact OSL (and BCC, FPA) solution, eqs. (eqoutside) and corrected (eqinside).
+
+    Outer region ``S0 <= S <= 1``: ``szz = s* (c - mu)(1 - S)``, ``szr = s* eta (1 - S)``.
+    Inner region: ``szz = s* (c - c1)(c1 - mu S)/c1``, ``szr = s* eta (c - c1) S/c1``, with
+    ``s* = c/(c^2 - mu c - eta)`` and ``S0 = c1/c``.
+    """
+    S = _check(closure, S)
+    if not isinstance(closure, OSL):
+        raise InputTypeError(f"closed_form needs an OSL closure (OSL, BCC, FPA), not {closure.name}.")
+    c, eta, mu, c1 = closure.material.c, closure.eta, closure.mu, closure.c1
+    s = c / (c * c - mu * c - eta)
+    S0 = c1 / c
+    inner = S < S0
+    szz = np.where(inner, s * (c - c1) * (c1 - mu * S) / c1, s * (c - mu) * (1.0 - S))
+    szr = np.where(inner, s * eta * (c - c1) * S / c1, s * eta * (1.0 - S))
+    return _finish(closure, S, szz, szr, S0, s * (c - c1))
+
+
+class _RSF:
+    """The RSF ODE system ``A(S, U) y' = r(S, y)`` for ``y = (s_zz, s_zr)``."""
+
+    def __init__(self, closure):
+        self.cl = closure
+        self.c = closure.material.c
+        self.U_max = getattr(closure, "U_max", math.inf)
+
+    def parts(self, S, y):
+        p, q = y
+        U = q / p
+        C = float(self.cl.C(U))
+        Cp = float(self.cl.dC(U))
+        c = self.c
+        a11, a12, a21, a22 = (C - U * Cp) / c, Cp / c - S, -S, 1.0 / c
+        return a11, a12, a21, a22, -q, 1.0 - p
+
+    def det(self, S, y):
+        a11, a12, a21, a22, _, _ = self.parts(S, y)
+        return a11 * a22 - a12 * a21
+
+    def rhs(self, S, y):
+        a11, a12, a21, a22, r1, r2 = self.parts(S, y)
+        d = a11 * a22 - a12 * a21
+        return [(r1 * a22 - a12 * r2) / d, (a11 * r2 - a21 * r1) / d]
+
+    def solve(self, span, y0, events=(), rtol=_RTOL):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return solve_ivp(
+                self.rhs, span, y0, method="DOP853", rtol=rtol, atol=rtol * 1e-2,
+                dense_output=True, events=list(events),
+            )
+
+
+def _event(fun):
+    fun.terminal = True
+    return fun
+
+
+_CACHE: dict = {}
+
+
+def _ode_solution(closure):
+    key = (type(closure), repr(closure))
+    if key not in _CACHE:
+        if len(_CACHE) > 64:
+            _CACHE.clear()
+        _CACHE[key] = _ode_solution_uncached(closure)
+    return _CACHE[key]
+
+
+def _ode_solution_uncached(closure):
+    """Piecewise dense solution: list of ``(S_lo, S_hi, callable)`` and ``(S0, b0)``."""
+    sys_ = _RSF(closure)
+    m = closure.material
+    a1, b1, d1 = _surface(m)
+    eps = 1e-7
+    y_surf = [b1 * eps, d1 * eps]
+    surface_singular = abs(sys_.det(1.0 - eps, y_surf)) < 1e-4
+
+    def det_event(S, y):
+        return sys_.det(S, y)
+
+    if not surface_singular:
+        outer = sys_.solve((1.0 - eps, 0.0), y_surf, [_event(det_event)])
+        if outer.status == 1 and outer.t_events[0].size:
+            S0 = float(outer.t_events[0][0])
+            p0 = float(outer.sol(S0)[0])
+            inner, b0 = _match_inner(sys_, S0, p0)
+            pieces = [(0.0, S0, inner), (S0, 1.0, outer.sol)]
+            return pieces, S0, b0
+        if outer.status != 0:
+            raise ConvergenceError(f"the RSF integration from the surface failed: {outer.message}")
+        q0 = float(outer.y[1, -1])
+        if abs(q0) > 1e-6:
+            raise ConvergenceError(
+                f"integrating {closure.name} in from the surface reaches S = 0 with s_zr = {q0:.3g} "
+                "instead of 0 and meets no characteristic on the way; no RSF solution."
+            )
+        return [(0.0, 1.0, outer.sol)], None, float(outer.y[0, -1])
+    return _shoot_from_centre(sys_, b1)
+
+
+def _match_inner(sys_, S0, p0, delta=1e-7):
+    """Shoot from the centreline to the kink at ``S0`` and match ``s_zz`` there."""
+
+    def end(b0):
+        sol = sys_.solve((0.0, S0 - delta), [b0, 0.0])
+        if sol.status != 0:
+            raise ConvergenceError(f"inner RSF integration failed at b0 = {b0:g}: {sol.message}")
+        y = sol.y[:, -1]
+        dy = sys_.rhs(S0 - delta, y)
+        return y[0] + delta * dy[0] - p0, sol
+
+    # secant iteration: exact in two steps for linear closures
+    b_a, b_b = 0.9 * p0, 1.1 * p0
+    f_a, _ = end(b_a)
+    for _ in range(60):
+        f_b, sol = end(b_b)
+        if abs(f_b) < 1e-14 * max(1.0, abs(p0)):
+            break
+        if f_b == f_a:
+            raise ConvergenceError("matching the inner RSF solution at the kink stalled.")
+        b_a, b_b, f_a = b_b, b_b - f_b * (b_b - b_a) / (f_b - f_a), f_b
+    else:
+        raise ConvergenceError("matching the inner RSF solution at the kink did not converge.")
+
+    S_end = S0 - delta
+
+    def inner(S, _sol=sol):
+        S = np.asarray(S, dtype=float)
+        y = _sol.sol(np.minimum(S, S_end))
+        ye = _sol.sol(S_end)
+        slope = (ye - _sol.sol(S_end - 1e-4)) / 1e-4
+        return np.where(S > S_end, ye[:, None] + slope[:, None] * (S - S_end), y) if y.ndim > 1 else y
+
+    return inner, float(b_b)
+
+
+def _shoot_from_centre(sys_, b1):
+    """Bisection on ``s_zz(0)`` for closures whose free surface is a characteristic (IFE)."""
+    U_max = sys_.U_max
+
+    def run(b0, rtol=1e-10):
+        def det(S, y):
+            d = sys_.det(S, y) if y[0] > 0 else math.nan
+            return d if math.isfinite(d) else 1.0  # NaN only past the domain edge
+
+        def room(S, y):
+            u = abs(y[1] / y[0]) if y[0] > 0 else math.inf
+            return U_max * (1 - 1e-9) - u if math.isfinite(u) else -1.0
+
+        def positive(S, y):
+            return y[0] if math.isfinite(y[0]) else -1.0
+
+        evs = [_event(positive), _event(det)]
+        if math.isfinite(U_max):
+            evs.append(_event(room))
+        return sys_.solve((0.0, 1.0), [b0, 0.0], evs, rtol=rtol)
+
+    def too_small(sol):
+        # ran out of the closure's domain or of s_zz before meeting a characteristic
+        return not (sol.t_events[1].size > 0)
+
+    # b0 = 1 is the lithostatic state (s_zr = 0), which meets det = 0 at sqrt(C(0))/c;
+    # walk down until a trajectory runs out of room before meeting a characteristic
+    hi, lo = 1.0, 0.9
+    s_lo = run(lo)
+    while not too_small(s_lo):
+        hi, lo = lo, lo * 0.9
+        if lo < 1e-4:
+            raise ConvergenceError("could not bracket the centre value s_zz(0) of the RSF solution.")
+        s_lo = run(lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if hi - lo < 1e-12 * hi:
+            break
+        s_mid = run(mid)
+        if too_small(s_mid):
+            lo, s_lo = mid, s_mid
+        else:
+            hi, s_hi = mid, s_mid
+    s_lo, s_hi = run(lo, _RTOL), run(hi, _RTOL)
+    best = s_lo if s_lo.t[-1] >= s_hi.t[-1] else s_hi
+    S_end = float(best.t[-1])
+    if S_end < 0.99:
+        raise ConvergenceError(
+            f"shooting from the centre reached only S = {S_end:.4f}; the closure has no RSF "
+            "solution satisfying the surface conditions."
+        )
+    y_end = best.sol(S_end)
+
+    def sol(S, _best=best):
+        S = np.asarray(S, dtype=float)
+        y = _best.sol(np.minimum(S, S_end))
+        # the last stretch to the surface: join linearly onto s = 0 at S = 1
+        w = np.clip((S - S_end) / (1.0 - S_end), 0.0, 1.0)
+        return np.where(S > S_end, y_end[:, None] * (1.0 - w), y)
+
+    return [(0.0, 1.0, sol)], None, 0.5 * (lo + hi)
+
+
+def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
+    """Stresses of the normal 2D pile of ``closure`` as functions of ``S = r/(c z)``.
+
+    Parameters
+    ----------
+    closure : Closure
+        IFE, BCC, FPA, OSL (or any :class:`~raypile.closure.Closure` with ``C`` and ``dC``).
+    S : array_like
+        Points ``S >= 0``; for ``S > 1`` (outside the pile) stresses are 0 and ``upsilon``,
+        ``psi`` NaN.
+    method : {'ode', 'closed'}
+        ``'ode'`` solves the RSF ODEs numerically (any closure); ``'closed'`` uses the exact
+        OSL formulas.
+
+    Returns
+    -------
+    Profile
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> prof = rp.normal_profile(rp.FPA(rp.Material(30)), [0.0, 1/3])
+    >>> [round(float(v), 9) for v in prof.szz]
+    [0.5, 0.833333333]
+    """
+    S = _check(closure, S)
+    choice(method, "method", {"ode", "closed"})
+    if method == "closed":
+        return closed_form(closure, S)
+    pieces, S0, b0 = _ode_solution(closure)
+    flat = np.clip(S.ravel(), 0.0, 1.0)
+    szz = np.zeros(flat.shape)
+    szr = np.zeros(flat.shape)
+    for lo, hi, fun in pieces:
+        sel = (flat >= lo) & (flat <= hi) if lo == 0.0 else (flat > lo) & (flat <= hi)
+        if sel.any():
+            y = np.asarray(fun(flat[sel]))
+            szz[sel], szr[sel] = y[0], y[1]
+    edge = flat >= 1.0
+    szz[edge] = szr[edge] = 0.0
+    return _finish(closure, S, szz.reshape(S.shape), szr.reshape(S.shape), S0, b0)
