@@ -22,7 +22,9 @@ from .green import Rays
 from .history import History
 from .material import Material
 from .medium import Interface, Medium
+from .march import MarchResult, march
 from .pile import Pile
+from .profile import Profile, closed_form, normal_profile
 from .stress import Stress, psi, upsilon
 
 __version__ = "0.1.0"
@@ -38,6 +40,11 @@ __all__ = [
     "Interface",
     "History",
     "Pile",
+    "normal_profile",
+    "closed_form",
+    "Profile",
+    "march",
+    "MarchResult",
     "Rays",
     "Stress",
     "upsilon",

@@ -44,8 +44,8 @@ def _check_geometry(polygon, what="polygon"):
             f"{what} must be a Polygon or MultiPolygon, got a {polygon.geom_type}; "
             "a pile is a region of material."
         )
-    if polygon.is_empty or polygon.area == 0.0:
-        raise InvalidGeometryError(f"{what} is empty (zero area): there is no material to carve.")
+    if polygon.is_empty:
+        raise InvalidGeometryError(f"{what} is empty: there is no material.")
     coords = shapely.get_coordinates(polygon)
     if not np.all(np.isfinite(coords)):
         raise InvalidGeometryError(f"{what} has NaN or infinite coordinates.")
@@ -54,6 +54,8 @@ def _check_geometry(polygon, what="polygon"):
             f"{what} is not a valid polygon: {shapely.is_valid_reason(polygon)}. "
             "Repair it explicitly (e.g. shapely.make_valid) if that is what you mean."
         )
+    if polygon.area == 0.0:
+        raise InvalidGeometryError(f"{what} has zero area: there is no material.")
     return polygon
 
 
@@ -214,14 +216,30 @@ class Pile:
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
-    def base_stress(self, x) -> Stress:
+    def base_stress(self, x, *, sources=None) -> Stress:
         """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
 
         ``szz`` is piecewise linear in ``x`` and may jump under the centreline of an
         asymmetric pile (Fig. 11); ``sxz`` and ``sxx`` do not.
+
+        Parameters
+        ----------
+        x : array_like
+        sources : shapely Polygon or MultiPolygon, optional
+            Count only the weight of the material inside ``sources`` (its rays still run
+            through this pile). The base stress is linear in the sources, so the stresses
+            of the pieces of any partition of the pile add up to the whole.
         """
         x = real_array(x, "x")
-        return self._stress(x, np.zeros_like(x))
+        if sources is None:
+            return self._stress(x, np.zeros_like(x))
+        region = _check_geometry(sources, "sources").intersection(self.polygon)
+        if region.is_empty or region.area == 0.0:
+            z = np.zeros_like(x)
+            return Stress(z, z.copy(), z.copy())
+        szz, sxz, sxx = StripIntegrator(region, self.history).evaluate(x, np.zeros_like(x))
+        g = self.rho_g
+        return Stress(g * szz, g * sxz, g * sxx)
 
     def stress(self, x, y) -> Stress:
         """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material."""

@@ -1,0 +1,58 @@
+"""The ray construction against a direct finite-volume solution of the stress equations."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from numpy.testing import assert_allclose
+from shapely.geometry import Polygon
+
+import raypile as rp
+from raypile.medium import Interface
+from strategies import carved_piles
+
+SAND = rp.Material(30)
+
+
+def _fig11(closure):
+    h, t12 = 0.3, np.tan(np.radians(12))
+    c = closure.material.c
+    return rp.Pile.normal(closure, 1.0).carve(Polygon([(-h * c, 0), (h / t12, 0), (0, h)]))
+
+
+def _l1(result, pile):
+    exact = pile.base_stress(result.x)
+    scale = np.sum(np.abs(exact.szz))
+    return (np.sum(np.abs(result.szz - exact.szz)) / scale,
+            np.sum(np.abs(result.sxz - exact.sxz)) / scale)
+
+
+@pytest.mark.parametrize("closure", [rp.FPA(SAND), rp.OSL(SAND, eta=0.7), rp.OSL(SAND, eta=1.5)])
+def test_asymmetric_pile_matches_finite_volumes(closure):
+    pile = _fig11(closure)
+    errs = [_l1(rp.march(pile, nx=n), pile)[0] for n in (400, 1600)]
+    assert errs[1] < 1e-4
+    assert errs[1] < errs[0] / 4  # converging (second order away from kinks)
+    res = rp.march(pile, nx=1600)
+    assert_allclose(np.sum(res.szz) * (res.edges[1] - res.edges[0]), pile.weight, rtol=1e-6)
+
+
+def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
+    """The check can fail: with R and T swapped the rays disagree with the PDE by ~10%."""
+    pile = _fig11(rp.FPA(SAND))
+    res = rp.march(pile, nx=800)
+    good = _l1(res, pile)[0]
+    original = Interface.coefficients
+    monkeypatch.setattr(Interface, "coefficients", lambda self, side: original(self, side)[::-1])
+    swapped = pile.carve(pile.polygon)  # rebuilt with the patched coefficients
+    bad = _l1(res, swapped)[0]
+    assert good < 1e-3 and bad > 0.05
+
+
+@settings(max_examples=10)
+@given(carved_piles())
+def test_random_carved_piles_match_finite_volumes(piles):
+    _, part = piles
+    coarse = _l1(rp.march(part, nx=400), part)
+    fine = _l1(rp.march(part, nx=1200), part)
+    assert max(fine) < 3e-3
+    assert fine[0] < coarse[0] / 2.5  # the difference is discretisation error: it converges
