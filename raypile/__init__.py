@@ -4,6 +4,7 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 (J. Phys. I France 7, 39 (1997)), with the corrections of ERRATA.md.
 """
 
+from . import plotting  # noqa: F401  (rp.plotting helpers)
 from .closure import BCC, FPA, IFE, OSL, Closure
 from .errors import (
     AngleRangeError,
@@ -20,9 +21,9 @@ from .errors import (
 )
 from .green import Rays
 from .history import History
+from .march import MarchResult, march
 from .material import Material
 from .medium import Interface, Medium
-from .march import MarchResult, march
 from .pile import Pile
 from .profile import Profile, closed_form, normal_profile
 from .stress import Stress, psi, upsilon

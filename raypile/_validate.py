@@ -62,7 +62,5 @@ def real_array(values, name):
 
 def choice(value, name, options):
     if value not in options:
-        raise InvalidInputError(
-            f"{name} must be one of {sorted(options)!r}, got {value!r}."
-        )
+        raise InvalidInputError(f"{name} must be one of {sorted(options)!r}, got {value!r}.")
     return value

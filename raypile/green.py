@@ -77,8 +77,12 @@ def trace_point(history: History, x0: float, y0: float) -> Rays:
         side = "right" if x0 >= xc else "left"
         near = iface.right if side == "right" else iface.left
         other = iface.left if side == "right" else iface.right
-        v_out, v_in = (near.v_plus, near.v_minus) if side == "right" else (near.v_minus, near.v_plus)
-        a_out, a_in = (near.a_plus, near.a_minus) if side == "right" else (near.a_minus, near.a_plus)
+        v_out, v_in = (
+            (near.v_plus, near.v_minus) if side == "right" else (near.v_minus, near.v_plus)
+        )
+        a_out, a_in = (
+            (near.a_plus, near.a_minus) if side == "right" else (near.a_minus, near.a_plus)
+        )
         add(x0, y0, v_out, a_out, "outward")
         depth_to_iface = (x0 - xc) / -v_in  # >= 0: inward ray moves towards xc
         if depth_to_iface < y0:

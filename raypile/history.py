@@ -99,7 +99,9 @@ class History:
 
     def band(self, x):
         """Index of the band holding each x (``x`` on an interface belongs to the right)."""
-        return np.searchsorted(np.asarray(self.interfaces), np.asarray(x, dtype=float), side="right")
+        return np.searchsorted(
+            np.asarray(self.interfaces), np.asarray(x, dtype=float), side="right"
+        )
 
     def medium_at(self, x: float) -> Medium:
         return self.media[int(self.band(x))]

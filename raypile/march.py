@@ -49,7 +49,7 @@ class MarchResult:
 
 
 def _column_material(rings, xs, levels):
-    """Length of material below each y level on vertical lines ``x = xs``: (len(levels), len(xs))."""
+    """Material length below each y level on the lines ``x = xs``, shape (levels, xs)."""
     a = np.concatenate([r[:-1] for r in rings])
     b = np.concatenate([r[1:] for r in rings])
     x0, y0, x1, y1 = a[:, 0], a[:, 1], b[:, 0], b[:, 1]
@@ -115,7 +115,9 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     vl, vr = vm[:-1], vp[1:]  # left-going speed of left cell, right-going of right cell
 
     def limiter(theta):
-        return np.maximum(0.0, np.minimum.reduce([2.0 * theta, 0.5 * (1.0 + theta), 2.0 * np.ones_like(theta)]))
+        return np.maximum(
+            0.0, np.minimum.reduce([2.0 * theta, 0.5 * (1.0 + theta), 2.0 * np.ones_like(theta)])
+        )
 
     for n in range(nz):
         szz += 0.5 * source[n] * pile.rho_g

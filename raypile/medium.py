@@ -85,7 +85,11 @@ class Medium:
     @property
     def v_minus(self) -> float:
         # written so that it does not cancel when mu >> eta
-        return -2.0 * self.eta / (self.mu + self._root) if self.mu > 0 else 0.5 * (self.mu - self._root)
+        return (
+            -2.0 * self.eta / (self.mu + self._root)
+            if self.mu > 0
+            else 0.5 * (self.mu - self._root)
+        )
 
     @property
     def slopes(self) -> tuple[float, float]:

@@ -25,8 +25,8 @@ from .errors import (
 )
 from .green import Rays, trace_point
 from .history import History
-from .strips import StripIntegrator, rings_of
 from .stress import Stress, psi, upsilon
+from .strips import StripIntegrator, rings_of
 
 __all__ = ["Pile"]
 
@@ -105,7 +105,9 @@ class Pile:
 
     def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None):
         if not isinstance(history, History):
-            raise InputTypeError(f"history must be a raypile.History, got {type(history).__name__}.")
+            raise InputTypeError(
+                f"history must be a raypile.History, got {type(history).__name__}."
+            )
         self.polygon = _check_geometry(polygon)
         self.history = history
         self.rho_g = positive_scalar(rho_g, "rho_g")
@@ -150,8 +152,11 @@ class Pile:
         scale = max(self.polygon.area, 1e-300)
         far = 0.0
         if not outside.is_empty:
-            far = float(np.max(shapely.distance(shapely.points(shapely.get_coordinates(polygon)),
-                                                self.polygon)))
+            far = float(
+                np.max(
+                    shapely.distance(shapely.points(shapely.get_coordinates(polygon)), self.polygon)
+                )
+            )
         if outside.area > GEOMETRY_RTOL * scale or far > self._tol:
             raise OutsideMaterialError(
                 f"the polygon holds material outside the pile (area {outside.area:.3g} outside, "
@@ -163,7 +168,7 @@ class Pile:
     def _check_admissible(self):
         xc = self.history.interfaces[0] if self.history.interfaces else None
         for p, q, n in _free_edges(self.polygon, xc, self._tol):
-            mx, my = 0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])
+            mx = 0.5 * (p[0] + q[0])
             if xc is not None and abs(mx - xc) <= self._tol:
                 mx = xc + (1.0 if n[0] < 0 else -1.0) * self._tol  # material side
             band = int(self.history.band(mx))
@@ -212,9 +217,14 @@ class Pile:
 
     # ------------------------------------------------------------------ stresses
     def _stress(self, x, y):
-        szz, sxz, sxx = self._engine.evaluate(x, y)
+        if y is None:
+            szz, sxz, sxx = self._engine.evaluate_base(x)
+        else:
+            szz, sxz, sxx = self._engine.evaluate(x, y)
         g = self.rho_g
-        return Stress(g * szz, g * sxz, g * sxx)
+        if g != 1.0:
+            szz, sxz, sxx = g * szz, g * sxz, g * sxx
+        return Stress(szz, sxz, sxx)
 
     def base_stress(self, x, *, sources=None) -> Stress:
         """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
@@ -232,12 +242,12 @@ class Pile:
         """
         x = real_array(x, "x")
         if sources is None:
-            return self._stress(x, np.zeros_like(x))
+            return self._stress(x, None)
         region = _check_geometry(sources, "sources").intersection(self.polygon)
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
-        szz, sxz, sxx = StripIntegrator(region, self.history).evaluate(x, np.zeros_like(x))
+        szz, sxz, sxx = StripIntegrator(region, self.history).evaluate(x)
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
@@ -271,9 +281,9 @@ class Pile:
         """``(int szz dx, int sxz dx)`` over the base, integrated exactly piece by piece."""
         b = self.base_breakpoints()
         mid = 0.5 * (b[1:] + b[:-1])
-        st = self.base_stress(mid)
-        w = np.diff(b)
-        return float(np.sum(w * st.szz)), float(np.sum(w * st.sxz))
+        szz, sxz, _ = self._engine.evaluate(mid)  # direct evaluation, not the table
+        w = np.diff(b) * self.rho_g
+        return float(np.sum(w * szz)), float(np.sum(w * sxz))
 
     def green(self, x0, y0) -> Rays:
         """Rays of a unit point weight at ``(x0, y0)`` inside the pile (Fig. 5a)."""

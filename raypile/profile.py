@@ -75,7 +75,9 @@ def _check(closure, S):
         )
     S = real_array(S, "S")
     if np.any(S < 0):
-        raise InvalidInputError("S = r/(c z) is a distance from the centreline: it cannot be negative.")
+        raise InvalidInputError(
+            "S = r/(c z) is a distance from the centreline: it cannot be negative."
+        )
     return S
 
 
@@ -113,7 +115,9 @@ def closed_form(closure: OSL, S) -> Profile:
     """
     S = _check(closure, S)
     if not isinstance(closure, OSL):
-        raise InputTypeError(f"closed_form needs an OSL closure (OSL, BCC, FPA), not {closure.name}.")
+        raise InputTypeError(
+            f"closed_form needs an OSL closure (OSL, BCC, FPA), not {closure.name}."
+        )
     c, eta, mu, c1 = closure.material.c, closure.eta, closure.mu, closure.c1
     s = c / (c * c - mu * c - eta)
     S0 = c1 / c
@@ -153,8 +157,14 @@ class _RSF:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             return solve_ivp(
-                self.rhs, span, y0, method="DOP853", rtol=rtol, atol=rtol * 1e-2,
-                dense_output=True, events=list(events),
+                self.rhs,
+                span,
+                y0,
+                method="DOP853",
+                rtol=rtol,
+                atol=rtol * 1e-2,
+                dense_output=True,
+                events=list(events),
             )
 
 
@@ -200,7 +210,8 @@ def _ode_solution_uncached(closure):
         q0 = float(outer.y[1, -1])
         if abs(q0) > 1e-6:
             raise ConvergenceError(
-                f"integrating {closure.name} in from the surface reaches S = 0 with s_zr = {q0:.3g} "
+                f"integrating {closure.name} in from the surface reaches S = 0 with "
+                f"s_zr = {q0:.3g} "
                 "instead of 0 and meets no characteristic on the way; no RSF solution."
             )
         return [(0.0, 1.0, outer.sol)], None, float(outer.y[0, -1])
@@ -238,7 +249,9 @@ def _match_inner(sys_, S0, p0, delta=1e-7):
         y = _sol.sol(np.minimum(S, S_end))
         ye = _sol.sol(S_end)
         slope = (ye - _sol.sol(S_end - 1e-4)) / 1e-4
-        return np.where(S > S_end, ye[:, None] + slope[:, None] * (S - S_end), y) if y.ndim > 1 else y
+        return (
+            np.where(S > S_end, ye[:, None] + slope[:, None] * (S - S_end), y) if y.ndim > 1 else y
+        )
 
     return inner, float(b_b)
 
@@ -275,7 +288,9 @@ def _shoot_from_centre(sys_, b1):
     while not too_small(s_lo):
         hi, lo = lo, lo * 0.9
         if lo < 1e-4:
-            raise ConvergenceError("could not bracket the centre value s_zz(0) of the RSF solution.")
+            raise ConvergenceError(
+                "could not bracket the centre value s_zz(0) of the RSF solution."
+            )
         s_lo = run(lo)
     for _ in range(200):
         mid = 0.5 * (lo + hi)

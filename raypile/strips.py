@@ -93,18 +93,27 @@ class Chord:
         np.add.at(db, lo, beta)
         np.add.at(db, hi, -beta)
         self.breaks = breaks
-        self.alpha = np.cumsum(da)[: max(breaks.size - 1, 0)]
-        self.beta = np.cumsum(db)[: max(breaks.size - 1, 0)]
+        n = max(breaks.size - 1, 0)
+        # padded so that searchsorted's 0 (left of all) and len(breaks) (right) give h = 0
+        self.alpha = np.zeros(n + 2)
+        self.beta = np.zeros(n + 2)
+        self.alpha[1 : n + 1] = np.cumsum(da)[:n]
+        self.beta[1 : n + 1] = np.cumsum(db)[:n]
+        # h is continuous unless an edge is parallel to the family; then it jumps
+        left = self.alpha[:-1] + self.beta[:-1] * breaks
+        right = self.alpha[1:] + self.beta[1:] * breaks
+        scale = float(np.max(np.abs(right), initial=0.0))
+        self.continuous = breaks.size >= 2 and bool(
+            np.all(np.abs(right - left) <= 1e-12 * max(scale, 1e-300))
+        )
+        self.values = right
 
     def __call__(self, u):
         u = np.asarray(u, dtype=float)
-        if self.alpha.size == 0:
-            return np.zeros_like(u)
-        k = np.searchsorted(self.breaks, u, side="right") - 1
-        inside = (k >= 0) & (k < self.alpha.size)
-        kc = np.clip(k, 0, self.alpha.size - 1)
-        h = self.alpha[kc] + self.beta[kc] * u
-        return np.where(inside, np.maximum(h, 0.0), 0.0)
+        if self.continuous:
+            return np.interp(u, self.breaks, self.values, left=0.0, right=0.0)
+        k = np.searchsorted(self.breaks, u, side="right")
+        return self.alpha[k] + self.beta[k] * u
 
 
 class _Side:
@@ -127,20 +136,25 @@ class _Side:
             self.k_same = near.a_minus * r * (-a2) / a1
             self.k_other = far.a_plus * t_far * far.v_plus / a1
 
-    def evaluate(self, x, y):
+    def evaluate(self, x, y=None):
+        """``(szz, sxz, sxx)`` at local ``(x >= 0, y)``; ``y=None`` means on the base."""
         near = self.near
         a1, a2 = near.v_plus, near.v_minus
-        h1 = self.h_plus(x + a1 * y) - y
-        if self.far is None:
-            h2 = self.h_minus(x + a2 * y) - y
-            x_sum = 0.0
+        if y is None:  # on the base nothing lies below the point
+            h1 = self.h_plus(x)
+            h2 = self.h_minus(x)
+            yq = x / a1
         else:
-            h2 = self.h_minus(x + a2 * y) - np.minimum(y, x / (-a2))
+            h1 = self.h_plus(x + a1 * y) - y
+            if self.far is None:
+                h2 = self.h_minus(x + a2 * y) - y
+            else:
+                h2 = self.h_minus(x + a2 * y) - np.minimum(y, x / (-a2))
             yq = y + x / a1
-            x_sum = self.k_same * self.h_minus(a2 * yq) + self.k_other * self.h_far(
-                self.far.v_plus * yq
-            )
-        f1 = near.a_plus * np.maximum(h1, 0.0) + x_sum
+        f1 = near.a_plus * np.maximum(h1, 0.0)
+        if self.far is not None:
+            f1 += self.k_same * self.h_minus(a2 * yq)
+            f1 += self.k_other * self.h_far(self.far.v_plus * yq)
         f2 = near.a_minus * np.maximum(h2, 0.0)
         return f1 + f2, a1 * f1 + a2 * f2, a1 * a1 * f1 + a2 * a2 * f2
 
@@ -170,12 +184,14 @@ class StripIntegrator:
             self.sides = {"all": _Side(history.media[0], None, rings_of(geom), None, 0, 0)}
             return
         self.xc = xc = iface.x
-        minx, miny, maxx, maxy = geom.bounds
+        # work in local coordinates with the interface at exactly x = 0, so that the
+        # clipping box and vertices on the interface agree to the last bit
+        local = shapely.affinity.translate(geom, -xc, 0.0)
+        minx, miny, maxx, maxy = local.bounds
         pad = 1.0 + (maxx - minx) + (maxy - miny)
-        right = shapely.intersection(geom, box(xc, miny - pad, max(maxx, xc) + pad, maxy + pad))
-        left = shapely.intersection(geom, box(min(minx, xc) - pad, miny - pad, xc, maxy + pad))
-        mirror = lambda g: shapely.affinity.scale(g, -1.0, 1.0, origin=(xc, 0.0))  # noqa: E731
-        shift = lambda g: shapely.affinity.translate(g, -xc, 0.0)  # noqa: E731
+        right = shapely.intersection(local, box(0.0, miny - pad, max(maxx, 0.0) + pad, maxy + pad))
+        left = shapely.intersection(local, box(min(minx, 0.0) - pad, miny - pad, 0.0, maxy + pad))
+        flip = lambda g: shapely.affinity.scale(g, -1.0, 1.0, origin=(0.0, 0.0))  # noqa: E731
         r_right, _ = iface.coefficients("right")
         r_left, t_left_to_right = iface.coefficients("left")
         t_right_to_left = 1.0 - r_right
@@ -183,38 +199,69 @@ class StripIntegrator:
             "right": _Side(
                 iface.right,
                 iface.left,
-                rings_of(shift(right)),
-                rings_of(shift(left)),
+                rings_of(right),
+                rings_of(left),
                 r_right,
                 t_left_to_right,
             ),
             "left": _Side(
                 iface.left.mirrored(),
                 iface.right.mirrored(),
-                rings_of(shift(mirror(left))),
-                rings_of(shift(mirror(right))),
+                rings_of(flip(left)),
+                rings_of(flip(right)),
                 r_left,
                 t_right_to_left,
             ),
         }
 
-    def evaluate(self, x, y):
-        """``(szz, sxz, sxx)`` at points inside the material (per unit ``rho g``)."""
+    def evaluate(self, x, y=None):
+        """``(szz, sxz, sxx)`` at points inside the material (per unit ``rho g``).
+
+        ``y=None`` evaluates on the base ``y = 0``.
+        """
         x = np.asarray(x, dtype=float)
-        y = np.asarray(y, dtype=float)
-        x, y = np.broadcast_arrays(x, y)
-        szz = np.zeros(x.shape)
-        sxz = np.zeros(x.shape)
-        sxx = np.zeros(x.shape)
+        if y is not None:
+            x, y = np.broadcast_arrays(x, np.asarray(y, dtype=float))
         if "all" in self.sides:
             return self.sides["all"].evaluate(x - self.xc, y)
+        szz = np.empty(x.shape)
+        sxz = np.empty(x.shape)
+        sxx = np.empty(x.shape)
         right = x >= self.xc
         for name, mask, sign in (("right", right, 1.0), ("left", ~right, -1.0)):
             if not mask.any():
                 continue
-            a, b, c = self.sides[name].evaluate(sign * (x[mask] - self.xc), y[mask])
+            xs = sign * (x[mask] - self.xc)
+            a, b, c = self.sides[name].evaluate(xs, None if y is None else y[mask])
             szz[mask], sxz[mask], sxx[mask] = a, sign * b, c
         return szz, sxz, sxx
+
+    def base_table(self):
+        """Exact piecewise-linear table of the base stress: ``(breaks, alpha, beta)``.
+
+        Between consecutive breakpoints every component is ``alpha[k] + beta[k] x`` (three
+        rows: szz, sxz, sxx; index 0 and the last index are the zero stress off the pile).
+        The coefficients come from exact evaluations at two interior points of each piece.
+        """
+        if getattr(self, "_table", None) is None:
+            b = self.base_breakpoints()
+            lo, hi = b[:-1], b[1:]
+            x1, x2 = lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0
+            s1 = np.array(self.evaluate(x1))
+            s2 = np.array(self.evaluate(x2))
+            dx = x2 - x1
+            wide = dx > 0  # a piece narrower than rounding is taken as constant
+            beta = np.where(wide, (s2 - s1) / np.where(wide, dx, 1.0), 0.0)
+            alpha = s1 - beta * x1
+            pad = np.zeros((3, 1))
+            self._table = (b, np.hstack([pad, alpha, pad]), np.hstack([pad, beta, pad]))
+        return self._table
+
+    def evaluate_base(self, x):
+        """Base stress from :meth:`base_table`: one search for all three components."""
+        b, alpha, beta = self.base_table()
+        k = np.searchsorted(b, x, side="right")
+        return tuple(alpha[i][k] + beta[i][k] * x for i in range(3))
 
     def base_breakpoints(self):
         """Sorted x positions on ``y = 0`` between which the base stress is linear."""

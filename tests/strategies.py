@@ -64,7 +64,9 @@ def carved_piles(draw, closure=None, min_knots=3, max_knots=12):
     ys = np.maximum(ys, -height)  # below the base anyway; keeps the outline simple
     under = Polygon([(xs[0], floor), *zip(xs, ys), (xs[-1], floor)])
     cut = pile.polygon.intersection(under)
-    parts = [g for g in shapely.get_parts(cut) if isinstance(g, Polygon) and g.area > 1e-6 * pile.area]
+    parts = [
+        g for g in shapely.get_parts(cut) if isinstance(g, Polygon) and g.area > 1e-6 * pile.area
+    ]
     if not parts:
         parts = [pile.polygon]
     geom = parts[0] if len(parts) == 1 else MultiPolygon(parts)

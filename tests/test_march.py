@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from numpy.testing import assert_allclose
 from shapely.geometry import Polygon
+from strategies import carved_piles
 
 import raypile as rp
 from raypile.medium import Interface
-from strategies import carved_piles
 
 SAND = rp.Material(30)
 
@@ -22,8 +22,10 @@ def _fig11(closure):
 def _l1(result, pile):
     exact = pile.base_stress(result.x)
     scale = np.sum(np.abs(exact.szz))
-    return (np.sum(np.abs(result.szz - exact.szz)) / scale,
-            np.sum(np.abs(result.sxz - exact.sxz)) / scale)
+    return (
+        np.sum(np.abs(result.szz - exact.szz)) / scale,
+        np.sum(np.abs(result.sxz - exact.sxz)) / scale,
+    )
 
 
 @pytest.mark.parametrize("closure", [rp.FPA(SAND), rp.OSL(SAND, eta=0.7), rp.OSL(SAND, eta=1.5)])
@@ -51,8 +53,13 @@ def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
 @settings(max_examples=10)
 @given(carved_piles())
 def test_random_carved_piles_match_finite_volumes(piles):
-    _, part = piles
+    pile, part = piles
+    # the grid spans the footprint: a pile much smaller than it is not resolved
+    minx, _, maxx, _ = part.polygon.bounds
+    assume(part.height > 0.2 * pile.height and part.area > 0.1 * part.height * (maxx - minx))
     coarse = _l1(rp.march(part, nx=400), part)
     fine = _l1(rp.march(part, nx=1200), part)
     assert max(fine) < 3e-3
-    assert fine[0] < coarse[0] / 2.5  # the difference is discretisation error: it converges
+    # the difference is discretisation error: it shrinks with the grid (slowest at the jump
+    # of szz under the centreline, where a limited scheme converges like dx^(2/3))
+    assert fine[0] < coarse[0] / 1.6

@@ -5,9 +5,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
+from strategies import ANGLES, closures
 
 import raypile as rp
-from strategies import ANGLES, closures
 
 
 def test_material_derived_quantities():

@@ -1,13 +1,13 @@
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import given, note, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from shapely.geometry import LineString, MultiPolygon, Polygon, box
+from strategies import carved_piles, closures, mirror
 
 import raypile as rp
-from strategies import carved_piles, closures, mirror
 
 SAND = rp.Material(30)
 
@@ -29,16 +29,26 @@ def test_base_carries_exactly_the_weight(piles):
 
 @settings(max_examples=20)
 @given(carved_piles())
-def test_exact_integration_against_fine_quadrature(piles):
-    """The breakpoints really are where the base stress stops being linear."""
+def test_base_breakpoints_are_complete(piles):
+    """Between breakpoints the directly evaluated base stress really is linear, and the
+    tabulated base stress used by ``base_stress`` equals the direct evaluation."""
     _, part = piles
     b = part.base_breakpoints()
-    # Gauss points inside each piece: linear pieces are integrated exactly either way
-    g = 0.5 * (1 + np.array([-1, 1]) / np.sqrt(3))
-    x = b[:-1, None] + np.diff(b)[:, None] * g
-    st_ = part.base_stress(x)
-    mid = part.base_stress(0.5 * (b[1:] + b[:-1])).szz
-    assert_allclose(st_.szz.mean(axis=1), mid, rtol=1e-9, atol=1e-12 * part.height)
+    engine = part._engine
+    # four points per piece: a linear function has equal divided differences
+    t = np.array([0.1, 0.35, 0.6, 0.9])
+    x = b[:-1, None] + np.diff(b)[:, None] * t
+    szz = np.stack(engine.evaluate(x.ravel())).reshape(3, *x.shape)
+    for comp in szz:
+        d1 = (comp[:, 1] - comp[:, 0]) / (x[:, 1] - x[:, 0])
+        d2 = (comp[:, 3] - comp[:, 2]) / (x[:, 3] - x[:, 2])
+        wide = np.diff(b) > 1e-9 * part.height
+        assert_allclose(d1[wide], d2[wide], atol=1e-6, rtol=1e-6)
+    probe = _probe(part, n=2000, seed=4)
+    direct = engine.evaluate(probe)
+    table = part.base_stress(probe)
+    for a, c in zip(direct, (table.szz, table.sxz, table.sxx)):
+        assert_allclose(c, a, atol=1e-12 * part.height)
 
 
 # ---------------------------------------------------------------- symmetries
@@ -64,8 +74,11 @@ def test_scaling(piles, lam):
     )
     big = closure_pile.carve(shapely.affinity.scale(part.polygon, lam, lam, origin=(a, 0)))
     x = _probe(part)
-    assert_allclose(big.base_stress(a + lam * (x - a)).szz, lam * part.base_stress(x).szz,
-                    atol=1e-9 * lam * part.height)
+    assert_allclose(
+        big.base_stress(a + lam * (x - a)).szz,
+        lam * part.base_stress(x).szz,
+        atol=1e-9 * lam * part.height,
+    )
     rng = np.random.default_rng(1)
     minx, _, maxx, maxy = part.polygon.bounds
     px, py = rng.uniform(minx, maxx, 300), rng.uniform(0, maxy, 300)
@@ -78,15 +91,21 @@ def test_scaling(piles, lam):
 @given(carved_piles(), st.floats(0.05, 0.95), st.floats(0.05, 0.95))
 def test_superposition_of_pieces(piles, fx, fy):
     _, part = piles
+    note(f"polygon: {part.polygon.wkt}")
     minx, _, maxx, maxy = part.polygon.bounds
     xs, ys = minx + fx * (maxx - minx), fy * maxy
-    pieces = [box(minx - 1, -1, xs, ys), box(xs, -1, maxx + 1, ys), box(minx - 1, ys, maxx + 1, maxy + 1)]
+    pieces = [
+        box(minx - 1, -1, xs, ys),
+        box(xs, -1, maxx + 1, ys),
+        box(minx - 1, ys, maxx + 1, maxy + 1),
+    ]
     x = _probe(part)
     total = part.base_stress(x)
     parts = [part.base_stress(x, sources=p) for p in pieces]
     for name in ("szz", "sxz", "sxx"):
-        assert_allclose(sum(getattr(p, name) for p in parts), getattr(total, name),
-                        atol=1e-10 * part.height)
+        assert_allclose(
+            sum(getattr(p, name) for p in parts), getattr(total, name), atol=1e-10 * part.height
+        )
 
 
 def test_rho_g_scales_stress():
@@ -147,8 +166,11 @@ def test_green_fpa_amplitudes_with_reflection():
     pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
     rays = pile.green(0.2, 0.6)
     amp = dict(zip(rays.kind, rays.amplitude))
-    assert_allclose([amp["outward"], amp["inward"], amp["reflected"], amp["transmitted"]],
-                    [0.75, 0.25, -0.25, 0.5], rtol=1e-12)
+    assert_allclose(
+        [amp["outward"], amp["inward"], amp["reflected"], amp["transmitted"]],
+        [0.75, 0.25, -0.25, 0.5],
+        rtol=1e-12,
+    )
 
 
 def test_strip_integral_equals_sum_of_point_green_functions():
@@ -178,7 +200,9 @@ def test_shapely_operations_on_the_outline_are_accepted():
     pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
     trunc = pile.carve(pile.polygon.intersection(box(-5, 0, 5, 0.6)))
     assert_allclose(trunc.base_force()[0], trunc.weight, rtol=1e-12)
-    sloped = pile.carve(pile.polygon.intersection(Polygon([(-5, -1), (5, -1), (5, -0.9), (-5, 2.1)])))
+    sloped = pile.carve(
+        pile.polygon.intersection(Polygon([(-5, -1), (5, -1), (5, -0.9), (-5, 2.1)]))
+    )
     assert sloped.weight < pile.weight
     rot = shapely.affinity.rotate(pile.polygon, 1e-12, origin=(0, 0))
     pile.carve(rot.intersection(pile.polygon))
@@ -203,15 +227,20 @@ def test_multipolygon_piles():
     b = pile.polygon.intersection(Polygon([(0.4, 0), (2, 0), (2, 0.1), (1.0, 0.3)]))
     both = pile.carve(MultiPolygon([a, b]))
     x = np.linspace(-2, 2, 301)
-    assert_allclose(both.base_stress(x).szz,
-                    pile.carve(a).base_stress(x).szz + pile.carve(b).base_stress(x).szz, atol=1e-12)
+    assert_allclose(
+        both.base_stress(x).szz,
+        pile.carve(a).base_stress(x).szz + pile.carve(b).base_stress(x).szz,
+        atol=1e-12,
+    )
 
 
 # ---------------------------------------------------------------- refusals
 def _err(pile, geom, exc):
     with pytest.raises(exc) as info:
         pile.carve(geom)
-    assert isinstance(info.value, rp.RaypileError) and isinstance(info.value, (ValueError, TypeError))
+    assert isinstance(info.value, rp.RaypileError) and isinstance(
+        info.value, (ValueError, TypeError)
+    )
     return info.value
 
 
@@ -280,3 +309,15 @@ def test_bad_query_points_and_histories():
         rp.Pile.normal(rp.FPA(SAND), -1.0)
     with pytest.raises(rp.InputTypeError):
         rp.Pile.normal("FPA", 1.0)
+
+
+@settings(max_examples=15)
+@given(carved_piles())
+def test_exact_strips_equal_shapely_ray_intersections(piles):
+    from raypile.reference import base_szz_by_intersections
+
+    _, part = piles
+    x = _probe(part, n=300, seed=3)
+    assert_allclose(
+        base_szz_by_intersections(part, x), part.base_stress(x).szz, atol=1e-9 * part.height
+    )

@@ -4,9 +4,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.integrate import quad
+from strategies import closures
 
 import raypile as rp
-from strategies import closures
 
 S = np.linspace(0.0, 1.0, 1001)
 

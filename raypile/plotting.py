@@ -1,0 +1,88 @@
+"""Matplotlib helpers for drawing piles, rays and stress profiles."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .strips import _polygons
+
+__all__ = ["draw_pile", "draw_rays", "plot_base_stress", "draw_centreline"]
+
+
+def draw_pile(ax, pile, *, facecolor="#e8d9a8", edgecolor="#7a6a3a", outline=True, **kw):
+    """Fill the pile's material; dash the parent outline it was carved from."""
+    for poly in _polygons(pile.polygon):
+        x, y = poly.exterior.xy
+        ax.fill(x, y, facecolor=facecolor, edgecolor=edgecolor, lw=1.2, zorder=1, **kw)
+        for hole in poly.interiors:
+            hx, hy = hole.xy
+            ax.fill(hx, hy, facecolor="white", edgecolor=edgecolor, lw=1.0, zorder=1)
+    if outline and pile.outline is not pile.polygon:
+        for poly in _polygons(pile.outline):
+            x, y = poly.exterior.xy
+            ax.plot(x, y, ls=":", color="0.5", lw=1.0, zorder=0)
+    ax.axhline(0.0, color="k", lw=1.5, zorder=2)
+    ax.set_aspect("equal")
+    return ax
+
+
+def draw_centreline(ax, pile, **kw):
+    for xc in pile.history.interfaces:
+        ax.axvline(
+            xc, color=kw.pop("color", "0.4"), ls=kw.pop("ls", "-."), lw=kw.pop("lw", 0.8), **kw
+        )
+    return ax
+
+
+def draw_rays(ax, rays, *, label_amplitudes=True, colors=None, lw_scale=3.0, fmt="{:.3g}"):
+    """Draw a :class:`~raypile.green.Rays` bundle, line width proportional to |amplitude|."""
+    colors = colors or {
+        "outward": "C3",
+        "inward": "C0",
+        "reflected": "C2",
+        "transmitted": "C1",
+        "plus": "C3",
+        "minus": "C0",
+    }
+    for i in range(len(rays)):
+        k = rays.kind[i]
+        a = rays.amplitude[i]
+        ax.plot(
+            [rays.x_start[i], rays.x_end[i]],
+            [rays.y_start[i], rays.y_end[i]],
+            color=colors.get(k, "k"),
+            lw=0.8 + lw_scale * abs(a),
+            ls="-" if a >= 0 else "--",
+            label=f"{k}: {fmt.format(a)}",
+            zorder=3,
+        )
+        if label_amplitudes:
+            xm = 0.5 * (rays.x_start[i] + rays.x_end[i])
+            ym = 0.5 * (rays.y_start[i] + rays.y_end[i])
+            ax.annotate(
+                fmt.format(a),
+                (xm, ym),
+                color=colors.get(k, "k"),
+                fontsize=9,
+                xytext=(4, 2),
+                textcoords="offset points",
+                zorder=4,
+            )
+    return ax
+
+
+def plot_base_stress(ax, pile, x=None, components=("szz", "sxz"), n=2001, **kw):
+    """Plot base stress components against x (exact breakpoints included)."""
+    if x is None:
+        minx, _, maxx, _ = pile.polygon.bounds
+        pad = 0.05 * (maxx - minx)
+        x = np.linspace(minx - pad, maxx + pad, n)
+        b = pile.base_breakpoints()
+        x = np.sort(np.concatenate([x, b - 1e-9 * (maxx - minx), b + 1e-9 * (maxx - minx)]))
+    st = pile.base_stress(x)
+    names = {"szz": r"$\sigma_{zz}$", "sxz": r"$\sigma_{xz}$", "sxx": r"$\sigma_{xx}$"}
+    for comp in components:
+        ax.plot(x, getattr(st, comp), label=names.get(comp, comp), **kw)
+    ax.set_xlabel("x")
+    ax.axhline(0, color="0.7", lw=0.5)
+    return ax

@@ -1,0 +1,43 @@
+"""Every gallery script runs headless, and the CLI renders them."""
+
+import subprocess
+import sys
+
+import pytest
+
+from raypile.cli import gallery_scripts, main
+
+SCRIPTS = gallery_scripts()
+
+
+def test_gallery_is_there():
+    assert len(SCRIPTS) >= 4
+    for s in SCRIPTS:
+        doc = s.read_text().lstrip()
+        assert doc.startswith('"""') and "Fig" in doc.splitlines()[0]
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[s.stem for s in SCRIPTS])
+def test_gallery_script_renders(script, tmp_path):
+    assert main(["gallery", "--out", str(tmp_path), "--only", script.stem, "--dpi", "40"]) == 0
+    pngs = list(tmp_path.glob("*.png"))
+    assert pngs and all(p.stat().st_size > 5000 for p in pngs)
+
+
+def test_cli_errors_are_one_line(tmp_path):
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "raypile.cli",
+            "gallery",
+            "--out",
+            str(tmp_path),
+            "--only",
+            "no-such-figure",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "no gallery script" in r.stderr
