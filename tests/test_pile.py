@@ -39,11 +39,12 @@ def test_base_breakpoints_are_complete(piles):
     t = np.array([0.1, 0.35, 0.6, 0.9])
     x = b[:-1, None] + np.diff(b)[:, None] * t
     szz = np.stack(engine.evaluate(x.ravel())).reshape(3, *x.shape)
-    for comp in szz:
-        d1 = (comp[:, 1] - comp[:, 0]) / (x[:, 1] - x[:, 0])
-        d2 = (comp[:, 3] - comp[:, 2]) / (x[:, 3] - x[:, 2])
-        wide = np.diff(b) > 1e-9 * part.height
-        assert_allclose(d1[wide], d2[wide], atol=1e-6, rtol=1e-6)
+    wide = np.diff(b) > 1e-9 * part.height
+    xw = x[wide]
+    for comp in szz[:, wide]:
+        d1 = (comp[:, 1] - comp[:, 0]) / (xw[:, 1] - xw[:, 0])
+        d2 = (comp[:, 3] - comp[:, 2]) / (xw[:, 3] - xw[:, 2])
+        assert_allclose(d1, d2, atol=1e-6, rtol=1e-6)
     probe = _probe(part, n=2000, seed=4)
     direct = engine.evaluate(probe)
     table = part.base_stress(probe)
