@@ -4,7 +4,7 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 (J. Phys. I France 7, 39 (1997)), with the corrections of ERRATA.md.
 """
 
-from . import plotting  # noqa: F401  (rp.plotting helpers)
+from . import plotting, shapes  # noqa: F401  (rp.plotting, rp.shapes)
 from .closure import BCC, FPA, IFE, OSL, Closure
 from .errors import (
     AngleRangeError,
@@ -26,6 +26,7 @@ from .material import Material
 from .medium import Interface, Medium
 from .pile import Pile
 from .profile import Profile, closed_form, normal_profile
+from .stability import Stability, beta_max, stability, tilted_repose
 from .stress import Stress, psi, upsilon
 
 __version__ = "0.1.0"
@@ -47,6 +48,10 @@ __all__ = [
     "march",
     "MarchResult",
     "Rays",
+    "Stability",
+    "stability",
+    "beta_max",
+    "tilted_repose",
     "Stress",
     "upsilon",
     "psi",

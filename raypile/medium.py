@@ -103,6 +103,36 @@ class Medium:
     def a_minus(self) -> float:
         return self.v_plus / (self.v_plus - self.v_minus)
 
+    def rotated(self, angle_deg: float) -> Medium:
+        """The same fabric turned by ``angle_deg``.
+
+        Angles are measured like the principal angle Psi: a material direction at Psi from
+        the downward vertical ends up at ``Psi + angle_deg`` (positive turns the downward
+        direction towards +x). The closure holds in the rotated body frame; for FPA media,
+        ``Medium.principal_axis(p).rotated(t) == Medium.principal_axis(p + t)``.
+
+        Raises
+        ------
+        InvalidInputError
+            If the rotated closure is not hyperbolic with one characteristic on each side
+            of the vertical (``eta <= 0``), or if ``sxx`` drops out of it.
+        """
+        t = math.radians(real_scalar(angle_deg, "angle_deg"))
+        c, s = math.cos(t), math.sin(t)
+        # body-frame stress S_b = R^T S R with R mapping (sin P, cos P) -> (sin(P+t), cos(P+t))
+        # in (x, z) components; the closure is S_b,xx - eta S_b,zz - mu S_b,xz = 0.
+        # S_b,xx = c^2 sxx - 2 c s sxz + s^2 szz ; S_b,zz = s^2 sxx + 2 c s sxz + c^2 szz
+        # S_b,xz = c s sxx + (c^2 - s^2) sxz - c s szz
+        a_xx = c * c - self.eta * s * s - self.mu * c * s
+        a_zz = s * s - self.eta * c * c + self.mu * c * s
+        a_xz = -2 * c * s - self.eta * 2 * c * s - self.mu * (c * c - s * s)
+        if abs(a_xx) < 1e-12:
+            raise InvalidInputError(
+                f"turned by {angle_deg} deg the closure no longer fixes sxx; "
+                "choose a smaller angle."
+            )
+        return Medium(-a_zz / a_xx, -a_xz / a_xx)
+
     def mirrored(self) -> Medium:
         """The same medium seen in a mirror ``x -> -x`` (slopes change sign)."""
         return Medium(self.eta, -self.mu)

@@ -15,16 +15,21 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from ._validate import positive_scalar, real_array, real_scalar
-from .closure import Closure
+from . import shapes
+from ._validate import angle_deg, positive_scalar, real_array, real_scalar
+from .closure import BCC, OSL, Closure
 from .errors import (
+    HistoryError,
     InadmissibleShapeError,
     InputTypeError,
     InvalidGeometryError,
+    InvalidInputError,
     OutsideMaterialError,
 )
 from .green import Rays, trace_point
 from .history import History
+from .material import Material
+from .medium import Medium
 from .stress import Stress, psi, upsilon
 from .strips import StripIntegrator, rings_of
 
@@ -103,7 +108,7 @@ class Pile:
         If a characteristic ray of the material would leave it through a free surface.
     """
 
-    def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None):
+    def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None, parent=None):
         if not isinstance(history, History):
             raise InputTypeError(
                 f"history must be a raypile.History, got {type(history).__name__}."
@@ -112,6 +117,8 @@ class Pile:
         self.history = history
         self.rho_g = positive_scalar(rho_g, "rho_g")
         self.outline = self.polygon if outline is None else outline
+        #: ``(apex_x, height, c)`` of the normal pile this one was carved from, if any
+        self.parent = parent
         minx, miny, maxx, maxy = self.polygon.bounds
         self._tol = GEOMETRY_RTOL * max(maxx - minx, maxy - miny, 1e-300)
         if miny < -self._tol:
@@ -138,7 +145,52 @@ class Pile:
         half = height * closure.material.c
         ax = history.interfaces[0]
         tri = Polygon([(ax - half, 0.0), (ax + half, 0.0), (ax, height)])
-        return cls(tri, history, rho_g=rho_g, outline=tri)
+        return cls(tri, history, rho_g=rho_g, outline=tri, parent=(ax, height, closure.material.c))
+
+    @classmethod
+    def bin(cls, material, polygon, *, eta=None, rho_g=1.0):
+        """A pile filled uniformly into a bin whose walls were then removed (Sec. 4, end).
+
+        Filling a bin leaves the principal axes vertical and horizontal; if the pile does not
+        slip when the walls go, its closure is BCC-like everywhere (no centreline), with
+        ``eta = eta0`` (IFS at a free surface at repose) unless given. ``polygon`` is the
+        shape that remains.
+        """
+        if not isinstance(material, Material):
+            raise InputTypeError("material must be a raypile.Material.")
+        medium = BCC(material).right_medium if eta is None else Medium(eta, 0.0)
+        hist = History.uniform(medium, material, f"filled into a bin, walls removed ({medium!r})")
+        return cls(polygon, hist, rho_g=rho_g)
+
+    @classmethod
+    def tilted(cls, closure, alpha_deg, t_deg, height=1.0, apex_x=0.0, *, rho_g=1.0):
+        """The contrived symmetric tilt of Fig. 9(c).
+
+        A normal pile of ``closure`` is flattened to slope ``alpha`` (its fabric unchanged)
+        and then tilted by ``t`` symmetrically: each flank steepens to ``alpha + t`` and the
+        fabric on each side turns by ``t`` with it (on the right the principal axis goes
+        from ``psi`` to ``psi - t`` from the vertical; mirrored on the left).
+        """
+        if not isinstance(closure, OSL):
+            raise InputTypeError("Pile.tilted needs a linear closure (OSL, BCC, FPA).")
+        m = closure.material
+        alpha = angle_deg(alpha_deg, "alpha_deg", 0.0, m.phi_deg, hi_open=False)
+        t = angle_deg(t_deg, "t_deg", -90.0, 90.0)
+        slope = alpha + t
+        if not 0 < slope < 90:
+            raise InvalidInputError(f"alpha + t = {slope:g} degrees must lie in (0, 90).")
+        height = positive_scalar(height, "height")
+        apex_x = real_scalar(apex_x, "apex_x")
+        right = closure.right_medium.rotated(-t)
+        hist = History(
+            (right.mirrored(), right),
+            (apex_x,),
+            m,
+            f"normal pile of {closure!r} flattened to {alpha:g} deg, tilted by {t:g} deg",
+        )
+        half = height / math.tan(math.radians(slope))
+        tri = Polygon([(apex_x - half, 0.0), (apex_x + half, 0.0), (apex_x, height)])
+        return cls(tri, hist, rho_g=rho_g)
 
     def carve(self, polygon) -> Pile:
         """Remove material grain by grain, leaving ``polygon`` (Sec. 4).
@@ -163,7 +215,53 @@ class Pile:
                 f"up to {far:.3g} beyond its outline); one can only carve material that "
                 "exists. Intersect it with pile.polygon first if that is what you mean."
             )
-        return Pile(polygon, self.history, rho_g=self.rho_g, outline=self.outline)
+        return Pile(
+            polygon, self.history, rho_g=self.rho_g, outline=self.outline, parent=self.parent
+        )
+
+    # ---------------------------------------------------------------- carving helpers
+    def _parent_geometry(self, what):
+        if self.parent is None:
+            raise HistoryError(
+                f"{what} carves a normal pile; this pile has no normal parent "
+                "(build it with Pile.normal)."
+            )
+        return self.parent
+
+    def truncate(self, top: float) -> Pile:
+        """Remove everything above ``y = top`` from the parent (Fig. 12)."""
+        return self.carve(shapes.truncated(*self._parent_geometry("truncate"), top))
+
+    def flatten(self, alpha_deg: float) -> Pile:
+        """Cut the top off to leave a symmetric pile of slope ``alpha`` (Fig. 9a)."""
+        return self.carve(shapes.flattened(*self._parent_geometry("flatten"), alpha_deg))
+
+    def one_sided(self, beta_deg: float, side: str = "left", foot: float = 0.0) -> Pile:
+        """Keep material from one half only, with a new face of slope ``beta`` (Fig. 10a)."""
+        return self.carve(
+            shapes.one_sided(*self._parent_geometry("one_sided"), beta_deg, side, foot)
+        )
+
+    def asymmetric(self, alpha_left_deg: float, alpha_right_deg: float) -> Pile:
+        """Keep the apex on the centreline with flanks at two slopes (Fig. 11)."""
+        geom = shapes.asymmetric(
+            *self._parent_geometry("asymmetric"), alpha_left_deg, alpha_right_deg
+        )
+        return self.carve(geom)
+
+    def crater(self, depth: float, inner_deg: float) -> Pile:
+        """Open a V-shaped crater under the apex with inner walls at ``inner_deg``."""
+        return self.carve(shapes.crater(*self._parent_geometry("crater"), depth, inner_deg))
+
+    def terraced(self, levels, bench: float) -> Pile:
+        """Cut benches of width ``bench`` at heights ``levels`` into both flanks."""
+        return self.carve(shapes.terraced(*self._parent_geometry("terraced"), levels, bench))
+
+    def stability(self, n: int = 150):
+        """Yield function over the pile and a verdict (:class:`~raypile.stability.Stability`)."""
+        from .stability import stability
+
+        return stability(self, n)
 
     def _check_admissible(self):
         xc = self.history.interfaces[0] if self.history.interfaces else None

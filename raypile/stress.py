@@ -24,12 +24,15 @@ def mohr(szz, sxz, sxx):
 def upsilon(szz, sxz, sxx, phi_deg):
     """Coulomb yield function ``R / (P sin phi)`` (eq. (eqCoulomb2)); ``<= 1`` is stable.
 
-    Where the stress vanishes (``P = 0``) the result is NaN.
+    A cohesionless material cannot carry tension: where the mean stress ``P`` is negative,
+    or zero with a non-zero Mohr radius, the result is ``inf``. Where the stress vanishes
+    altogether (a free surface, outside the material) it is NaN.
     """
     p, r = mohr(szz, sxz, sxx)
     with np.errstate(invalid="ignore", divide="ignore"):
         out = r / (p * np.sin(np.radians(phi_deg)))
-    return np.where(p > 0, out, np.nan)
+    out = np.where(p > 0, out, np.inf)
+    return np.where((p == 0) & (r == 0) | np.isnan(p), np.nan, out)
 
 
 def psi(szz, sxz, sxx):

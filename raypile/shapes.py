@@ -1,0 +1,118 @@
+"""Polygons carved out of a normal pile (paper Sec. 4, Figs. 9-12, and beyond).
+
+Every function takes the parent's apex ``(a, H)`` and ``c = cot(phi)`` and returns a shapely
+polygon lying inside the parent triangle. :class:`~raypile.pile.Pile` wraps them as methods
+(``pile.truncate(...)`` etc.), which also check that the result can stand.
+"""
+
+from __future__ import annotations
+
+import math
+
+from shapely.geometry import Polygon, box
+
+from ._validate import angle_deg, positive_scalar, real_scalar
+from .errors import InvalidInputError
+
+__all__ = [
+    "parent_triangle",
+    "truncated",
+    "flattened",
+    "one_sided",
+    "asymmetric",
+    "crater",
+    "terraced",
+]
+
+
+def parent_triangle(a, H, c):
+    return Polygon([(a - c * H, 0.0), (a + c * H, 0.0), (a, H)])
+
+
+def truncated(a, H, c, top):
+    """Fig. 12: the normal pile with everything above ``y = top`` removed."""
+    top = positive_scalar(top, "top")
+    if top >= H:
+        raise InvalidInputError(f"top = {top:g} must be below the apex height {H:g}.")
+    return parent_triangle(a, H, c).intersection(box(a - 2 * c * H, 0.0, a + 2 * c * H, top))
+
+
+def flattened(a, H, c, alpha_deg):
+    """Fig. 9a: the symmetric pile of slope ``alpha`` on the same base (top removed)."""
+    phi = math.degrees(math.atan(1.0 / c))
+    alpha = angle_deg(alpha_deg, "alpha_deg", 0.0, phi, hi_open=False)
+    h = c * H * math.tan(math.radians(alpha))
+    return Polygon([(a - c * H, 0.0), (a + c * H, 0.0), (a, min(h, H))])
+
+
+def one_sided(a, H, c, beta_deg, side="left", foot=0.0):
+    """Fig. 10a: material only from one half; the new face has slope ``beta``.
+
+    The kept flank is the parent's own; the new face runs from the base at ``a - foot``
+    (left half; ``foot >= 0`` moves it away from the centreline) up to that flank.
+    """
+    if side not in ("left", "right"):
+        raise InvalidInputError(f"side must be 'left' or 'right', got {side!r}.")
+    beta = math.radians(angle_deg(beta_deg, "beta_deg", 0.0, 90.0))
+    foot = real_scalar(foot, "foot")
+    if foot < 0 or foot >= c * H:
+        raise InvalidInputError(f"foot = {foot:g} must lie in [0, {c * H:g}).")
+    tp, tb = 1.0 / c, math.tan(beta)
+    # flank y = (x - (a - cH)) tan(phi); face y = ((a - foot) - x) tan(beta)
+    width = c * H - foot
+    xa = (a - c * H) + width * tb / (tp + tb)
+    ya = (xa - (a - c * H)) * tp
+    poly = Polygon([(a - c * H, 0.0), (a - foot, 0.0), (xa, ya)])
+    if side == "right":
+        from shapely.affinity import scale
+
+        poly = scale(poly, -1.0, 1.0, origin=(a, 0.0))
+    return poly
+
+
+def asymmetric(a, H, c, alpha_left_deg, alpha_right_deg):
+    """Fig. 11: both halves kept, apex on the centreline, flanks at two slopes.
+
+    The apex is as high as both flanks allow inside the parent.
+    """
+    phi = math.degrees(math.atan(1.0 / c))
+    al = math.radians(angle_deg(alpha_left_deg, "alpha_left_deg", 0.0, phi, hi_open=False))
+    ar = math.radians(angle_deg(alpha_right_deg, "alpha_right_deg", 0.0, phi, hi_open=False))
+    h = H * min(1.0, c * math.tan(al), c * math.tan(ar))
+    return Polygon([(a - h / math.tan(al), 0.0), (a + h / math.tan(ar), 0.0), (a, h)])
+
+
+def crater(a, H, c, depth, inner_deg):
+    """A volcano crater: a V-shaped hole under the apex, walls at ``inner_deg``."""
+    depth = positive_scalar(depth, "depth")
+    theta = math.radians(angle_deg(inner_deg, "inner_deg", 0.0, 90.0))
+    yb = H - depth
+    L = 4.0 * c * H + 4.0 * H
+    v = Polygon([(a, yb), (a + L, yb + L * math.tan(theta)), (a - L, yb + L * math.tan(theta))])
+    return parent_triangle(a, H, c).difference(v)
+
+
+def terraced(a, H, c, levels, bench):
+    """A terraced stockpile: benches of width ``bench`` at heights ``levels`` on both flanks.
+
+    Below the first level the flanks are the parent's; each bench sets the face above it
+    back by ``bench`` (faces parallel to the parent flanks, benches horizontal).
+    """
+    bench = positive_scalar(bench, "bench")
+    ys = sorted(real_scalar(y, "level") for y in levels)
+    if not ys or ys[0] <= 0 or ys[-1] >= H:
+        raise InvalidInputError(f"terrace levels must lie strictly between 0 and {H:g}.")
+    pts = [(a + c * H, 0.0)]
+    k = 0
+    for y in ys:
+        x = a + c * (H - y) - k * bench
+        if x - bench <= a:
+            break
+        pts += [(x, y), (x - bench, y)]
+        k += 1
+    y_top = H - k * bench / c
+    if y_top <= pts[-1][1]:
+        raise InvalidInputError("the benches are too wide: nothing is left above the last one.")
+    right = pts + [(a, y_top)]
+    left = [(2 * a - x, y) for x, y in reversed(pts)]
+    return Polygon(right + left).intersection(parent_triangle(a, H, c))

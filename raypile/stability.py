@@ -1,0 +1,193 @@
+"""Stability of piles: the Coulomb yield function over a pile, and the critical slopes of
+Sec. 4 (``beta_max`` of Fig. 10b, the tilted repose angle of Fig. 9d)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from scipy.optimize import brentq
+
+from ._validate import angle_deg, choice
+from .closure import FPA, OSL
+from .errors import ConvergenceError, InputTypeError
+from .material import Material
+from .strips import rings_of
+
+__all__ = ["Stability", "stability", "beta_max", "tilted_repose"]
+
+#: Upsilon above 1 + YIELD_TOL counts as yield (the outer region of an OSL pile is at 1)
+YIELD_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Stability:
+    """The yield function over a pile.
+
+    Attributes
+    ----------
+    stable : bool
+        ``True`` if ``Upsilon <= 1`` (within ``YIELD_TOL``) everywhere sampled.
+    max_upsilon : float
+        The largest value found (``inf`` where the material would be in tension).
+    where : tuple
+        ``(x, y)`` of that maximum.
+    yield_fraction : float
+        Fraction of the interior sample points beyond the threshold.
+    x, y, upsilon : ndarray
+        The interior grid (NaN outside the material) used for plots.
+    verdict : str
+        One sentence for a report.
+    """
+
+    stable: bool
+    max_upsilon: float
+    where: tuple
+    yield_fraction: float
+    x: np.ndarray
+    y: np.ndarray
+    upsilon: np.ndarray
+    verdict: str
+
+
+def _surface_samples(pile, per_edge=25):
+    """Points just inside every boundary edge (the surface is where yield starts)."""
+    minx, _, maxx, maxy = pile.polygon.bounds
+    eps = 1e-7 * max(maxx - minx, maxy)
+    pts = []
+    for ring in rings_of(pile.polygon):
+        a, b = ring[:-1], ring[1:]
+        d = b - a
+        length = np.hypot(d[:, 0], d[:, 1])
+        keep = length > 0
+        a, d, length = a[keep], d[keep], length[keep]
+        inward = np.stack([-d[:, 1], d[:, 0]], axis=1) / length[:, None]  # material on the left
+        t = (np.arange(per_edge) + 0.5) / per_edge
+        p = a[:, None, :] + t[None, :, None] * d[:, None, :] + eps * inward[:, None, :]
+        pts.append(p.reshape(-1, 2))
+    p = np.concatenate(pts)
+    p = p[p[:, 1] > eps]
+    return p[shapely.intersects_xy(pile.polygon, p[:, 0], p[:, 1])]
+
+
+def stability(pile, n=150) -> Stability:
+    """Evaluate ``Upsilon`` on an ``n x n`` grid and just inside every free surface."""
+    minx, _, maxx, maxy = pile.polygon.bounds
+    gx, gy = np.meshgrid(np.linspace(minx, maxx, n), np.linspace(0.0, maxy, n))
+    ups = pile.upsilon(gx, gy)
+    surf = _surface_samples(pile)
+    us = pile.upsilon(surf[:, 0], surf[:, 1])
+    allv = np.concatenate([np.nan_to_num(ups.ravel(), nan=-1.0), np.nan_to_num(us, nan=-1.0)])
+    allp = np.concatenate([np.stack([gx.ravel(), gy.ravel()], 1), surf])
+    k = int(np.argmax(allv))
+    umax = float(allv[k])
+    inside = ~np.isnan(ups)
+    frac = float(np.mean(ups[inside] > 1 + YIELD_TOL)) if inside.any() else 0.0
+    stable = umax <= 1 + YIELD_TOL
+    where = (float(allp[k, 0]), float(allp[k, 1]))
+    if stable:
+        verdict = (
+            f"stable: Upsilon <= 1 everywhere (largest {umax:.4f} "
+            f"near ({where[0]:.3g}, {where[1]:.3g}))"
+        )
+    else:
+        verdict = (
+            f"yields: Upsilon reaches {umax:.4g} near ({where[0]:.3g}, {where[1]:.3g}); "
+            f"{100 * frac:.1f}% of the pile is beyond the Coulomb threshold"
+        )
+    return Stability(stable, umax, where, frac, gx, gy, ups, verdict)
+
+
+def _max_upsilon_selfsimilar(pile, n=4001):
+    """Max Upsilon of a pile whose stress is self-similar about its apex: sample the base."""
+    b = pile.base_breakpoints()
+    lo, hi = b[0], b[-1]
+    w = hi - lo
+    x = np.concatenate([np.linspace(lo, hi, n), b - 1e-9 * w, b + 1e-9 * w])
+    x = x[(x > lo + 1e-9 * w) & (x < hi - 1e-9 * w)]
+    st = pile.base_stress(x)
+    ups = st.upsilon(pile.material.phi_deg)
+    return float(np.nanmax(np.where(np.isnan(ups), -1.0, ups)))
+
+
+def _material(phi_deg):
+    if isinstance(phi_deg, Material):
+        return phi_deg
+    return Material(phi_deg)
+
+
+def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
+    """Steepest stable right-hand slope (degrees) of a pile carved from the left half of a
+    normal pile (Fig. 10b).
+
+    Parameters
+    ----------
+    phi_deg : float
+        Angle of repose of the parent pile, degrees.
+    method : {'closed', 'engine'}
+        ``'closed'``: the FPA result ``tan(psi - beta) = tan^3 psi`` (eq. (tangent)).
+        ``'engine'``: the largest beta for which the ray engine finds ``Upsilon <= 1``
+        throughout the carved pile (any OSL closure).
+    closure : OSL, optional
+        For ``method='engine'``; FPA of the material by default.
+    """
+    from .pile import Pile
+
+    choice(method, "method", {"closed", "engine"})
+    m = _material(phi_deg)
+    if method == "closed":
+        if closure is not None and not isinstance(closure, FPA):
+            raise InputTypeError(
+                "the closed form of beta_max holds for FPA only; use method='engine'."
+            )
+        psi = m.psi
+        return math.degrees(psi - math.atan(math.tan(psi) ** 3))
+    closure = FPA(m) if closure is None else closure
+    if not isinstance(closure, OSL):
+        raise InputTypeError("beta_max(method='engine') needs a linear closure (OSL, BCC, FPA).")
+    parent = Pile.normal(closure, 1.0)
+    # the face must not shed the left medium's inward ray: beta < atan(1/v_plus)
+    b_adm = math.degrees(math.atan(1.0 / closure.left_medium.v_plus))
+
+    def excess(beta):
+        return _max_upsilon_selfsimilar(parent.one_sided(beta)) - 1.0 - YIELD_TOL
+
+    lo, hi = 1e-3, min(b_adm, m.phi_deg) - 1e-9
+    if excess(hi) <= 0:
+        return hi
+    if excess(lo) > 0:
+        raise ConvergenceError("even a nearly flat face yields; no stable one-sided pile.")
+    return brentq(excess, lo, hi, xtol=1e-10)
+
+
+def tilted_repose(phi_deg, t_deg, *, closure=None) -> float:
+    """Final repose angle ``alpha + t_max`` (degrees) of the tilted pile of Fig. 9(c, d).
+
+    A normal pile (repose ``phi``) is flattened to slope ``alpha`` and then tilted
+    symmetrically by ``t``: its flanks steepen to ``alpha + t`` and its fabric (principal
+    axes) turns by ``t`` relative to gravity (:meth:`Pile.tilted`). The engine finds the
+    largest ``alpha <= phi`` for which ``Upsilon <= 1`` throughout, and returns
+    ``alpha + t``.
+    """
+    from .pile import Pile
+
+    m = _material(phi_deg)
+    t = angle_deg(t_deg, "t_deg", 0.0, 90.0 - m.phi_deg, lo_open=False)
+    closure = FPA(m) if closure is None else closure
+
+    def excess(alpha):
+        try:
+            pile = Pile.tilted(closure, alpha, t, 1.0)
+        except ValueError:  # the tilted fabric cannot carry that shape at all
+            return 1.0
+        return _max_upsilon_selfsimilar(pile) - 1.0 - YIELD_TOL
+
+    hi = m.phi_deg
+    if excess(hi) <= 0:
+        return hi + t
+    lo = 1e-3
+    if excess(lo) > 0:
+        raise ConvergenceError(f"no stable slope for a tilt of {t:g} degrees.")
+    return brentq(excess, lo, hi, xtol=1e-10) + t
