@@ -21,6 +21,7 @@ from .errors import (
 )
 from .green import Rays
 from .history import History
+from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .march import MarchResult, march
 from .material import Material
 from .medium import Interface, Medium
@@ -46,6 +47,10 @@ __all__ = [
     "closed_form",
     "Profile",
     "march",
+    "PointLoad",
+    "SurfaceLoad",
+    "AreaLoad",
+    "LoadResponse",
     "MarchResult",
     "Rays",
     "Stability",

@@ -324,7 +324,7 @@ class Pile:
             szz, sxz, sxx = g * szz, g * sxz, g * sxx
         return Stress(szz, sxz, sxx)
 
-    def base_stress(self, x, *, sources=None) -> Stress:
+    def base_stress(self, x, *, sources=None, loads=()) -> Stress:
         """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
 
         ``szz`` is piecewise linear in ``x`` and may jump under the centreline of an
@@ -337,8 +337,22 @@ class Pile:
             Count only the weight of the material inside ``sources`` (its rays still run
             through this pile). The base stress is linear in the sources, so the stresses
             of the pieces of any partition of the pile add up to the whole.
+        loads : sequence of SurfaceLoad or AreaLoad, optional
+            External loads superposed on the self-weight. Point loads put delta functions on
+            the base, which have no value at a point: use :meth:`load_response` for them.
         """
         x = real_array(x, "x")
+        if loads:
+            from .loads import PointLoad
+
+            if any(isinstance(ld, PointLoad) for ld in loads):
+                raise InvalidInputError(
+                    "a point load puts delta functions on the base; get them from "
+                    "pile.load_response(...).delta_x / .delta_force, or its .force(x0, x1)."
+                )
+            own = self.base_stress(x, sources=sources)
+            extra = self.load_response(*loads).base_stress(x)
+            return Stress(own.szz + extra.szz, own.sxz + extra.sxz, own.sxx + extra.sxx)
         if sources is None:
             return self._stress(x, None)
         region = _check_geometry(sources, "sources").intersection(self.polygon)
@@ -382,6 +396,23 @@ class Pile:
         szz, sxz, _ = self._engine.evaluate(mid)  # direct evaluation, not the table
         w = np.diff(b) * self.rho_g
         return float(np.sum(w * szz)), float(np.sum(w * sxz))
+
+    def load_response(self, *loads):
+        """Base response to external loads, superposed on nothing (add ``base_stress``).
+
+        Parameters
+        ----------
+        *loads : PointLoad, SurfaceLoad or AreaLoad
+
+        Returns
+        -------
+        LoadResponse
+            Its ``base_stress(x)`` is the distributed part; point loads give delta forces
+            (``delta_x``, ``delta_force``); ``force(x0, x1)`` integrates everything exactly.
+        """
+        from .loads import load_response
+
+        return load_response(self, loads)
 
     def green(self, x0, y0) -> Rays:
         """Rays of a unit point weight at ``(x0, y0)`` inside the pile (Fig. 5a)."""
