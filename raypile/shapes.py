@@ -39,7 +39,7 @@ def truncated(a, H, c, top):
 
 def flattened(a, H, c, alpha_deg):
     """Fig. 9a: the symmetric pile of slope ``alpha`` on the same base (top removed)."""
-    phi = math.degrees(math.atan(1.0 / c))
+    phi = math.degrees(math.atan(1.0 / c)) + 1e-9  # the repose angle itself is allowed
     alpha = angle_deg(alpha_deg, "alpha_deg", 0.0, phi, hi_open=False)
     h = c * H * math.tan(math.radians(alpha))
     return Polygon([(a - c * H, 0.0), (a + c * H, 0.0), (a, min(h, H))])
@@ -75,7 +75,7 @@ def asymmetric(a, H, c, alpha_left_deg, alpha_right_deg):
 
     The apex is as high as both flanks allow inside the parent.
     """
-    phi = math.degrees(math.atan(1.0 / c))
+    phi = math.degrees(math.atan(1.0 / c)) + 1e-9  # the repose angle itself is allowed
     al = math.radians(angle_deg(alpha_left_deg, "alpha_left_deg", 0.0, phi, hi_open=False))
     ar = math.radians(angle_deg(alpha_right_deg, "alpha_right_deg", 0.0, phi, hi_open=False))
     h = H * min(1.0, c * math.tan(al), c * math.tan(ar))

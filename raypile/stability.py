@@ -76,9 +76,18 @@ def stability(pile, n=150) -> Stability:
     """Evaluate ``Upsilon`` on an ``n x n`` grid and just inside every free surface."""
     minx, _, maxx, maxy = pile.polygon.bounds
     gx, gy = np.meshgrid(np.linspace(minx, maxx, n), np.linspace(0.0, maxy, n))
-    ups = pile.upsilon(gx, gy)
+    scale = pile.rho_g * max(maxy, 1e-300)
+
+    def ups_at(x, y):
+        st = pile.stress(x, y)
+        u = st.upsilon(pile.material.phi_deg)
+        # on a free surface the stress vanishes and its ratios are rounding noise; the
+        # surface is sampled just inside instead
+        return np.where(np.abs(st.P) > 1e-10 * scale, u, np.nan)
+
+    ups = ups_at(gx, gy)
     surf = _surface_samples(pile)
-    us = pile.upsilon(surf[:, 0], surf[:, 1])
+    us = ups_at(surf[:, 0], surf[:, 1])
     allv = np.concatenate([np.nan_to_num(ups.ravel(), nan=-1.0), np.nan_to_num(us, nan=-1.0)])
     allp = np.concatenate([np.stack([gx.ravel(), gy.ravel()], 1), surf])
     k = int(np.argmax(allv))
