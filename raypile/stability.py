@@ -18,8 +18,11 @@ from .strips import rings_of
 
 __all__ = ["Stability", "stability", "beta_max", "tilted_repose"]
 
-#: Upsilon above 1 + YIELD_TOL counts as yield (the outer region of an OSL pile is at 1)
-YIELD_TOL = 1e-9
+#: Upsilon above 1 + YIELD_TOL counts as yield (the outer region of an OSL pile is at 1
+#: exactly; points sampled 1e-7 inside a free surface carry ~1e-9 rounding)
+YIELD_TOL = 1e-6
+#: threshold excess used when root-finding critical slopes (self-similar piles, exact stresses)
+_ROOT_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -114,8 +117,9 @@ def _max_upsilon_selfsimilar(pile, n=4001):
     b = pile.base_breakpoints()
     lo, hi = b[0], b[-1]
     w = hi - lo
-    x = np.concatenate([np.linspace(lo, hi, n), b - 1e-9 * w, b + 1e-9 * w])
-    x = x[(x > lo + 1e-9 * w) & (x < hi - 1e-9 * w)]
+    # near the feet the stress is linear, so Upsilon there equals its limit at the surface
+    x = np.concatenate([np.linspace(lo, hi, n), b - 1e-6 * w, b + 1e-6 * w])
+    x = x[(x >= lo + 1e-6 * w) & (x <= hi - 1e-6 * w)]
     st = pile.base_stress(x)
     ups = st.upsilon(pile.material.phi_deg)
     return float(np.nanmax(np.where(np.isnan(ups), -1.0, ups)))
@@ -161,9 +165,9 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     b_adm = math.degrees(math.atan(1.0 / closure.left_medium.v_plus))
 
     def excess(beta):
-        return _max_upsilon_selfsimilar(parent.one_sided(beta)) - 1.0 - YIELD_TOL
+        return _max_upsilon_selfsimilar(parent.one_sided(beta)) - 1.0 - _ROOT_TOL
 
-    lo, hi = 1e-3, min(b_adm, m.phi_deg) - 1e-9
+    lo, hi = 1.0, min(b_adm, m.phi_deg) - 1e-9
     if excess(hi) <= 0:
         return hi
     if excess(lo) > 0:
@@ -191,7 +195,7 @@ def tilted_repose(phi_deg, t_deg, *, closure=None) -> float:
             pile = Pile.tilted(closure, alpha, t, 1.0)
         except ValueError:  # the tilted fabric cannot carry that shape at all
             return 1.0
-        return _max_upsilon_selfsimilar(pile) - 1.0 - YIELD_TOL
+        return _max_upsilon_selfsimilar(pile) - 1.0 - _ROOT_TOL
 
     hi = m.phi_deg
     if excess(hi) <= 0:

@@ -14,7 +14,9 @@ def test_gallery_is_there():
     assert len(SCRIPTS) >= 4
     for s in SCRIPTS:
         doc = s.read_text().lstrip()
-        assert doc.startswith('"""') and "Fig" in doc.splitlines()[0]
+        assert doc.startswith('"""') and len(doc.splitlines()[0]) > 15
+        head = doc.split('"""')[1]
+        assert "Fig" in head or "Beyond the paper" in head  # says what it reproduces
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.stem for s in SCRIPTS])
