@@ -6,6 +6,17 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 
 from . import plotting, shapes  # noqa: F401  (rp.plotting, rp.shapes)
 from .closure import BCC, FPA, IFE, OSL, Closure
+from .comparison import ComparisonProfile, edwards_oakeshott_profile, trollope_profile
+from .cone import (
+    D1,
+    D2,
+    D3,
+    ConeProfile,
+    CoulombWarning,
+    Secondary,
+    cone_profile,
+    load_measurements,
+)
 from .errors import (
     AngleRangeError,
     ConvergenceError,
@@ -22,7 +33,7 @@ from .errors import (
 from .green import Rays
 from .history import History
 from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
-from .march import MarchResult, march
+from .march import ConeMarchResult, MarchResult, march, march_cone
 from .material import Material
 from .medium import Interface, Medium
 from .pile import Pile
@@ -47,6 +58,19 @@ __all__ = [
     "closed_form",
     "Profile",
     "march",
+    "march_cone",
+    "ConeMarchResult",
+    "cone_profile",
+    "ConeProfile",
+    "Secondary",
+    "D1",
+    "D2",
+    "D3",
+    "CoulombWarning",
+    "load_measurements",
+    "trollope_profile",
+    "edwards_oakeshott_profile",
+    "ComparisonProfile",
     "PointLoad",
     "SurfaceLoad",
     "AreaLoad",

@@ -128,12 +128,32 @@ def closed_form(closure: OSL, S) -> Profile:
 
 
 class _RSF:
-    """The RSF ODE system ``A(S, U) y' = r(S, y)`` for ``y = (s_zz, s_zr)``."""
+    """The RSF ODE system ``A(S, U) y' = r(S, y)`` for ``y = (s_zz, s_zr)``.
 
-    def __init__(self, closure):
+    ``kappa`` multiplies the geometric source terms of the axisymmetric equations
+    (ERRATA item 3): 0 for the plane pile, 1 for the cone, where ``secondary`` gives
+    ``s_cc = s_zz D(U)``.
+    """
+
+    def __init__(self, closure, kappa=0.0, secondary=None):
         self.cl = closure
         self.c = closure.material.c
         self.U_max = getattr(closure, "U_max", math.inf)
+        self.kappa = float(kappa)
+        self.sec = secondary
+        # the centre is a regular singular point of the cone equations: start just off it
+        self.s_start = 0.0 if self.kappa == 0 else 1e-6
+
+    def centre(self, b0):
+        """State at ``s_start`` on the regular solution with ``s_zz(0) = b0``."""
+        if self.kappa == 0:
+            return [b0, 0.0]
+        k, c, d = self.kappa, self.c, self.s_start
+        d0 = c * (1.0 - b0) / (1.0 + k)
+        c0, cp = float(self.cl.C(0.0)), float(self.cl.dC(0.0))
+        dp = float(self.sec.dD(0.0, self.cl))
+        b1 = -d0 * (cp + k * (cp - dp)) / c0
+        return [b0 + b1 * d, d0 * d]
 
     def parts(self, S, y):
         p, q = y
@@ -142,7 +162,12 @@ class _RSF:
         Cp = float(self.cl.dC(U))
         c = self.c
         a11, a12, a21, a22 = (C - U * Cp) / c, Cp / c - S, -S, 1.0 / c
-        return a11, a12, a21, a22, -q, 1.0 - p
+        r1, r2 = -q, 1.0 - p
+        if self.kappa:
+            D = float(self.sec.D(U, self.cl))
+            r1 -= self.kappa * p * (C - D) / (c * S)
+            r2 -= self.kappa * q / (c * S)
+        return a11, a12, a21, a22, r1, r2
 
     def det(self, S, y):
         a11, a12, a21, a22, _, _ = self.parts(S, y)
@@ -176,18 +201,18 @@ def _event(fun):
 _CACHE: dict = {}
 
 
-def _ode_solution(closure):
-    key = (type(closure), repr(closure))
+def _ode_solution(closure, kappa=0.0, secondary=None):
+    key = (type(closure), repr(closure), kappa, repr(secondary))
     if key not in _CACHE:
         if len(_CACHE) > 64:
             _CACHE.clear()
-        _CACHE[key] = _ode_solution_uncached(closure)
+        _CACHE[key] = _ode_solution_uncached(_RSF(closure, kappa, secondary))
     return _CACHE[key]
 
 
-def _ode_solution_uncached(closure):
+def _ode_solution_uncached(sys_):
     """Piecewise dense solution: list of ``(S_lo, S_hi, callable)`` and ``(S0, b0)``."""
-    sys_ = _RSF(closure)
+    closure = sys_.cl
     m = closure.material
     a1, b1, d1 = _surface(m)
     eps = 1e-7
@@ -208,7 +233,7 @@ def _ode_solution_uncached(closure):
         if outer.status != 0:
             raise ConvergenceError(f"the RSF integration from the surface failed: {outer.message}")
         q0 = float(outer.y[1, -1])
-        if abs(q0) > 1e-6:
+        if abs(q0) > 1e-6 or sys_.kappa:
             raise ConvergenceError(
                 f"integrating {closure.name} in from the surface reaches S = 0 with "
                 f"s_zr = {q0:.3g} "
@@ -222,7 +247,7 @@ def _match_inner(sys_, S0, p0, delta=1e-7):
     """Shoot from the centreline to the kink at ``S0`` and match ``s_zz`` there."""
 
     def end(b0):
-        sol = sys_.solve((0.0, S0 - delta), [b0, 0.0])
+        sol = sys_.solve((sys_.s_start, S0 - delta), sys_.centre(b0))
         if sol.status != 0:
             raise ConvergenceError(f"inner RSF integration failed at b0 = {b0:g}: {sol.message}")
         y = sol.y[:, -1]
@@ -275,7 +300,7 @@ def _shoot_from_centre(sys_, b1):
         evs = [_event(positive), _event(det)]
         if math.isfinite(U_max):
             evs.append(_event(room))
-        return sys_.solve((0.0, 1.0), [b0, 0.0], evs, rtol=rtol)
+        return sys_.solve((sys_.s_start, 1.0), sys_.centre(b0), evs, rtol=rtol)
 
     def too_small(sol):
         # ran out of the closure's domain or of s_zz before meeting a characteristic
@@ -351,6 +376,12 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
     if method == "closed":
         return closed_form(closure, S)
     pieces, S0, b0 = _ode_solution(closure)
+    szz, szr = _evaluate(pieces, S)
+    return _finish(closure, S, szz, szr, S0, b0)
+
+
+def _evaluate(pieces, S):
+    """``(s_zz, s_zr)`` of a piecewise dense solution at ``S`` (zero for ``S >= 1``)."""
     flat = np.clip(S.ravel(), 0.0, 1.0)
     szz = np.zeros(flat.shape)
     szr = np.zeros(flat.shape)
@@ -361,4 +392,4 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
             szz[sel], szr[sel] = y[0], y[1]
     edge = flat >= 1.0
     szz[edge] = szr[edge] = 0.0
-    return _finish(closure, S, szz.reshape(S.shape), szr.reshape(S.shape), S0, b0)
+    return szz.reshape(S.shape), szr.reshape(S.shape)

@@ -1,0 +1,299 @@
+"""Conical piles (paper Sec. 3): secondary closures and axisymmetric radial stress fields.
+
+A cone needs a secondary closure for the hoop stress ``s_cc = s_zz D(U)`` besides the
+primary ``s_rr = s_zz C(U)``. With RSF scaling the axisymmetric equations become (ERRATA
+item 3; the printed eq. (eqDED3) drops the 1/(c S))::
+
+    s_rr'/c + s_zr - S s_zr' + (s_rr - s_cc)/(c S) = 0
+    s_zr'/c + s_zz - S s_zz' + s_zr/(c S)         = 1
+
+solved with the same machinery as :func:`~raypile.profile.normal_profile`. The outer region
+is integrated in from the IFS surface to the characteristic through the apex, and the inner
+region is shot from the axis (a regular singular point, started on its series) and matched
+there.
+"""
+
+from __future__ import annotations
+
+import csv
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ._validate import positive_scalar, real_scalar
+from .closure import OSL, Closure
+from .errors import InvalidInputError
+from .profile import _check, _evaluate, _ode_solution, _surface
+from .stress import psi as _psi
+from .stress import upsilon as _upsilon
+
+__all__ = [
+    "Secondary",
+    "D1",
+    "D2",
+    "D3",
+    "ConeProfile",
+    "cone_profile",
+    "CoulombWarning",
+    "load_measurements",
+]
+
+
+class CoulombWarning(UserWarning):
+    """A closure pair that puts part of the pile beyond the Coulomb threshold."""
+
+
+class Secondary:
+    """Secondary closure ``s_cc / s_zz = D(U)`` for a cone."""
+
+    name = "D"
+
+    def D(self, U, primary):
+        raise NotImplementedError
+
+    def dD(self, U, primary):
+        h = 1e-7
+        return (self.D(U + h, primary) - self.D(U - h, primary)) / (2 * h)
+
+    def __repr__(self):
+        return self.name
+
+
+class D1(Secondary):
+    """``s_cc = s_rr``: ``D(U) = C(U)`` (eq. (Closure1))."""
+
+    name = "D1"
+
+    def D(self, U, primary):
+        return primary.C(U)
+
+    def dD(self, U, primary):
+        return primary.dC(U)
+
+
+class D2(Secondary):
+    """Haar-von Karman: ``s_cc = P - R``, the minor principal stress of the r-z plane
+    (eq. (Closure2))."""
+
+    name = "D2"
+
+    def D(self, U, primary):
+        C = primary.C(U)
+        return (1.0 + C) / 2.0 - np.sqrt((1.0 - C) ** 2 / 4.0 + U * U)
+
+    def dD(self, U, primary):
+        # where the r-z stress is isotropic (FPA on the axis) D2 has a corner; U >= 0 in
+        # the right half, so take the limit from above there
+        U = np.asarray(U, dtype=float)
+        C = primary.C(U)
+        corner = np.sqrt((1.0 - C) ** 2 / 4.0 + U * U) == 0
+        U = np.where(corner, 1e-9, U)
+        C, Cp = primary.C(U), primary.dC(U)
+        root = np.sqrt((1.0 - C) ** 2 / 4.0 + U * U)
+        return Cp / 2.0 - (-(1.0 - C) * Cp / 2.0 + 2.0 * U) / (2.0 * root)
+
+
+class D3(Secondary):
+    """Linear: ``D(U) = eta + mu~ U`` with ``eta = C(0)`` (eq. (Closure3)).
+
+    Parameters
+    ----------
+    mu_tilde : float
+    """
+
+    name = "D3"
+
+    def __init__(self, mu_tilde: float):
+        self.mu_tilde = real_scalar(mu_tilde, "mu_tilde")
+
+    def D(self, U, primary):
+        return float(primary.C(0.0)) + self.mu_tilde * np.asarray(U, dtype=float)
+
+    def dD(self, U, primary):
+        return self.mu_tilde
+
+    def __repr__(self):
+        return f"D3(mu_tilde={self.mu_tilde:.12g})"
+
+
+def _secondary(secondary, primary, mu_tilde):
+    if isinstance(secondary, Secondary):
+        return secondary
+    if secondary == "D1":
+        return D1()
+    if secondary == "D2":
+        return D2()
+    if secondary == "D3":
+        if mu_tilde is None:
+            mu_tilde = primary.mu if isinstance(primary, OSL) else 0.0
+        return D3(mu_tilde)
+    raise InvalidInputError(f"secondary must be 'D1', 'D2' or 'D3', got {secondary!r}.")
+
+
+@dataclass(frozen=True)
+class ConeProfile:
+    """Scaled stresses of a conical pile along ``S = r/(c z)``.
+
+    Attributes
+    ----------
+    S, szz, szr, srr, scc : ndarray
+        ``s_ij = sigma_ij / (rho g z)``; ``scc`` is the hoop stress.
+    upsilon : ndarray
+        Coulomb yield function in the r-z plane, ``R/(P sin phi)``.
+    psi : ndarray
+        Angle of the major principal axis to the vertical (degrees).
+    S0 : float or None
+        Kink (characteristic through the apex).
+    b0 : float
+        ``s_zz(0)``.
+    yield_ranges : tuple of (S_lo, S_hi)
+        Ranges where the closure pair exceeds the Coulomb threshold (a warning is issued).
+    """
+
+    S: np.ndarray
+    szz: np.ndarray
+    szr: np.ndarray
+    srr: np.ndarray
+    scc: np.ndarray
+    upsilon: np.ndarray
+    psi: np.ndarray
+    S0: float | None
+    b0: float
+    yield_ranges: tuple
+    label: str = ""
+
+    def normalised(self):
+        """Base pressure divided by the mean base pressure, ``3 s_zz`` (as in Figs. 6-7:
+        the integral over the base is the pile's weight, so a flat base would read 1)."""
+        return 3.0 * self.szz
+
+    def base_pressure(self, height, rho, g=9.80665):
+        """``(r, p)``: radius (same unit as ``height``) and base pressure ``rho g H s_zz``
+        (Pa for ``height`` in m and ``rho`` in kg/m^3) of a cone of height ``height``."""
+        height = positive_scalar(height, "height")
+        rho = positive_scalar(rho, "rho")
+        g = positive_scalar(g, "g")
+        c = self._c
+        return self.S * c * height, rho * g * height * self.szz
+
+    @property
+    def _c(self):
+        return self.__dict__.get("_c_value", 1.0)
+
+
+def _yield_ranges(S, ups, tol=1e-6):
+    bad = np.nan_to_num(ups, nan=0.0) > 1 + tol
+    ranges = []
+    i = 0
+    while i < len(S):
+        if bad[i]:
+            j = i
+            while j + 1 < len(S) and bad[j + 1]:
+                j += 1
+            ranges.append((float(S[i]), float(S[j])))
+            i = j + 1
+        else:
+            i += 1
+    return tuple(ranges)
+
+
+def cone_profile(primary: Closure, secondary="D1", S=None, *, mu_tilde=None, warn=True):
+    """Axisymmetric radial stress field of a conical pile (Sec. 3, Figs. 6-8).
+
+    Parameters
+    ----------
+    primary : Closure
+        IFE, BCC, FPA or OSL (IFS at the surface fixes its parameters as in 2D).
+    secondary : {'D1', 'D2', 'D3'} or Secondary
+        ``D1``: ``s_cc = s_rr``; ``D2``: ``s_cc = P - R`` (Haar-von Karman);
+        ``D3``: ``s_cc/s_zz = eta + mu_tilde U``.
+    S : array_like
+        Points ``0 <= S`` (zero stress beyond ``S = 1``).
+    mu_tilde : float, optional
+        For ``D3``; defaults to the primary's ``mu`` (OSL) or 0 (IFE).
+    warn : bool
+        Issue a :class:`CoulombWarning` if the closure pair yields somewhere.
+
+    Examples
+    --------
+    >>> import numpy as np, raypile as rp
+    >>> prof = rp.cone_profile(rp.FPA(rp.Material(33)), secondary="D1", S=np.linspace(0, 1, 5))
+    >>> bool(prof.szz[0] < prof.szz.max())   # the dip
+    True
+    """
+    if S is None:
+        raise InvalidInputError("cone_profile needs the points S (e.g. np.linspace(0, 1, 201)).")
+    S = _check(primary, S)
+    sec = _secondary(secondary, primary, mu_tilde)
+    c0, d0 = float(primary.C(0.0)), float(sec.D(0.0, primary))
+    if abs(c0 - d0) > 1e-9 * max(1.0, abs(c0)):
+        raise InvalidInputError(
+            f"{sec!r} gives s_cc/s_zz = {d0:.6g} on the axis but the primary closure gives "
+            f"s_rr/s_zz = {c0:.6g}; axial symmetry needs them equal (eq. (eqcylindrical)). "
+            "D2 cannot be used with a passive centre (eta > 1)."
+        )
+    pieces, S0, b0 = _ode_solution(primary, 1.0, sec)
+    szz, szr = _evaluate(pieces, S)
+    m = primary.material
+    a1, b1, d1 = _surface(m)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        U = np.where(szz != 0, szr / np.where(szz != 0, szz, 1.0), d1 / b1)
+    srr = szz * primary.C(U)
+    scc = szz * sec.D(U, primary)
+    out = S > 1.0
+    at_edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
+    ups = np.where(at_edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
+    ang = np.where(at_edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
+    ups = np.where(out, np.nan, ups)
+    ang = np.where(out, np.nan, ang)
+    srr, scc = np.where(out, 0.0, srr), np.where(out, 0.0, scc)
+    ranges = _yield_ranges(S.ravel(), ups.ravel()) if S.ndim else ()
+    label = f"{primary.name} + {sec!r}"
+    if warn and ranges:
+        spans = ", ".join(f"{a:.3g}..{b:.3g}" for a, b in ranges)
+        warnings.warn(
+            f"{label} exceeds the Coulomb threshold (max Upsilon {np.nanmax(ups):.4g}) for "
+            f"S in {spans}; the pile would yield there.",
+            CoulombWarning,
+            stacklevel=2,
+        )
+    if warn and np.any(scc[~out] < -1e-12):
+        warnings.warn(
+            f"{label} puts the hoop stress in tension somewhere.", CoulombWarning, stacklevel=2
+        )
+    prof = ConeProfile(S, szz, szr, srr, scc, ups, ang, S0, b0, ranges, label)
+    object.__setattr__(prof, "_c_value", m.c)
+    return prof
+
+
+def load_measurements(path):
+    """Read a two-column CSV of ``r/R`` and base pressure (header and ``#`` lines allowed).
+
+    Returns
+    -------
+    (r_over_R, pressure) : tuple of ndarray
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise InvalidInputError(f"{path}: no such file.")
+    rows = []
+    for k, row in enumerate(csv.reader(p.read_text().splitlines()), 1):
+        if not row or row[0].strip().startswith("#"):
+            continue
+        try:
+            rows.append((float(row[0]), float(row[1])))
+        except (ValueError, IndexError):
+            if rows:
+                raise InvalidInputError(
+                    f"{path}, line {k}: expected two numbers, got {row!r}."
+                ) from None
+    if not rows:
+        raise InvalidInputError(f"{path}: no data rows.")
+    a = np.array(rows)
+    if not np.all(np.isfinite(a)):
+        raise InvalidInputError(f"{path}: NaN or infinite values.")
+    if np.any(a[:, 0] < 0):
+        raise InvalidInputError(f"{path}: r/R must be non-negative.")
+    return a[:, 0], a[:, 1]
