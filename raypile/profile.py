@@ -127,6 +127,10 @@ def closed_form(closure: OSL, S) -> Profile:
     return _finish(closure, S, szz, szr, S0, s * (c - c1))
 
 
+class _Stalled(Exception):
+    pass
+
+
 class _RSF:
     """The RSF ODE system ``A(S, U) y' = r(S, y)`` for ``y = (s_zz, s_zr)``.
 
@@ -178,11 +182,35 @@ class _RSF:
         d = a11 * a22 - a12 * a21
         return [(r1 * a22 - a12 * r2) / d, (a11 * r2 - a21 * r1) / d]
 
+    #: right-hand-side evaluations allowed per integration; a trajectory that crawls
+    #: towards a singular point is abandoned rather than left to hang
+    max_evals = 60_000
+
     def solve(self, span, y0, events=(), rtol=_RTOL):
+        count = [0]
+
+        def rhs(S, y):
+            count[0] += 1
+            if count[0] > self.max_evals:
+                raise _Stalled
+            return self.rhs(S, y)
+
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                return self._solve(rhs, span, y0, events, rtol)
+            except _Stalled:
+                raise ConvergenceError(
+                    f"the RSF integration of {self.cl.name} stalled between S = {span[0]:.4g} "
+                    f"and {span[1]:.4g} (a singular point it cannot pass); this closure "
+                    "pair has no regular radial stress field."
+                ) from None
+
+    def _solve(self, rhs, span, y0, events, rtol):
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             return solve_ivp(
-                self.rhs,
+                rhs,
                 span,
                 y0,
                 method="DOP853",

@@ -1,0 +1,196 @@
+"""Conical piles: RSF ODEs with secondary closures, checked against an axisymmetric FV march."""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from scipy.integrate import quad
+
+import raypile as rp
+
+S = np.linspace(0.0, 1.0, 1001)
+PAIRS = [
+    ("FPA", "D1"),
+    ("FPA", "D2"),
+    ("FPA", "D3"),
+    ("BCC", "D1"),
+    ("BCC", "D2"),
+    ("BCC", "D3"),
+    ("OSL0.8", "D1"),
+    ("OSL0.8", "D2"),
+    ("OSL1.2", "D1"),
+    ("OSL1.2", "D3"),
+    ("IFE", "D1"),
+]
+
+
+def closure(name, phi=33.0):
+    m = rp.Material(phi)
+    if name.startswith("OSL"):
+        return rp.OSL(m, eta=float(name[3:]))
+    return {"FPA": rp.FPA, "BCC": rp.BCC, "IFE": rp.IFE}[name](m)
+
+
+def _weight(prof):
+    """Exact-ish integral of 2 S s_zz over the base (split at the kink)."""
+    cl = prof
+    f = lambda s: 2 * s * np.interp(s, cl.S, cl.szz)  # noqa: E731
+    return quad(f, 0, 1, points=[prof.S0] if prof.S0 else None, limit=200)[0]
+
+
+@pytest.mark.parametrize("prim, sec", PAIRS)
+def test_cone_carries_its_weight(prim, sec):
+    fine = np.linspace(0, 1, 20001)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rp.CoulombWarning)
+        prof = rp.cone_profile(closure(prim), sec, fine)
+    assert_allclose(_weight(prof), 1 / 3, rtol=2e-7)  # int 2 S s_zz dS = 1/3
+    assert_allclose(prof.szr[0], 0.0, atol=1e-5)
+    assert_allclose(prof.srr[0], prof.scc[0], rtol=1e-5)  # axial symmetry, eq. (eqcylindrical)
+    assert prof.szz[-1] == 0
+    assert_allclose(np.trapezoid(fine * prof.normalised() * 2, fine), 1.0, rtol=1e-5)
+
+
+@pytest.mark.parametrize(
+    "prim, sec, nr, tol",
+    [
+        ("FPA", "D1", 600, 1.5e-3),
+        ("FPA", "D2", 600, 1.5e-3),
+        ("BCC", "D2", 600, 1.5e-3),
+        ("OSL0.8", "D1", 600, 1.5e-3),
+        ("OSL1.2", "D3", 600, 2e-3),
+        ("IFE", "D1", 300, 1e-2),
+    ],
+)
+def test_cone_matches_axisymmetric_finite_volumes(prim, sec, nr, tol):
+    """The axisymmetric stress equations marched in depth (no RSF ODE, no scaling)."""
+    cl = closure(prim)
+    res = rp.march_cone(cl, sec, nr=nr)
+    prof = rp.cone_profile(cl, sec, res.r / cl.material.c, warn=False)
+    assert np.max(np.abs(res.szz - prof.szz)) < tol
+    assert np.max(np.abs(res.srz - prof.szr)) < tol
+
+
+def test_cone_fv_converges():
+    cl = closure("FPA", 30)
+    errs = []
+    for nr in (150, 600):
+        res = rp.march_cone(cl, "D2", nr=nr)
+        prof = rp.cone_profile(cl, "D2", res.r / cl.material.c)
+        errs.append(np.sum(np.abs(res.szz - prof.szz) * res.r) / np.sum(prof.szz * res.r))
+    assert errs[1] < errs[0] / 6
+
+
+def test_secondary_limits_coincide():
+    cl = closure("OSL0.8")
+    d1 = rp.cone_profile(cl, "D1", S)
+    d3 = rp.cone_profile(cl, "D3", S, mu_tilde=cl.mu)  # D3 with mu~ = mu is D1
+    assert_allclose(d3.szz, d1.szz, atol=1e-12)
+    d2 = rp.cone_profile(cl, "D2", S)
+    # on the axis all three give s_cc = s_rr
+    for p in (d1, d2, d3):
+        assert_allclose(p.scc[0], p.srr[0], rtol=1e-6)
+    # D2 is the minor principal stress of the r-z plane: never above the others
+    for p in (d1, d2):
+        P, R = 0.5 * (p.szz + p.srr), np.hypot(0.5 * (p.szz - p.srr), p.szr)
+        assert np.all(p.scc[:-1] <= np.maximum(p.szz, p.srr)[:-1] + 1e-12)
+    P, R = 0.5 * (d2.szz + d2.srr), np.hypot(0.5 * (d2.szz - d2.srr), d2.szr)
+    assert_allclose(d2.scc, P - R, atol=1e-12)
+
+
+@settings(max_examples=10)
+@given(st.floats(20, 40))
+def test_weak_geometry_reduces_to_the_plane_pile(phi):
+    """The same solver with the geometric terms switched off is normal_profile."""
+    from raypile.cone import D1
+    from raypile.profile import _evaluate, _ode_solution
+
+    cl = rp.FPA(rp.Material(phi))
+    plane = rp.normal_profile(cl, S)
+    pieces, S0, _ = _ode_solution(cl, 0.0, D1())
+    assert_allclose(_evaluate(pieces, S)[0], plane.szz, atol=1e-9)
+    # and the cone solution moves away from it continuously with the geometric terms
+    weak = _evaluate(_ode_solution(cl, 1e-3, D1())[0], S)[0]
+    assert 0 < np.max(np.abs(weak - plane.szz)) < 1e-2
+
+
+def test_dip_of_fpa_and_its_absence_for_bcc_and_ife():
+    fpa = rp.cone_profile(closure("FPA"), "D1", S)
+    bcc = rp.cone_profile(closure("BCC"), "D1", S)
+    ife = rp.cone_profile(closure("IFE"), "D1", S)
+    assert fpa.szz[0] < 0.7 * fpa.szz.max()  # a pronounced dip
+    assert bcc.szz[0] >= bcc.szz.max() - 1e-9  # a plateau, no dip
+    assert ife.szz[0] >= ife.szz.max() - 1e-9
+    d2 = rp.cone_profile(closure("FPA"), "D2", S)
+    # Smid & Novosad: minimum about 30% below the maximum; D1 and D2 bracket it
+    dips = [1 - p.szz[0] / p.szz.max() for p in (d2, fpa)]
+    assert dips[0] < 0.30 < dips[1]
+
+
+def test_fig8_upsilon_below_yield_in_3d():
+    for name in ("FPA", "BCC"):
+        p = rp.cone_profile(closure(name), "D1", S)
+        inner = S < 0.9
+        assert np.all(p.upsilon[inner] < 1.0)  # not at yield through the bulk (Fig. 8)
+        assert_allclose(p.upsilon[-1], 1.0, rtol=1e-9)  # IFS at the surface
+    ife = rp.cone_profile(closure("IFE"), "D1", S)
+    assert_allclose(ife.upsilon[:-1], 1.0, rtol=1e-8)
+
+
+def test_coulomb_warning_names_the_range():
+    cl = rp.OSL(rp.Material(33), eta=0.6)
+    with pytest.warns(rp.CoulombWarning, match="S in 0.3"):
+        p = rp.cone_profile(cl, "D3", S, mu_tilde=cl.mu + 0.5)
+    assert p.yield_ranges and p.yield_ranges[0][0] > 0.3
+    assert np.nanmax(p.upsilon) > 1.05
+
+
+def test_closure_pairs_without_solution_fail_clearly():
+    with pytest.raises(rp.ConvergenceError):
+        rp.cone_profile(rp.OSL(rp.Material(33), eta=0.35), "D2", S)
+
+
+def test_physical_units_and_measurements(tmp_path):
+    prof = rp.cone_profile(closure("FPA"), "D1", S)
+    r, p = prof.base_pressure(height=0.6, rho=1600.0)
+    m = rp.Material(33)
+    assert_allclose(r[-1], 0.6 * m.c)
+    W = 1600.0 * 9.80665 * np.pi * (0.6 * m.c) ** 2 * 0.6 / 3
+    assert_allclose(np.trapezoid(2 * np.pi * r * p, r), W, rtol=1e-5)
+    f = tmp_path / "data.csv"
+    f.write_text("r/R,pressure\n0,0.7\n0.5,1.1\n# comment\n0.9,0.4\n")
+    rr, pp = rp.load_measurements(f)
+    assert_allclose(rr, [0, 0.5, 0.9]) and len(pp) == 3
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0,1\nx,y\n")
+    with pytest.raises(rp.InvalidInputError):
+        rp.load_measurements(bad)
+
+
+def test_cone_refusals():
+    with pytest.raises(rp.InvalidInputError, match="axis"):
+        rp.cone_profile(closure("OSL1.2"), "D2", S)  # passive centre: s_cc != s_rr on the axis
+    with pytest.raises(rp.InvalidInputError):
+        rp.cone_profile(closure("FPA"), "D4", S)
+    with pytest.raises(rp.InvalidInputError):
+        rp.cone_profile(closure("FPA"), "D1")
+    with pytest.raises(rp.NonFiniteInputError):
+        rp.cone_profile(closure("FPA"), "D1", [np.nan])
+
+
+def test_comparison_models():
+    m = rp.Material(30)
+    fine = np.linspace(0, 1, 200001)
+    bcc = rp.normal_profile(rp.BCC(m), fine)
+    assert_allclose(rp.trollope_profile(m, 1.0, fine).szz, bcc.szz, atol=1e-12)  # k = 1: BCC
+    for k in (0.0, 0.3, 0.7):
+        t = rp.trollope_profile(m, k, fine)
+        assert_allclose(np.trapezoid(t.szz, fine), 0.5, rtol=1e-6)  # weight
+    assert rp.trollope_profile(m, 0.0, [0.0]).szz[0] == 0.0  # full arching: nothing at the centre
+    eo = rp.edwards_oakeshott_profile(fine, "cone")
+    assert_allclose(np.trapezoid(2 * fine * eo.szz, fine), 1 / 3, rtol=1e-6)
+    with pytest.raises(rp.InvalidInputError):
+        rp.trollope_profile(m, 1.5, fine)
