@@ -131,6 +131,59 @@ class _Stalled(Exception):
     pass
 
 
+def _scalar_closures(closure, secondary):
+    """Plain-float versions of C, dC/dU and D for the ODE's inner loop (numpy calls on
+    scalars would dominate the cost); generic closures fall back to their own methods."""
+    from .closure import IFE
+
+    if isinstance(closure, OSL):
+        eta, mu = closure.eta, closure.mu
+
+        def C(U):
+            return eta + mu * U
+
+        def dC(U):
+            return mu
+    elif isinstance(closure, IFE):
+        m = closure.material
+        s, c2, cot = m.sin_phi, math.cos(m.phi) ** 2, m.c
+
+        def C(U):
+            return (1.0 + s * s - 2.0 * s * math.sqrt(max(1.0 - (cot * U) ** 2, 0.0))) / c2
+
+        def dC(U):
+            return 2.0 * U / (s * math.sqrt(max(1.0 - (cot * U) ** 2, 0.0)))
+    else:
+
+        def C(U):
+            return float(closure.C(U))
+
+        def dC(U):
+            return float(closure.dC(U))
+
+    name = getattr(secondary, "name", None)
+    if name == "D1":
+
+        def D(U, Cu):
+            return Cu
+    elif name == "D2":
+
+        def D(U, Cu):
+            return (1.0 + Cu) / 2.0 - math.sqrt((1.0 - Cu) ** 2 / 4.0 + U * U)
+    elif name == "D3":
+        eta3, mu3 = C(0.0), secondary.mu_tilde
+
+        def D(U, Cu):
+            return eta3 + mu3 * U
+    elif secondary is not None:
+
+        def D(U, Cu):
+            return float(secondary.D(U, closure))
+    else:
+        D = None
+    return C, dC, D
+
+
 class _RSF:
     """The RSF ODE system ``A(S, U) y' = r(S, y)`` for ``y = (s_zz, s_zr)``.
 
@@ -145,6 +198,7 @@ class _RSF:
         self.U_max = getattr(closure, "U_max", math.inf)
         self.kappa = float(kappa)
         self.sec = secondary
+        self._C, self._dC, self._D = _scalar_closures(closure, secondary)
         # the centre is a regular singular point of the cone equations: start just off it
         self.s_start = 0.0 if self.kappa == 0 else 1e-6
 
@@ -162,13 +216,13 @@ class _RSF:
     def parts(self, S, y):
         p, q = y
         U = q / p
-        C = float(self.cl.C(U))
-        Cp = float(self.cl.dC(U))
+        C = self._C(U)
+        Cp = self._dC(U)
         c = self.c
         a11, a12, a21, a22 = (C - U * Cp) / c, Cp / c - S, -S, 1.0 / c
         r1, r2 = -q, 1.0 - p
         if self.kappa:
-            D = float(self.sec.D(U, self.cl))
+            D = self._D(U, C)
             r1 -= self.kappa * p * (C - D) / (c * S)
             r2 -= self.kappa * q / (c * S)
         return a11, a12, a21, a22, r1, r2
