@@ -138,7 +138,7 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         # second-order corrections with limited waves (f-wave form: Z = b r, speed s)
         th1 = np.ones_like(b1)
         th2 = np.ones_like(b2)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             th1[:-1] = np.where(b1[:-1] != 0, b1[1:] / b1[:-1], 0.0)  # upwind is to the right
             th2[1:] = np.where(b2[1:] != 0, b2[:-1] / b2[1:], 0.0)  # upwind is to the left
         th1[-1] = th2[0] = 0.0

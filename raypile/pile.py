@@ -77,8 +77,8 @@ def _free_edges(geom, xc, tol):
             for p, q in pieces:
                 dx, dy = q[0] - p[0], q[1] - p[1]
                 length = math.hypot(dx, dy)
-                if length <= tol:
-                    continue
+                if length <= 10.0 * tol:
+                    continue  # slivers from rounding: far too short to shed any weight
                 n = (dy / length, -dx / length)  # outward: material is on the left
                 if abs(p[1]) <= tol and abs(q[1]) <= tol and n[1] < 0:
                     continue  # resting on the base
@@ -267,8 +267,12 @@ class Pile:
         xc = self.history.interfaces[0] if self.history.interfaces else None
         for p, q, n in _free_edges(self.polygon, xc, self._tol):
             mx = 0.5 * (p[0] + q[0])
-            if xc is not None and abs(mx - xc) <= self._tol:
-                mx = xc + (1.0 if n[0] < 0 else -1.0) * self._tol  # material side
+            on_interface = (
+                xc is not None and abs(p[0] - xc) <= self._tol and abs(q[0] - xc) <= self._tol
+            )
+            if on_interface:  # a face on the centreline: its medium is on the material side
+                mx = xc + (1.0 if n[0] < 0 else -1.0) * self._tol
+            # otherwise edges were split at the interface, so the midpoint tells the side
             band = int(self.history.band(mx))
             medium = self.history.media[band]
             for v in medium.slopes:

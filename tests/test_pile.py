@@ -322,3 +322,16 @@ def test_exact_strips_equal_shapely_ray_intersections(piles):
     assert_allclose(
         base_szz_by_intersections(part, x), part.base_stress(x).szz, atol=1e-9 * part.height
     )
+
+
+def test_tiny_edges_next_to_the_centreline_take_their_own_side():
+    """Regression: a 3e-9 long face just left of the centreline was judged with the
+    right-hand medium because its midpoint lay within rounding of the centreline."""
+    pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
+    # a mound on the right whose left face meets the base 1e-9 left of the centreline
+    poly = Polygon([(-1e-9, 0), (1.2, 0), (0.5, 0.25), (0.0, 1e-9)])
+    part = pile.carve(poly)
+    assert_allclose(part.base_force()[0], part.weight, rtol=1e-9)
+    # and a face lying on the centreline still uses the medium on its material side
+    e = _err(pile, pile.polygon.intersection(box(0, 0, 5, 5)), rp.InadmissibleShapeError)
+    assert e.side == "right"
