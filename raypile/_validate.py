@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import numbers
 
 import numpy as np
@@ -64,3 +65,24 @@ def choice(value, name, options):
     if value not in options:
         raise InvalidInputError(f"{name} must be one of {sorted(options)!r}, got {value!r}.")
     return value
+
+
+def two_columns(text, where):
+    """Rows of two numbers from CSV text; ``#`` lines and one leading header are skipped.
+
+    Returns an ``(n, 2)`` float array; refuses a malformed row after data has started.
+    """
+    rows = []
+    for k, row in enumerate(csv.reader(text.splitlines()), 1):
+        if not row or row[0].strip().startswith("#"):
+            continue
+        try:
+            rows.append((float(row[0]), float(row[1])))
+        except (ValueError, IndexError):
+            if rows:
+                raise InvalidInputError(
+                    f"{where}, line {k}: expected two numbers, got {row!r}."
+                ) from None
+    if not rows:
+        raise InvalidInputError(f"{where}: no data rows.")
+    return np.array(rows, dtype=float)

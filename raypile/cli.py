@@ -70,6 +70,7 @@ def read_polygon(spec: str):
     import shapely
     from shapely.geometry import Polygon, shape
 
+    from ._validate import two_columns
     from .errors import InputTypeError, InvalidInputError
 
     path = Path(spec)
@@ -96,15 +97,7 @@ def read_polygon(spec: str):
             except Exception as exc:  # shapely raises several kinds here
                 raise InvalidInputError(f"{path}: not a GeoJSON geometry ({exc}).") from None
         if suffix == ".csv":
-            rows = []
-            for row in csv.reader(io.StringIO(text)):
-                if not row or row[0].strip().startswith("#"):
-                    continue
-                try:
-                    rows.append((float(row[0]), float(row[1])))
-                except (ValueError, IndexError):
-                    if rows:
-                        raise InvalidInputError(f"{path}: bad row {row!r}.") from None
+            rows = two_columns(text, str(path))
             if len(rows) < 3:
                 raise InvalidInputError(f"{path}: a polygon needs at least 3 points.")
             return Polygon(rows)

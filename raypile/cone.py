@@ -15,14 +15,13 @@ there.
 
 from __future__ import annotations
 
-import csv
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ._validate import positive_scalar, real_scalar
+from ._validate import positive_scalar, real_scalar, two_columns
 from .closure import OSL, Closure
 from .errors import InvalidInputError
 from .profile import _check, _evaluate, _ode_solution, _surface
@@ -278,20 +277,7 @@ def load_measurements(path):
     p = Path(path)
     if not p.is_file():
         raise InvalidInputError(f"{path}: no such file.")
-    rows = []
-    for k, row in enumerate(csv.reader(p.read_text().splitlines()), 1):
-        if not row or row[0].strip().startswith("#"):
-            continue
-        try:
-            rows.append((float(row[0]), float(row[1])))
-        except (ValueError, IndexError):
-            if rows:
-                raise InvalidInputError(
-                    f"{path}, line {k}: expected two numbers, got {row!r}."
-                ) from None
-    if not rows:
-        raise InvalidInputError(f"{path}: no data rows.")
-    a = np.array(rows)
+    a = two_columns(p.read_text(), str(path))
     if not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{path}: NaN or infinite values.")
     if np.any(a[:, 0] < 0):
