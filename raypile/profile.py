@@ -412,9 +412,16 @@ def _shoot_from_centre(sys_, b1):
     best = s_lo if s_lo.t[-1] >= s_hi.t[-1] else s_hi
     S_end = float(best.t[-1])
     if S_end < 0.99:
+        hint = (
+            " For a cone this pair's solution appears to cross a characteristic through "
+            "the apex before the surface, which centre shooting cannot follow; "
+            "rp.march_cone(primary, secondary) solves the stress equations directly."
+            if sys_.kappa
+            else ""
+        )
         raise ConvergenceError(
-            f"shooting from the centre reached only S = {S_end:.4f}; the closure has no RSF "
-            "solution satisfying the surface conditions."
+            f"shooting from the centre reached only S = {S_end:.4f}; no RSF solution "
+            f"satisfying the surface conditions was found.{hint}"
         )
     y_end = best.sol(S_end)
 
