@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validate import positive_scalar, real_scalar, two_columns
+from ._validate import choice, positive_scalar, real_scalar, two_columns
 from .closure import OSL, Closure
-from .errors import InvalidInputError
+from .errors import ConvergenceError, InvalidInputError
 from .profile import _check, _evaluate, _ode_solution, _surface
 from .stress import psi as _psi
 from .stress import upsilon as _upsilon
@@ -36,6 +36,7 @@ __all__ = [
     "ConeProfile",
     "cone_profile",
     "CoulombWarning",
+    "FallbackWarning",
     "load_measurements",
 ]
 
@@ -198,7 +199,20 @@ def _yield_ranges(S, ups, tol=1e-6):
     return tuple(ranges)
 
 
-def cone_profile(primary: Closure, secondary="D1", S=None, *, mu_tilde=None, warn=True):
+class FallbackWarning(UserWarning):
+    """A cone profile computed by the direct finite-volume march instead of the RSF ODE."""
+
+
+def cone_profile(
+    primary: Closure,
+    secondary="D1",
+    S=None,
+    *,
+    mu_tilde=None,
+    warn=True,
+    method="auto",
+    nr=400,
+):
     """Axisymmetric radial stress field of a conical pile (Sec. 3, Figs. 6-8).
 
     Parameters
@@ -214,6 +228,13 @@ def cone_profile(primary: Closure, secondary="D1", S=None, *, mu_tilde=None, war
         For ``D3``; defaults to the primary's ``mu`` (OSL) or 0 (IFE).
     warn : bool
         Issue a :class:`CoulombWarning` if the closure pair yields somewhere.
+    method : {'auto', 'rsf', 'march'}
+        ``'rsf'``: the RSF ODE (accurate to ~1e-9). ``'march'``: the direct axisymmetric
+        finite-volume march :func:`~raypile.march.march_cone` with ``nr`` cells (accurate to
+        a few 1e-3). ``'auto'``: RSF, falling back to the march with a
+        :class:`FallbackWarning` for the pairs the RSF shooter cannot solve (IFE + D2, D3).
+    nr : int
+        Cells across the base for the march.
 
     Examples
     --------
@@ -233,8 +254,33 @@ def cone_profile(primary: Closure, secondary="D1", S=None, *, mu_tilde=None, war
             f"s_rr/s_zz = {c0:.6g}; axial symmetry needs them equal (eq. (eqcylindrical)). "
             "D2 cannot be used with a passive centre (eta > 1)."
         )
-    pieces, S0, b0 = _ode_solution(primary, 1.0, sec)
-    szz, szr = _evaluate(pieces, S)
+    choice(method, "method", {"auto", "rsf", "march"})
+    if method != "march":
+        try:
+            pieces, S0, b0 = _ode_solution(primary, 1.0, sec)
+            szz, szr = _evaluate(pieces, S)
+        except ConvergenceError as exc:
+            if method == "rsf":
+                raise
+            warnings.warn(
+                f"the RSF shooter found no solution for {primary.name} + {sec!r} ({exc}); "
+                f"using the direct finite-volume march ({nr} cells, errors of a few 1e-3).",
+                FallbackWarning,
+                stacklevel=2,
+            )
+            method = "march"
+    if method == "march":
+        from .march import march_cone
+
+        res = march_cone(primary, sec, nr=nr)
+        rs = res.r / primary.material.c
+        # the march gives cell averages; extend to the axis and to the surface (s = 0)
+        grid = np.concatenate([[0.0], rs, [1.0]])
+        szz = np.interp(np.clip(S, 0, 1), grid, np.concatenate([[res.szz[0]], res.szz, [0.0]]))
+        szr = np.interp(np.clip(S, 0, 1), grid, np.concatenate([[0.0], res.srz, [0.0]]))
+        szz = np.where(S >= 1, 0.0, szz)
+        szr = np.where(S >= 1, 0.0, szr)
+        S0, b0 = None, float(res.szz[0])
     m = primary.material
     a1, b1, d1 = _surface(m)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -245,11 +291,17 @@ def cone_profile(primary: Closure, secondary="D1", S=None, *, mu_tilde=None, war
     at_edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
     ups = np.where(at_edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
     ang = np.where(at_edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
+    if method == "march":
+        # next to the surface the marched stresses are small and their ratios are noise;
+        # there every closure obeys the IFS asymptotics (Sec. 2.4), so report those
+        edge = S > 0.95
+        ups = np.where(edge, _upsilon(b1, d1, a1, m.phi_deg), ups)
+        ang = np.where(edge, _psi(b1, d1, a1), ang)
     ups = np.where(out, np.nan, ups)
     ang = np.where(out, np.nan, ang)
     srr, scc = np.where(out, 0.0, srr), np.where(out, 0.0, scc)
     ranges = _yield_ranges(S.ravel(), ups.ravel()) if S.ndim else ()
-    label = f"{primary.name} + {sec!r}"
+    label = f"{primary.name} + {sec!r}" + (" (finite-volume march)" if method == "march" else "")
     if warn and ranges:
         spans = ", ".join(f"{a:.3g}..{b:.3g}" for a, b in ranges)
         warnings.warn(

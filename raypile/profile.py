@@ -254,10 +254,15 @@ class _RSF:
             try:
                 return self._solve(rhs, span, y0, events, rtol)
             except _Stalled:
+                hint = (
+                    "; rp.march_cone solves the cone's stress equations directly"
+                    if self.kappa
+                    else ""
+                )
                 raise ConvergenceError(
                     f"the RSF integration of {self.cl.name} stalled between S = {span[0]:.4g} "
-                    f"and {span[1]:.4g} (a singular point it cannot pass); this closure "
-                    "pair has no regular radial stress field."
+                    f"and {span[1]:.4g} (a singular point it cannot pass): no regular radial "
+                    f"stress field was found{hint}."
                 ) from None
 
     def _solve(self, rhs, span, y0, events, rtol):

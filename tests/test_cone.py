@@ -148,9 +148,13 @@ def test_coulomb_warning_names_the_range():
     assert np.nanmax(p.upsilon) > 1.05
 
 
-def test_closure_pairs_without_solution_fail_clearly():
-    with pytest.raises(rp.ConvergenceError):
-        rp.cone_profile(rp.OSL(rp.Material(33), eta=0.35), "D2", S)
+def test_closure_pairs_without_rsf_solution_fail_clearly_or_fall_back():
+    cl = rp.OSL(rp.Material(33), eta=0.35)
+    with pytest.raises(rp.ConvergenceError, match="march_cone"):
+        rp.cone_profile(cl, "D2", S, method="rsf")
+    with pytest.warns(rp.FallbackWarning):
+        p = rp.cone_profile(cl, "D2", S, nr=200, warn=False)
+    assert_allclose(np.trapezoid(2 * S * p.szz, S), 1 / 3, rtol=2e-3)
 
 
 def test_physical_units_and_measurements(tmp_path):
@@ -194,3 +198,25 @@ def test_comparison_models():
     assert_allclose(np.trapezoid(2 * fine * eo.szz, fine), 1 / 3, rtol=1e-6)
     with pytest.raises(rp.InvalidInputError):
         rp.trollope_profile(m, 1.5, fine)
+
+
+@pytest.mark.parametrize("sec", ["D2", "D3"])
+def test_ife_pairs_fall_back_to_the_direct_solver(sec):
+    cl = closure("IFE")
+    with pytest.raises(rp.ConvergenceError, match="march_cone"):
+        rp.cone_profile(cl, sec, S, method="rsf")
+    with pytest.warns(rp.FallbackWarning):
+        p = rp.cone_profile(cl, sec, S, nr=200)
+    assert "finite-volume" in p.label
+    assert_allclose(np.trapezoid(2 * S * p.szz, S), 1 / 3, rtol=2e-3)
+    assert_allclose(p.upsilon[:-1], 1.0, atol=1e-6)  # IFE: at yield everywhere
+    assert p.szz[0] >= 0.99 * p.szz.max()  # no dip (within the accuracy of the march)
+
+
+def test_march_method_agrees_with_rsf():
+    cl = closure("FPA")
+    a = rp.cone_profile(cl, "D2", S, method="march", nr=400)
+    b = rp.cone_profile(cl, "D2", S)
+    assert np.max(np.abs(a.szz - b.szz)) < 3e-3
+    with pytest.raises(rp.InvalidInputError):
+        rp.cone_profile(cl, "D2", S, method="shoot")
