@@ -5,9 +5,10 @@ import json
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
+from strategies import carved_piles
 
 import raypile as rp
 from raypile.cli import main
@@ -167,17 +168,34 @@ def test_upsilon_flags_tension():
 
 
 # ---------------------------------------------------------------- loads
-@given(st.floats(-1.5, 1.5), st.floats(0.01, 0.9), st.floats(0.01, 0.5), st.floats(0.1, 3))
-def test_loads_are_carried_exactly(x0, y0, width, q):
-    part = PILE.truncate(0.8)
-    x1 = min(x0 + width, 1.6)
-    loads = [rp.SurfaceLoad(x0, x1, q)]
-    if shapely.intersects_xy(part.polygon, x0, 0.8 * y0):
-        loads.append(rp.PointLoad(x0, 0.8 * y0, 2.0 * q))
+@given(carved_piles(), st.floats(0, 1), st.floats(0, 1), st.floats(0.1, 3), st.floats(0, 1))
+def test_loads_on_random_carved_piles_are_carried_exactly(piles, f0, f1, q, fp):
+    _, part = piles
+    geom = max(shapely.get_parts(part.polygon), key=lambda g: g.area)
+    # where the material is at least 2% of the height thick (the strategy also makes
+    # slivers along the base, on which nothing can rest)
+    inner = geom.buffer(-0.02 * part.height)
+    assume(inner.geom_type == "Polygon" and not inner.is_empty)
+    minx, _, maxx, _ = inner.bounds
+    a, b = sorted((f0, f1))
+    x0 = minx + (0.01 + 0.97 * a) * (maxx - minx)
+    x1 = minx + (0.02 + 0.97 * b) * (maxx - minx)
+    p = inner.exterior.interpolate(fp, normalized=True)
+    loads = [rp.SurfaceLoad(x0, x1, q), rp.PointLoad(p.x, p.y, 2.0 * q), rp.AreaLoad(inner, 0.5)]
     r = part.load_response(*loads)
-    expected = sum(ld.weight for ld in loads)
+    expected = sum(
+        0.5 * ld.region.area if isinstance(ld, rp.AreaLoad) else ld.weight for ld in loads
+    )
     assert_allclose(r.force(), expected, rtol=1e-9)
-    assert_allclose(r.weight, expected, rtol=1e-12)
+    assert_allclose(r.weight, expected, rtol=1e-9)
+    # vertical loads put no net shear on the base (rays conserve int sxz dx)
+    point_and_surface = part.load_response(*[ld for ld in loads if not isinstance(ld, rp.AreaLoad)])
+    shear = np.sum(point_and_surface.delta_force * point_and_surface.delta_slope) + np.sum(
+        (point_and_surface.seg_hi - point_and_surface.seg_lo)
+        * point_and_surface.seg_szz
+        * point_and_surface.seg_slope
+    )
+    assert abs(shear) <= 1e-9 * expected
 
 
 def test_surface_load_equals_sum_of_point_loads():
