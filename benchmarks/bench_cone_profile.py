@@ -8,6 +8,7 @@ shooting and matching the inner region), not just interpolation.
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 
@@ -20,9 +21,11 @@ def cold(primary, secondary, S, repeat=5):
     for _ in range(repeat):
         profile._CACHE.clear()
         t = time.perf_counter()
-        rp.cone_profile(primary, secondary, S, warn=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", rp.FallbackWarning)
+            prof = rp.cone_profile(primary, secondary, S, warn=False)
         best = min(best, time.perf_counter() - t)
-    return best
+    return best, prof.label
 
 
 def main():
@@ -31,11 +34,12 @@ def main():
     for cl in (rp.FPA(m), rp.BCC(m), rp.OSL(m, eta=0.8), rp.OSL(m, eta=1.2), rp.IFE(m)):
         for sec in ("D1", "D2", "D3"):
             try:
-                t = cold(cl, sec, S, repeat=1 if cl.name == "IFE" else 5)
+                t, label = cold(cl, sec, S, repeat=1 if cl.name == "IFE" else 5)
             except (rp.RaypileError, ValueError) as exc:
                 print(f"{cl.name:4s} {sec}: no solution ({type(exc).__name__})")
                 continue
-            print(f"{cl!r:55s} {sec}: {1e3 * t:8.1f} ms")
+            how = "  (direct march fallback)" if "march" in label else ""
+            print(f"{cl!r:55s} {sec}: {1e3 * t:8.1f} ms{how}")
     profile._CACHE.clear()
     rp.cone_profile(rp.FPA(m), "D1", S)
     t = time.perf_counter()
