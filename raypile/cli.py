@@ -131,7 +131,12 @@ def base_command(args) -> dict:
         parent = Pile.normal(closure, height, args.apex_x, rho_g=args.rho_g)
         pile = parent.carve(poly.intersection(parent.polygon) if args.clip else poly)
     if args.x:
-        x = np.array([float(v) for v in args.x.split(",")])
+        try:
+            x = np.array([float(v) for v in args.x.split(",")])
+        except ValueError:
+            raise InvalidInputError(
+                f"--x must be comma-separated numbers, got {args.x!r}."
+            ) from None
     else:
         minx, _, maxx, _ = pile.polygon.bounds
         x = np.unique(
@@ -237,7 +242,7 @@ def main(argv=None) -> int:
             if not files:
                 raise RaypileError(f"no gallery script matches {args.only!r}.")
             print(f"{len(files)} figure(s) in {args.out}")
-    except (RaypileError, OSError) as exc:
+    except (RaypileError, OSError, ValueError, TypeError) as exc:
         print(f"raypile: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     return 0

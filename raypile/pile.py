@@ -371,7 +371,12 @@ class Pile:
         """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material."""
         x = real_array(x, "x")
         y = real_array(y, "y")
-        x, y = np.broadcast_arrays(x, y)
+        try:
+            x, y = np.broadcast_arrays(x, y)
+        except ValueError:
+            raise InvalidInputError(
+                f"x and y must broadcast to one shape; got shapes {x.shape} and {y.shape}."
+            ) from None
         inside = shapely.intersects_xy(self.polygon, x, y)
         st = self._stress(np.where(inside, x, 0.0), np.where(inside, y, 0.0))
         nan = lambda a: np.where(inside, a, np.nan)  # noqa: E731

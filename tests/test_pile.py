@@ -304,6 +304,10 @@ def test_bad_query_points_and_histories():
         pile.stress([0.0], [np.inf])
     with pytest.raises(rp.OutsideMaterialError):
         pile.green(3.0, 0.5)
+    with pytest.raises(rp.InvalidInputError, match="broadcast"):
+        pile.stress([0.0, 0.1], [0.1, 0.2, 0.3])
+    with pytest.raises(rp.InputTypeError):
+        pile.base_stress(["a"])
     with pytest.raises(rp.HistoryError, match="linear"):
         rp.Pile.normal(rp.IFE(SAND), 1.0)
     with pytest.raises(rp.InvalidInputError):
