@@ -150,6 +150,10 @@ class ConeProfile:
         ``s_zz(0)``.
     yield_ranges : tuple of (S_lo, S_hi)
         Ranges where the closure pair exceeds the Coulomb threshold (a warning is issued).
+    label : str
+        Closure pair (and solver, if not the RSF ODE).
+    c : float
+        ``cot(phi)`` of the material: the base radius of a cone of unit height.
     """
 
     S: np.ndarray
@@ -163,6 +167,7 @@ class ConeProfile:
     b0: float
     yield_ranges: tuple
     label: str = ""
+    c: float = 1.0
 
     def normalised(self):
         """Base pressure divided by the mean base pressure, ``3 s_zz`` (as in Figs. 6-7:
@@ -175,12 +180,7 @@ class ConeProfile:
         height = positive_scalar(height, "height")
         rho = positive_scalar(rho, "rho")
         g = positive_scalar(g, "g")
-        c = self._c
-        return self.S * c * height, rho * g * height * self.szz
-
-    @property
-    def _c(self):
-        return self.__dict__.get("_c_value", 1.0)
+        return self.S * self.c * height, rho * g * height * self.szz
 
 
 def _yield_ranges(S, ups, tol=1e-6):
@@ -314,9 +314,7 @@ def cone_profile(
         warnings.warn(
             f"{label} puts the hoop stress in tension somewhere.", CoulombWarning, stacklevel=2
         )
-    prof = ConeProfile(S, szz, szr, srr, scc, ups, ang, S0, b0, ranges, label)
-    object.__setattr__(prof, "_c_value", m.c)
-    return prof
+    return ConeProfile(S, szz, szr, srr, scc, ups, ang, S0, b0, ranges, label, m.c)
 
 
 def load_measurements(path):

@@ -221,7 +221,7 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
     def minmod(a, b):
         return np.where(a * b > 0, np.sign(a) * np.minimum(np.abs(a), np.abs(b)), 0.0)
 
-    def rhs(Q, z_mid_lo, z_mid_hi):
+    def rhs(Q):
         # reconstruct the stresses themselves (not r times them): dissipating r s would put
         # a spurious flux next to the axis, where r s has a gradient even for uniform s
         sig = Q / r
@@ -259,10 +259,10 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
     for n in range(nz):
         z0, z1 = n * dz, (n + 1) * dz
         w = weight_source(z0, z1)
-        k1 = rhs(Q, z0, z1)
+        k1 = rhs(Q)
         Q1 = Q + dz * k1
         Q1[0] += dz * w
-        k2 = rhs(Q1, z0, z1)
+        k2 = rhs(Q1)
         Q = 0.5 * (Q + Q1 + dz * k2)
         Q[0] += 0.5 * dz * w
     return ConeMarchResult(r, Q[0] / r, Q[1] / r, nz)
