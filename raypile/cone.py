@@ -24,9 +24,7 @@ import numpy as np
 from ._validate import choice, positive_scalar, real_scalar, two_columns
 from .closure import OSL, Closure
 from .errors import ConvergenceError, InvalidInputError
-from .profile import _check, _evaluate, _ode_solution, _surface
-from .stress import psi as _psi
-from .stress import upsilon as _upsilon
+from .profile import _check, _derived, _evaluate, _ode_solution
 
 __all__ = [
     "Secondary",
@@ -282,24 +280,13 @@ def cone_profile(
         szr = np.where(S >= 1, 0.0, szr)
         S0, b0 = None, float(res.szz[0])
     m = primary.material
-    a1, b1, d1 = _surface(m)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        U = np.where(szz != 0, szr / np.where(szz != 0, szz, 1.0), d1 / b1)
-    srr = szz * primary.C(U)
+    # marched stresses near the surface are small and their ratios noise; there every
+    # closure obeys the IFS asymptotics (Sec. 2.4), so report those
+    U, szz, szr, srr, ups, ang = _derived(
+        primary, S, szz, szr, surface_from=0.95 if method == "march" else None
+    )
     scc = szz * sec.D(U, primary)
     out = S > 1.0
-    at_edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
-    ups = np.where(at_edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
-    ang = np.where(at_edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
-    if method == "march":
-        # next to the surface the marched stresses are small and their ratios are noise;
-        # there every closure obeys the IFS asymptotics (Sec. 2.4), so report those
-        edge = S > 0.95
-        ups = np.where(edge, _upsilon(b1, d1, a1, m.phi_deg), ups)
-        ang = np.where(edge, _psi(b1, d1, a1), ang)
-    ups = np.where(out, np.nan, ups)
-    ang = np.where(out, np.nan, ang)
-    srr, scc = np.where(out, 0.0, srr), np.where(out, 0.0, scc)
     ranges = _yield_ranges(S.ravel(), ups.ravel()) if S.ndim else ()
     label = f"{primary.name} + {sec!r}" + (" (finite-volume march)" if method == "march" else "")
     if warn and ranges:

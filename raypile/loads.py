@@ -26,6 +26,11 @@ from .strips import StripIntegrator
 __all__ = ["PointLoad", "SurfaceLoad", "AreaLoad", "LoadResponse", "load_response"]
 
 
+def _finite_fields(obj, *names):
+    for name in names:
+        object.__setattr__(obj, name, real_scalar(getattr(obj, name), name))
+
+
 @dataclass(frozen=True)
 class PointLoad:
     """A vertical force ``weight`` applied at ``(x, y)`` inside or on the pile."""
@@ -35,8 +40,7 @@ class PointLoad:
     weight: float
 
     def __post_init__(self):
-        for name in ("x", "y", "weight"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name))
+        _finite_fields(self, "x", "y", "weight")
 
 
 @dataclass(frozen=True)
@@ -49,8 +53,7 @@ class SurfaceLoad:
     q: float
 
     def __post_init__(self):
-        for name in ("x0", "x1", "q"):
-            object.__setattr__(self, name, real_scalar(getattr(self, name), name))
+        _finite_fields(self, "x0", "x1", "q")
         if not self.x1 > self.x0:
             raise InvalidInputError(f"SurfaceLoad needs x0 < x1, got {self.x0} and {self.x1}.")
 
@@ -67,7 +70,7 @@ class AreaLoad:
     density: float
 
     def __post_init__(self):
-        object.__setattr__(self, "density", real_scalar(self.density, "density"))
+        _finite_fields(self, "density")
 
 
 @dataclass(frozen=True)

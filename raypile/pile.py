@@ -142,10 +142,9 @@ class Pile:
         """
         history = History.normal(closure, apex_x)
         height = positive_scalar(height, "height")
-        half = height * closure.material.c
-        ax = history.interfaces[0]
-        tri = Polygon([(ax - half, 0.0), (ax + half, 0.0), (ax, height)])
-        return cls(tri, history, rho_g=rho_g, outline=tri, parent=(ax, height, closure.material.c))
+        parent = (history.interfaces[0], height, closure.material.c)
+        tri = shapes.parent_triangle(*parent)
+        return cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
 
     @classmethod
     def bin(cls, material, polygon, *, eta=None, rho_g=1.0):
@@ -188,8 +187,7 @@ class Pile:
             m,
             f"normal pile of {closure!r} flattened to {alpha:g} deg, tilted by {t:g} deg",
         )
-        half = height / math.tan(math.radians(slope))
-        tri = Polygon([(apex_x - half, 0.0), (apex_x + half, 0.0), (apex_x, height)])
+        tri = shapes.parent_triangle(apex_x, height, 1.0 / math.tan(math.radians(slope)))
         return cls(tri, hist, rho_g=rho_g)
 
     def carve(self, polygon) -> Pile:

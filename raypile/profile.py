@@ -87,22 +87,30 @@ def _surface(m):
     return 1.0 / (1.0 + t2), (1.0 + 2.0 * t2) / (1.0 + t2), m.tan_phi / (1.0 + t2)
 
 
-def _finish(closure, S, szz, szr, S0, b0):
+def _derived(closure, S, szz, szr, surface_from=None):
+    """``(U, szz, szr, srr, upsilon, psi)`` from ``s_zz`` and ``s_zr`` along ``S``.
+
+    Stresses are zero and ratios NaN outside the pile (``S > 1``). On the surface the
+    stresses vanish, so ``upsilon`` and ``psi`` take their IFS limits there (Sec. 2.4): at
+    ``S = 1``, and also for ``S > surface_from`` when given (noisy marched stresses).
+    """
     m = closure.material
     a1, b1, d1 = _surface(m)
     out = S > 1.0
     with np.errstate(invalid="ignore", divide="ignore"):
         U = np.where(szz != 0, szr / np.where(szz != 0, szz, 1.0), d1 / b1)
     srr = szz * closure.C(U)
-    szz = np.where(out, 0.0, szz)
-    szr = np.where(out, 0.0, szr)
-    srr = np.where(out, 0.0, srr)
-    # at S = 1 the stresses vanish; report the IFS limits of the ratios there
-    at_edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
-    ups = np.where(at_edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
-    ang = np.where(at_edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
-    ups = np.where(out, np.nan, ups)
-    ang = np.where(out, np.nan, ang)
+    szz, szr, srr = (np.where(out, 0.0, a) for a in (szz, szr, srr))
+    edge = np.isclose(S, 1.0, rtol=0, atol=1e-15)
+    if surface_from is not None:
+        edge = edge | (S > surface_from)
+    ups = np.where(edge, _upsilon(b1, d1, a1, m.phi_deg), _upsilon(szz, szr, srr, m.phi_deg))
+    ang = np.where(edge, _psi(b1, d1, a1), _psi(szz, szr, srr))
+    return U, szz, szr, srr, np.where(out, np.nan, ups), np.where(out, np.nan, ang)
+
+
+def _finish(closure, S, szz, szr, S0, b0):
+    _, szz, szr, srr, ups, ang = _derived(closure, S, szz, szr)
     return Profile(S, szz, szr, srr, ups, ang, S0, b0)
 
 
