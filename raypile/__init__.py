@@ -30,6 +30,8 @@ from .errors import (
     NonFiniteInputError,
     OutsideMaterialError,
     RaypileError,
+    SupportedRangeError,
+    WeightBalanceError,
 )
 from .green import Rays
 from .history import History
@@ -97,4 +99,6 @@ __all__ = [
     "HistoryError",
     "InadmissibleShapeError",
     "ConvergenceError",
+    "SupportedRangeError",
+    "WeightBalanceError",
 ]

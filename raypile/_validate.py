@@ -1,4 +1,9 @@
-"""Input checks shared by the public entry points."""
+"""Input checks shared by the public entry points, and the ranges raypile supports.
+
+Inside these ranges every result is computed to the accuracy the README states (the base
+carries the weight to 1e-9); outside them raypile refuses with a
+:class:`~raypile.errors.SupportedRangeError` rather than return a number it cannot vouch for.
+"""
 
 from __future__ import annotations
 
@@ -6,8 +11,26 @@ import csv
 import numbers
 
 import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
 
-from .errors import AngleRangeError, InputTypeError, InvalidInputError, NonFiniteInputError
+from .errors import (
+    AngleRangeError,
+    InputTypeError,
+    InvalidGeometryError,
+    InvalidInputError,
+    NonFiniteInputError,
+    SupportedRangeError,
+)
+
+#: angles of repose (degrees) for which the ray engine, the profiles and the cones are checked
+PHI_MIN, PHI_MAX = 1.0, 89.0
+#: pile sizes (largest extent, in the user's length unit) the engine works with
+SIZE_MIN, SIZE_MAX = 1e-30, 1e30
+#: how far from x = 0 a pile may lie, in units of its own size: beyond it the coordinates
+#: themselves no longer resolve the shape to 1e-9 (double precision has 16 digits)
+OFFSET_MAX = 1e6
 
 
 def real_scalar(value, name):
@@ -49,8 +72,27 @@ def angle_deg(value, name, lo, hi, *, lo_open=True, hi_open=True):
 
 def real_array(values, name):
     """Return ``values`` as a float ndarray; refuse non-numeric or non-finite entries."""
+    if isinstance(values, (str, bytes)) or values is None:
+        raise InputTypeError(
+            f"{name} must be a number or an array of real numbers, got {type(values).__name__} "
+            f"({values!r:.60})."
+        )
+    raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    if raw.dtype.kind == "c":
+        raise InputTypeError(
+            f"{name} must be real; it has complex values (take .real yourself if that is "
+            "what you mean)."
+        )
+    if raw.dtype.kind == "b":
+        raise InputTypeError(f"{name} must be real numbers, got booleans.")
+    if raw.dtype.kind in "OUSV":
+        bad = [v for v in raw.ravel() if isinstance(v, (bool, str, bytes, complex)) or v is None]
+        if bad:
+            raise InputTypeError(
+                f"{name} must be an array of real numbers; it contains {bad[0]!r}."
+            )
     try:
-        arr = np.asarray(values, dtype=float)
+        arr = np.asarray(raw, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InputTypeError(f"{name} must be an array of real numbers: {exc}") from None
     if not np.all(np.isfinite(arr)):
@@ -59,6 +101,59 @@ def real_array(values, name):
             f"{name} contains {bad} NaN or infinite value(s); pass finite coordinates."
         )
     return arr
+
+
+def integer(value, name, lo, hi=None):
+    """An integer (not a bool, not a float) with ``lo <= value (<= hi)``."""
+    if isinstance(value, bool) or not isinstance(value, (numbers.Integral, np.integer)):
+        raise InputTypeError(f"{name} must be an integer, got {type(value).__name__} ({value!r}).")
+    value = int(value)
+    if value < lo or (hi is not None and value > hi):
+        rng = f">= {lo}" if hi is None else f"between {lo} and {hi}"
+        raise InvalidInputError(f"{name} = {value} must be {rng}.")
+    return value
+
+
+def phi_deg(value, name="phi_deg (angle of repose)"):
+    """An angle of repose in degrees inside the supported range ``[PHI_MIN, PHI_MAX]``."""
+    value = real_scalar(value, name)
+    if not PHI_MIN <= value <= PHI_MAX:
+        hint = " (did you pass radians?)" if 0 < value < PHI_MIN else ""
+        raise AngleRangeError(
+            f"{name} = {value!r} degrees is outside the supported range [{PHI_MIN:g}, "
+            f"{PHI_MAX:g}]{hint}; cohesionless materials have angles of repose well inside it."
+        )
+    return value
+
+
+def length(value, name):
+    """A positive length inside the supported size range."""
+    value = positive_scalar(value, name)
+    if not SIZE_MIN <= value <= SIZE_MAX:
+        raise SupportedRangeError(
+            f"{name} = {value:g} is outside the supported range [{SIZE_MIN:g}, {SIZE_MAX:g}]; "
+            "rescale the lengths (stresses scale with them)."
+        )
+    return value
+
+
+def extent(bounds, what="the pile"):
+    """Check a shape's size and offset against the supported ranges; return its size."""
+    minx, miny, maxx, maxy = bounds
+    size = max(maxx - minx, maxy - miny)
+    if not SIZE_MIN <= size <= SIZE_MAX:
+        raise SupportedRangeError(
+            f"{what} is {size:.3g} across; raypile supports sizes from {SIZE_MIN:g} to "
+            f"{SIZE_MAX:g} (in any length unit). Rescale the lengths (stresses scale with them)."
+        )
+    offset = max(abs(minx), abs(maxx))
+    if offset > OFFSET_MAX * size:
+        raise SupportedRangeError(
+            f"{what} lies at |x| = {offset:.3g}, {offset / size:.3g} times its size "
+            f"{size:.3g}; raypile supports offsets up to {OFFSET_MAX:g} times the size, beyond "
+            "which double precision cannot resolve the shape. Move the origin near the pile."
+        )
+    return size
 
 
 def choice(value, name, options):
@@ -86,3 +181,42 @@ def two_columns(text, where):
     if not rows:
         raise InvalidInputError(f"{where}: no data rows.")
     return np.array(rows, dtype=float)
+
+
+def polygon(geom, what="polygon"):
+    """A valid, non-empty, 2D shapely Polygon or MultiPolygon with finite coordinates."""
+    if not isinstance(geom, BaseGeometry):
+        raise InputTypeError(
+            f"{what} must be a shapely Polygon or MultiPolygon, got {type(geom).__name__}"
+            + (" (read WKT text with shapely.from_wkt)" if isinstance(geom, str) else "")
+            + "."
+        )
+    if not isinstance(geom, (Polygon, MultiPolygon)):
+        raise InputTypeError(
+            f"{what} must be a Polygon or MultiPolygon, got a {geom.geom_type}; "
+            "a pile is a region of material."
+        )
+    if geom.is_empty:
+        raise InvalidGeometryError(f"{what} is empty: there is no material.")
+    if shapely.has_z(geom):
+        raise InvalidGeometryError(
+            f"{what} has z coordinates (a 3D polygon); raypile works in the (x, y) plane of "
+            "a cross-section. Drop them with shapely.force_2d if that is what you mean."
+        )
+    coords = shapely.get_coordinates(geom)
+    if not np.all(np.isfinite(coords)):
+        raise InvalidGeometryError(f"{what} has NaN or infinite coordinates.")
+    if np.max(np.abs(coords)) > SIZE_MAX * OFFSET_MAX:
+        raise SupportedRangeError(
+            f"{what} has coordinates up to {np.max(np.abs(coords)):.3g}; raypile supports "
+            f"pile sizes up to {SIZE_MAX:g} within {OFFSET_MAX:g} sizes of x = 0. Rescale "
+            "the lengths."
+        )
+    if not shapely.is_valid(geom):
+        raise InvalidGeometryError(
+            f"{what} is not a valid polygon: {shapely.is_valid_reason(geom)}. "
+            "Repair it explicitly (e.g. shapely.make_valid) if that is what you mean."
+        )
+    if geom.area == 0.0:
+        raise InvalidGeometryError(f"{what} has zero area: there is no material.")
+    return geom

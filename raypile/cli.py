@@ -66,69 +66,115 @@ def read_polygon(spec: str):
     """A polygon from WKT text, or from a ``.wkt``, ``.geojson``/``.json`` or ``.csv`` file.
 
     A CSV file holds the exterior ring as two columns ``x, y`` (a header line is allowed).
+    The polygon is checked (valid, 2D, finite, in the supported range) before it is returned.
     """
     import shapely
     from shapely.geometry import Polygon, shape
 
-    from ._validate import two_columns
+    from ._validate import polygon, two_columns
     from .errors import InputTypeError, InvalidInputError
 
+    if not isinstance(spec, str):
+        raise InputTypeError(f"the polygon must be WKT text or a file name, got {spec!r:.60}.")
     path = Path(spec)
     text = spec
     if not spec.lstrip().upper().startswith(("POLYGON", "MULTIPOLYGON")):
         if not path.is_file():
-            raise InvalidInputError(f"{spec!r} is neither WKT nor an existing file.")
-        text = path.read_text()
+            raise InvalidInputError(
+                f"{spec!r:.80} is neither POLYGON/MULTIPOLYGON WKT text nor an existing file."
+            )
+        try:
+            text = path.read_bytes().decode("utf-8")
+        except UnicodeDecodeError:
+            raise InvalidInputError(
+                f"{path}: not a text file (expected WKT, GeoJSON or CSV)."
+            ) from None
         suffix = path.suffix.lower()
         if suffix in (".geojson", ".json"):
             try:
                 data = json.loads(text)
             except json.JSONDecodeError as exc:
                 raise InvalidInputError(f"{path}: not valid JSON ({exc}).") from None
+            if not isinstance(data, dict):
+                raise InvalidInputError(
+                    f"{path}: expected a GeoJSON object (a Polygon, a Feature or a "
+                    f"FeatureCollection of one feature), found a JSON {type(data).__name__}."
+                )
             if data.get("type") == "FeatureCollection":
-                feats = data.get("features") or []
-                if len(feats) != 1:
-                    raise InvalidInputError(f"{path}: expected one feature, found {len(feats)}.")
+                feats = data.get("features")
+                if not isinstance(feats, list) or len(feats) != 1:
+                    n = len(feats) if isinstance(feats, list) else 0
+                    raise InvalidInputError(f"{path}: expected one feature, found {n}.")
                 data = feats[0]
-            if data.get("type") == "Feature":
+            if isinstance(data, dict) and data.get("type") == "Feature":
                 data = data.get("geometry")
+            if not isinstance(data, dict):
+                raise InvalidInputError(f"{path}: the feature holds no GeoJSON geometry.")
             try:
-                return shape(data)
+                geom = shape(data)
             except Exception as exc:  # shapely raises several kinds here
                 raise InvalidInputError(f"{path}: not a GeoJSON geometry ({exc}).") from None
+            return polygon(geom, str(path))
         if suffix == ".csv":
             rows = two_columns(text, str(path))
             if len(rows) < 3:
                 raise InvalidInputError(f"{path}: a polygon needs at least 3 points.")
-            return Polygon(rows)
+            if not np.all(np.isfinite(rows)):
+                raise InvalidInputError(f"{path}: NaN or infinite coordinates.")
+            return polygon(Polygon(rows), str(path))
     try:
-        return shapely.from_wkt(text.strip())
+        geom = shapely.from_wkt(text.strip())
     except Exception as exc:
-        raise InputTypeError(f"could not read WKT: {exc}") from None
+        where = "WKT text" if text is spec else str(path)
+        raise InputTypeError(f"could not read {where}: {' '.join(str(exc).split())}") from None
+    return polygon(geom, "the WKT polygon" if text is spec else str(path))
 
 
 def base_command(args) -> dict:
-    """Run ``raypile base``; returns the table written."""
+    """Run ``raypile base``; returns the table written.
+
+    Everything is computed and checked (the base carries the weight) before anything is
+    written, so a failure leaves no partial table, file or figure behind.
+    """
     from . import BCC, FPA, OSL, Material, Pile
+    from ._validate import integer
     from .errors import InvalidInputError
 
     poly = read_polygon(args.polygon)
     sand = Material(args.phi)
+    points = integer(args.points, "--points", 2, 10_000_000)
     if args.history == "bin":
-        pile = Pile.bin(sand, poly, rho_g=args.rho_g)
+        if args.closure is not None:
+            raise InvalidInputError(
+                f"--closure {args.closure} does not apply to --history bin: a bin fill has "
+                "BCC-like fabric (no centreline); set its ratio with --eta."
+            )
+        for flag, value in (("--apex-x", args.apex_x), ("--height", args.height)):
+            if value is not None:
+                raise InvalidInputError(
+                    f"{flag} does not apply to --history bin: a bin-filled pile has no parent "
+                    "normal pile."
+                )
+        pile = Pile.bin(sand, poly, eta=args.eta, rho_g=args.rho_g)
     else:
-        closures = {"FPA": lambda: FPA(sand), "BCC": lambda: BCC(sand)}
-        if args.closure == "OSL":
+        name = args.closure or "FPA"
+        if name == "OSL":
             if args.eta is None:
                 raise InvalidInputError("--closure OSL needs --eta.")
             closure = OSL(sand, eta=args.eta)
         else:
-            closure = closures[args.closure]()
+            if args.eta is not None:
+                raise InvalidInputError(
+                    f"--eta {args.eta:g} does not apply to --closure {name}, whose eta is fixed "
+                    "by the angle of repose; use --closure OSL to choose eta."
+                )
+            closure = {"FPA": FPA, "BCC": BCC}[name](sand)
+        apex_x = 0.0 if args.apex_x is None else args.apex_x
         xy = np.asarray(__import__("shapely").get_coordinates(poly))
         height = args.height
         if height is None:  # the smallest normal pile that contains the polygon
-            height = float(np.max(xy[:, 1] + np.abs(xy[:, 0] - args.apex_x) * sand.tan_phi))
-        parent = Pile.normal(closure, height, args.apex_x, rho_g=args.rho_g)
+            height = float(np.max(xy[:, 1] + np.abs(xy[:, 0] - apex_x) * sand.tan_phi))
+        parent = Pile.normal(closure, height, apex_x, rho_g=args.rho_g)
         pile = parent.carve(poly.intersection(parent.polygon) if args.clip else poly)
     if args.x:
         try:
@@ -137,13 +183,15 @@ def base_command(args) -> dict:
             raise InvalidInputError(
                 f"--x must be comma-separated numbers, got {args.x!r}."
             ) from None
+        if not np.all(np.isfinite(x)):
+            raise InvalidInputError(f"--x must be finite numbers, got {args.x!r}.")
     else:
         minx, _, maxx, _ = pile.polygon.bounds
-        x = np.unique(
-            np.concatenate([np.linspace(minx, maxx, args.points), pile.base_breakpoints()])
-        )
+        x = np.unique(np.concatenate([np.linspace(minx, maxx, points), pile.base_breakpoints()]))
     st = pile.base_stress(x)
     fz, fx = pile.base_force()
+    if not math.isclose(fz, pile.weight, rel_tol=1e-9, abs_tol=0.0):
+        raise InvalidInputError(f"internal check failed: base force {fz} != weight {pile.weight}.")
     table = {
         "x": x.tolist(),
         "szz": st.szz.tolist(),
@@ -166,37 +214,60 @@ def base_command(args) -> dict:
         for row in zip(x, st.szz, st.sxz, st.sxx):
             w.writerow([f"{v:.12g}" for v in row])
         text = buf.getvalue()
-    if args.out:
-        Path(args.out).write_text(text)
-    else:
+    figure = _base_figure(pile) if args.figure else None
+    written = []
+    try:
+        if figure is not None:
+            Path(args.figure).write_bytes(figure)
+            written.append(Path(args.figure))
+        if args.out:
+            Path(args.out).write_text(text)
+            written.append(Path(args.out))
+    except OSError:
+        for f in written:
+            f.unlink(missing_ok=True)
+        raise
+    if not args.out:
         sys.stdout.write(text)
-    if args.figure:
-        import matplotlib
+    return table
 
-        matplotlib.use("Agg", force=True)
-        import matplotlib.pyplot as plt
 
-        from .plotting import draw_pile, plot_base_stress
+def _base_figure(pile) -> bytes:
+    """PNG bytes of the pile and its base stress (rendered before anything is written)."""
+    import matplotlib
 
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, constrained_layout=True)
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    from .plotting import draw_pile, plot_base_stress
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, constrained_layout=True)
+    try:
         draw_pile(a1, pile)
         a1.set_title(pile.history.description, fontsize=9)
         plot_base_stress(a2, pile, components=("szz", "sxz", "sxx"))
         a2.legend()
         a2.set_ylabel("base stress")
-        fig.savefig(args.figure, dpi=120)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=120)
+    finally:
         plt.close(fig)
-    if not math.isclose(fz, pile.weight, rel_tol=1e-9, abs_tol=1e-12):
-        raise InvalidInputError(f"internal check failed: base force {fz} != weight {pile.weight}.")
-    return table
+    return buf.getvalue()
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line on stderr with status 2, like every error."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see --help)\n")
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="raypile", description="Stresses in static sandpiles (light-ray Green functions)."
     )
     parser.add_argument("--version", action="version", version=f"raypile {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     g = sub.add_parser("gallery", help="render every gallery script to PNG")
     g.add_argument("--out", default="gallery_out", help="output folder (default: gallery_out)")
     g.add_argument("--only", default=None, help="render only scripts whose name contains this")
@@ -208,16 +279,25 @@ def main(argv=None) -> int:
         "Lengths in metres if --rho-g is in N/m^3 (stresses then in Pa).",
     )
     b.add_argument("polygon", help="WKT text, or a .wkt/.geojson/.json/.csv file")
-    b.add_argument("--closure", choices=["FPA", "BCC", "OSL"], default="FPA")
+    b.add_argument(
+        "--closure",
+        choices=["FPA", "BCC", "OSL"],
+        default=None,
+        help="closure of the normal parent pile (default FPA)",
+    )
     b.add_argument("--phi", type=float, default=30.0, help="angle of repose, degrees")
-    b.add_argument("--eta", type=float, default=None, help="OSL eta (with --closure OSL)")
+    b.add_argument(
+        "--eta", type=float, default=None, help="eta of --closure OSL, or of --history bin"
+    )
     b.add_argument(
         "--history",
         choices=["normal", "bin"],
         default="normal",
         help="normal: carved from a pile poured at --apex-x; bin: walls removed",
     )
-    b.add_argument("--apex-x", type=float, default=0.0, help="where the parent was poured")
+    b.add_argument(
+        "--apex-x", type=float, default=None, help="where the parent was poured (default 0)"
+    )
     b.add_argument(
         "--height",
         type=float,
@@ -244,6 +324,13 @@ def main(argv=None) -> int:
             print(f"{len(files)} figure(s) in {args.out}")
     except (RaypileError, OSError, ValueError, TypeError) as exc:
         print(f"raypile: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # still one line and status 2, but say it is ours
+        msg = " ".join(str(exc).split())
+        print(
+            f"raypile: internal error ({type(exc).__name__}): {msg}; please report it.",
+            file=sys.stderr,
+        )
         return 2
     return 0
 

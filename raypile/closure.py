@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ._validate import real_scalar
-from .errors import CoulombBoundsError, InputTypeError, InvalidInputError
+from .errors import AngleRangeError, CoulombBoundsError, InputTypeError, InvalidInputError
 from .material import Material
 from .medium import Interface, Medium
 
@@ -62,6 +62,20 @@ class IFE(Closure):
     """
 
     name = "IFE"
+    #: angles of repose (degrees) for which the IFE radial stress fields (2D and cones) are
+    #: solved and checked; the centre shooting loses its bracket outside them
+    PHI_RANGE = (6.0, 80.0)
+
+    def __init__(self, material: Material):
+        super().__init__(material)
+        lo, hi = self.PHI_RANGE
+        if not lo <= self.material.phi_deg <= hi:
+            raise AngleRangeError(
+                f"IFE is supported for angles of repose from {lo:g} to {hi:g} degrees, got "
+                f"phi = {self.material.phi_deg:g}: outside that range its radial stress "
+                "field cannot be found reliably. The linear closures (OSL, BCC, FPA) work "
+                "for any phi from 1 to 89 degrees."
+            )
 
     def _root(self, U):
         U = np.asarray(U, dtype=float)

@@ -15,6 +15,7 @@ there.
 
 from __future__ import annotations
 
+import os
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,7 +24,7 @@ import numpy as np
 
 from ._validate import choice, positive_scalar, real_scalar, two_columns
 from .closure import OSL, Closure
-from .errors import ConvergenceError, InvalidInputError
+from .errors import ConvergenceError, InputTypeError, InvalidInputError
 from .profile import _check, _derived, _evaluate, _ode_solution
 
 __all__ = [
@@ -311,10 +312,18 @@ def load_measurements(path):
     -------
     (r_over_R, pressure) : tuple of ndarray
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputTypeError(
+            f"path must be a file name (str or os.PathLike), got {type(path).__name__}."
+        )
     p = Path(path)
     if not p.is_file():
         raise InvalidInputError(f"{path}: no such file.")
-    a = two_columns(p.read_text(), str(path))
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise InvalidInputError(f"{path}: not a text (CSV) file.") from None
+    a = two_columns(text, str(path))
     if not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{path}: NaN or infinite values.")
     if np.any(a[:, 0] < 0):

@@ -19,6 +19,8 @@ __all__ = [
     "HistoryError",
     "InadmissibleShapeError",
     "ConvergenceError",
+    "SupportedRangeError",
+    "WeightBalanceError",
 ]
 
 
@@ -38,7 +40,15 @@ class NonFiniteInputError(InvalidInputError):
     """A NaN or infinite number was given."""
 
 
-class AngleRangeError(InvalidInputError):
+class SupportedRangeError(InvalidInputError):
+    """A value outside the range raypile computes to its stated accuracy.
+
+    The ranges (angles of repose, pile sizes, offsets from the origin) are listed in the
+    README under "Supported ranges" and in :mod:`raypile._validate`.
+    """
+
+
+class AngleRangeError(SupportedRangeError):
     """An angle lies outside the range the model accepts."""
 
 
@@ -86,5 +96,18 @@ class InadmissibleShapeError(InvalidInputError):
         self.side = side
 
 
-class ConvergenceError(RaypileError, ArithmeticError):
-    """A numerical solution (shooting, root finding) did not converge."""
+class ConvergenceError(RaypileError, ValueError, ArithmeticError):
+    """A numerical solution (shooting, root finding) did not converge.
+
+    Also a ``ValueError``: the inputs (closure, angle, grid) are ones the solver cannot
+    handle, and the message says which and what to try instead.
+    """
+
+
+class WeightBalanceError(RaypileError, ValueError, ArithmeticError):
+    """The base would not carry exactly the weight (to 1e-9): raypile refuses the result.
+
+    Every pile is checked when it is built, so a wrong answer is never returned. This
+    error means the shape defeats the engine's geometry (please report it with the
+    polygon's WKT); the message gives the mismatch.
+    """

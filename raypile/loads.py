@@ -17,18 +17,48 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString
 
-from ._validate import real_array, real_scalar
+from ._validate import polygon, real_array, real_scalar
 from .errors import InputTypeError, InvalidInputError, OutsideMaterialError
 from .green import trace_point
 from .stress import Stress
-from .strips import StripIntegrator
+from .strips import balanced_engine
 
 __all__ = ["PointLoad", "SurfaceLoad", "AreaLoad", "LoadResponse", "load_response"]
 
 
-def _finite_fields(obj, *names):
+def _finite_fields(obj, *names, nonnegative=()):
     for name in names:
-        object.__setattr__(obj, name, real_scalar(getattr(obj, name), name))
+        value = real_scalar(getattr(obj, name), f"{type(obj).__name__}.{name}")
+        if name in nonnegative and value < 0:
+            raise InvalidInputError(
+                f"{type(obj).__name__}.{name} = {value:g} is negative. Loads are downward "
+                "(compressive) forces: a cohesionless pile cannot carry a pull, so tension "
+                "loads are refused. To study removing weight, carve the pile instead."
+            )
+        object.__setattr__(obj, name, value)
+
+
+def as_loads(loads):
+    """A tuple of loads from one load, a sequence of loads, or nested sequences of them."""
+    if isinstance(loads, (PointLoad, SurfaceLoad, AreaLoad)):
+        return (loads,)
+    if loads is None:
+        return ()
+    if isinstance(loads, (str, bytes, dict)) or not hasattr(loads, "__iter__"):
+        raise InputTypeError(
+            "loads must be a PointLoad, SurfaceLoad or AreaLoad, or a sequence of them; "
+            f"got {type(loads).__name__} ({loads!r:.60})."
+        )
+    out = []
+    for item in loads:
+        out.extend(as_loads(item) if not isinstance(item, (int, float)) else [item])
+    for item in out:
+        if not isinstance(item, (PointLoad, SurfaceLoad, AreaLoad)):
+            raise InputTypeError(
+                "loads must be PointLoad, SurfaceLoad or AreaLoad, got "
+                f"{type(item).__name__} ({item!r:.60})."
+            )
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -40,7 +70,7 @@ class PointLoad:
     weight: float
 
     def __post_init__(self):
-        _finite_fields(self, "x", "y", "weight")
+        _finite_fields(self, "x", "y", "weight", nonnegative=("weight",))
 
 
 @dataclass(frozen=True)
@@ -53,7 +83,7 @@ class SurfaceLoad:
     q: float
 
     def __post_init__(self):
-        _finite_fields(self, "x0", "x1", "q")
+        _finite_fields(self, "x0", "x1", "q", nonnegative=("q",))
         if not self.x1 > self.x0:
             raise InvalidInputError(f"SurfaceLoad needs x0 < x1, got {self.x0} and {self.x1}.")
 
@@ -70,7 +100,8 @@ class AreaLoad:
     density: float
 
     def __post_init__(self):
-        _finite_fields(self, "density")
+        _finite_fields(self, "density", nonnegative=("density",))
+        object.__setattr__(self, "region", polygon(self.region, "AreaLoad.region"))
 
 
 @dataclass(frozen=True)
@@ -207,7 +238,7 @@ def load_response(pile, loads) -> LoadResponse:
     areas = []
     total = 0.0
     tol = pile._tol
-    for load in loads:
+    for load in as_loads(loads):
         if isinstance(load, PointLoad):
             if not shapely.intersects_xy(pile.polygon, load.x, load.y):
                 raise OutsideMaterialError(
@@ -223,9 +254,7 @@ def load_response(pile, loads) -> LoadResponse:
                 seg += _push_segment(pile.history, p, q, load.q * (q[0] - p[0]))
             total += load.weight
         elif isinstance(load, AreaLoad):
-            from .pile import _check_geometry
-
-            region = _check_geometry(load.region, "AreaLoad.region")
+            region = load.region
             outside = region.difference(pile.polygon).area
             if outside > 1e-9 * region.area:
                 raise OutsideMaterialError(
@@ -233,7 +262,7 @@ def load_response(pile, loads) -> LoadResponse:
                     "on material (intersect the region with pile.polygon)."
                 )
             region = region.intersection(pile.polygon)
-            areas.append((StripIntegrator(region, pile.history), load.density))
+            areas.append((balanced_engine(region, pile.history, "the area load"), load.density))
             total += load.density * region.area
         else:
             raise InputTypeError(

@@ -19,6 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._validate import integer, real_scalar
+from .closure import Closure
+from .errors import InputTypeError, InvalidInputError
 from .strips import rings_of
 
 __all__ = ["MarchResult", "march", "ConeMarchResult", "march_cone"]
@@ -83,6 +86,16 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     subsamples : int
         Sub-columns per cell used to integrate the weight source exactly in z.
     """
+    if not (hasattr(pile, "history") and hasattr(pile, "polygon")):
+        raise InputTypeError(f"march needs a raypile.Pile, got {type(pile).__name__}.")
+    nx = integer(nx, "nx (cells across the pile)", 8, 200_000)
+    cfl = real_scalar(cfl, "cfl")
+    if not 0.0 < cfl <= 1.0:
+        raise InvalidInputError(
+            f"cfl = {cfl:g} must lie in (0, 1]: the scheme is stable only for Courant numbers "
+            "up to 1 (0.9 is the default)."
+        )
+    subsamples = integer(subsamples, "subsamples", 1, 64)
     hist = pile.history
     minx, _, maxx, ymax = pile.polygon.bounds
     pad = 0.02 * (maxx - minx)
@@ -193,6 +206,17 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
     """
     from .cone import _secondary
 
+    if not isinstance(primary, Closure):
+        raise InputTypeError(
+            f"primary must be a raypile closure (IFE, BCC, FPA, OSL), got {type(primary).__name__}."
+        )
+    nr = integer(nr, "nr (cells across the base)", 8, 100_000)
+    cfl = real_scalar(cfl, "cfl")
+    if not 0.0 < cfl <= 0.5:
+        raise InvalidInputError(
+            f"cfl = {cfl:g} must lie in (0, 0.5]: the MUSCL-Rusanov scheme with SSP-RK2 is "
+            "stable only for Courant numbers up to 0.5 (0.4 is the default)."
+        )
     sec = _secondary(secondary, primary, mu_tilde)
     c = primary.material.c
     R = c * (1.0 + 0.04)

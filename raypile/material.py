@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ._validate import angle_deg
+from ._validate import phi_deg as _phi_deg
 
 __all__ = ["Material"]
 
@@ -20,7 +20,8 @@ class Material:
     Parameters
     ----------
     phi_deg : float
-        Angle of repose in degrees, ``0 < phi_deg < 90``.
+        Angle of repose in degrees, in the supported range ``1 <= phi_deg <= 89``
+        (:class:`~raypile.AngleRangeError` outside it).
 
     Attributes
     ----------
@@ -48,7 +49,7 @@ class Material:
     phi: float = field(init=False, repr=False)
 
     def __post_init__(self):
-        phi_deg = angle_deg(self.phi_deg, "phi_deg (angle of repose)", 0.0, 90.0)
+        phi_deg = _phi_deg(self.phi_deg)
         object.__setattr__(self, "phi_deg", phi_deg)
         object.__setattr__(self, "phi", math.radians(phi_deg))
 

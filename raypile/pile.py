@@ -12,56 +12,32 @@ import math
 
 import numpy as np
 import shapely
-from shapely.geometry import MultiPolygon, Polygon
-from shapely.geometry.base import BaseGeometry
 
 from . import shapes
-from ._validate import angle_deg, positive_scalar, real_array, real_scalar
+from ._validate import angle_deg, extent, length, positive_scalar, real_array, real_scalar
+from ._validate import polygon as _check_geometry
 from .closure import BCC, OSL, Closure
 from .errors import (
+    CoulombBoundsError,
     HistoryError,
     InadmissibleShapeError,
     InputTypeError,
-    InvalidGeometryError,
     InvalidInputError,
     OutsideMaterialError,
+    SupportedRangeError,
 )
 from .green import Rays, trace_point
 from .history import History
+from .loads import PointLoad, as_loads, load_response
 from .material import Material
 from .medium import Medium
 from .stress import Stress, psi, upsilon
-from .strips import StripIntegrator, rings_of
+from .strips import balanced_engine, rings_of
 
 __all__ = ["Pile"]
 
 #: relative tolerance (of the pile's size) for touching the parent outline and the base
 GEOMETRY_RTOL = 1e-9
-
-
-def _check_geometry(polygon, what="polygon"):
-    if not isinstance(polygon, BaseGeometry):
-        raise InputTypeError(
-            f"{what} must be a shapely Polygon or MultiPolygon, got {type(polygon).__name__}."
-        )
-    if not isinstance(polygon, (Polygon, MultiPolygon)):
-        raise InputTypeError(
-            f"{what} must be a Polygon or MultiPolygon, got a {polygon.geom_type}; "
-            "a pile is a region of material."
-        )
-    if polygon.is_empty:
-        raise InvalidGeometryError(f"{what} is empty: there is no material.")
-    coords = shapely.get_coordinates(polygon)
-    if not np.all(np.isfinite(coords)):
-        raise InvalidGeometryError(f"{what} has NaN or infinite coordinates.")
-    if not shapely.is_valid(polygon):
-        raise InvalidGeometryError(
-            f"{what} is not a valid polygon: {shapely.is_valid_reason(polygon)}. "
-            "Repair it explicitly (e.g. shapely.make_valid) if that is what you mean."
-        )
-    if polygon.area == 0.0:
-        raise InvalidGeometryError(f"{what} has zero area: there is no material.")
-    return polygon
 
 
 def _free_edges(geom, xc, tol):
@@ -119,8 +95,18 @@ class Pile:
         self.outline = self.polygon if outline is None else outline
         #: ``(apex_x, height, c)`` of the normal pile this one was carved from, if any
         self.parent = parent
+        size = extent(self.polygon.bounds, "the pile's polygon")
+        if history.interfaces:  # the engine works relative to the centreline
+            minx, miny, maxx, maxy = self.polygon.bounds
+            xc = history.interfaces[0]
+            extent((min(minx, xc), miny, max(maxx, xc), maxy), "the pile with its centreline")
+        if not 0.0 < self.rho_g * self.polygon.area < math.inf:
+            raise SupportedRangeError(
+                f"rho_g = {self.rho_g:g} times the area {self.polygon.area:.3g} is not a finite "
+                "positive weight; choose units in which both are moderate."
+            )
         minx, miny, maxx, maxy = self.polygon.bounds
-        self._tol = GEOMETRY_RTOL * max(maxx - minx, maxy - miny, 1e-300)
+        self._tol = GEOMETRY_RTOL * size
         if miny < -self._tol:
             raise OutsideMaterialError(
                 f"the polygon reaches y = {miny:g}, below the base y = 0; piles rest on y = 0."
@@ -131,7 +117,7 @@ class Pile:
                 "its weight would have nowhere to go. Extend it down to y = 0."
             )
         self._check_admissible()
-        self._engine = StripIntegrator(self.polygon, history)
+        self._engine = balanced_engine(self.polygon, history, "the pile")
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -141,7 +127,7 @@ class Pile:
         Its flanks are at the angle of repose; base on ``y = 0``, apex at ``(apex_x, height)``.
         """
         history = History.normal(closure, apex_x)
-        height = positive_scalar(height, "height")
+        height = length(height, "height")
         parent = (history.interfaces[0], height, closure.material.c)
         tri = shapes.parent_triangle(*parent)
         return cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
@@ -156,8 +142,22 @@ class Pile:
         shape that remains.
         """
         if not isinstance(material, Material):
-            raise InputTypeError("material must be a raypile.Material.")
-        medium = BCC(material).right_medium if eta is None else Medium(eta, 0.0)
+            raise InputTypeError(
+                f"material must be a raypile.Material, got {type(material).__name__}."
+            )
+        if eta is None:
+            medium = BCC(material).right_medium
+        else:
+            eta = real_scalar(eta, "eta")
+            lo, hi = material.eta_min, material.eta_max
+            if not lo * (1 - 1e-12) <= eta <= hi * (1 + 1e-12):
+                raise CoulombBoundsError(
+                    f"bin eta = {eta:g} violates the Coulomb bounds for phi = "
+                    f"{material.phi_deg:g} deg: need {lo:.6g} <= eta <= {hi:.6g} (Rankine's "
+                    "coefficients); outside them the material yields wherever the shear "
+                    "vanishes."
+                )
+            medium = Medium(eta, 0.0)
         hist = History.uniform(medium, material, f"filled into a bin, walls removed ({medium!r})")
         return cls(polygon, hist, rho_g=rho_g)
 
@@ -344,9 +344,8 @@ class Pile:
             the base, which have no value at a point: use :meth:`load_response` for them.
         """
         x = real_array(x, "x")
+        loads = as_loads(loads)
         if loads:
-            from .loads import PointLoad
-
             if any(isinstance(ld, PointLoad) for ld in loads):
                 raise InvalidInputError(
                     "a point load puts delta functions on the base; get them from "
@@ -361,7 +360,7 @@ class Pile:
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
-        szz, sxz, sxx = StripIntegrator(region, self.history).evaluate(x)
+        szz, sxz, sxx = balanced_engine(region, self.history, "sources").evaluate(x)
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
@@ -398,11 +397,8 @@ class Pile:
 
     def base_force(self):
         """``(int szz dx, int sxz dx)`` over the base, integrated exactly piece by piece."""
-        b = self.base_breakpoints()
-        mid = 0.5 * (b[1:] + b[:-1])
-        szz, sxz, _ = self._engine.evaluate(mid)  # direct evaluation, not the table
-        w = np.diff(b) * self.rho_g
-        return float(np.sum(w * szz)), float(np.sum(w * sxz))
+        fz, fx = self._engine.force()  # direct evaluation, not the table
+        return self.rho_g * fz, self.rho_g * fx
 
     def load_response(self, *loads):
         """Base response to external loads, superposed on nothing (add ``base_stress``).
@@ -417,9 +413,7 @@ class Pile:
             Its ``base_stress(x)`` is the distributed part; point loads give delta forces
             (``delta_x``, ``delta_force``); ``force(x0, x1)`` integrates everything exactly.
         """
-        from .loads import load_response
-
-        return load_response(self, loads)
+        return load_response(self, as_loads(loads))
 
     def green(self, x0, y0) -> Rays:
         """Rays of a unit point weight at ``(x0, y0)`` inside the pile (Fig. 5a)."""

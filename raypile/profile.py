@@ -261,6 +261,14 @@ class _RSF:
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
                 return self._solve(rhs, span, y0, events, rtol)
+            except ValueError as exc:  # scipy's event root finder on a ragged trajectory
+                raise ConvergenceError(
+                    f"the RSF integration of {self.cl.name} (phi = "
+                    f"{self.cl.material.phi_deg:g} deg) broke down between S = {span[0]:.4g} "
+                    f"and {span[1]:.4g} ({exc}); no regular radial stress field was found."
+                    + IFE_HINT
+                    * (self.cl.name == "IFE")
+                ) from None
             except _Stalled:
                 hint = (
                     "; rp.march_cone solves the cone's stress equations directly"
@@ -286,6 +294,9 @@ class _RSF:
                 dense_output=True,
                 events=list(events),
             )
+
+
+IFE_HINT = " The IFE shooter is checked for angles of repose between 10 and 80 degrees."
 
 
 def _event(fun):

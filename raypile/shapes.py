@@ -12,7 +12,7 @@ import math
 from shapely.geometry import Polygon, box
 
 from ._validate import angle_deg, positive_scalar, real_scalar
-from .errors import InvalidInputError
+from .errors import InputTypeError, InvalidInputError
 
 __all__ = [
     "parent_triangle",
@@ -99,17 +99,26 @@ def terraced(a, H, c, levels, bench):
     back by ``bench`` (faces parallel to the parent flanks, benches horizontal).
     """
     bench = positive_scalar(bench, "bench")
+    if isinstance(levels, (str, bytes)) or not hasattr(levels, "__iter__"):
+        raise InputTypeError(f"levels must be a sequence of heights, got {levels!r}.")
     ys = sorted(real_scalar(y, "level") for y in levels)
     if not ys or ys[0] <= 0 or ys[-1] >= H:
-        raise InvalidInputError(f"terrace levels must lie strictly between 0 and {H:g}.")
+        raise InvalidInputError(
+            f"terrace levels {ys} must be non-empty and lie strictly between 0 and {H:g}."
+        )
+    if len(set(ys)) != len(ys):
+        raise InvalidInputError(f"terrace levels {ys} repeat a level; give each once.")
     pts = [(a + c * H, 0.0)]
-    k = 0
-    for y in ys:
+    for k, y in enumerate(ys):
         x = a + c * (H - y) - k * bench
         if x - bench <= a:
-            break
+            raise InvalidInputError(
+                f"bench = {bench:g} is too wide: at level {y:g} the face is only "
+                f"{x - a:.4g} from the centreline, so the bench would cut through the whole "
+                "pile. Use narrower benches or fewer, lower levels."
+            )
         pts += [(x, y), (x - bench, y)]
-        k += 1
+    k = len(ys)
     y_top = H - k * bench / c
     if y_top <= pts[-1][1]:
         raise InvalidInputError("the benches are too wide: nothing is left above the last one.")

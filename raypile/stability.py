@@ -10,9 +10,9 @@ import numpy as np
 import shapely
 from scipy.optimize import brentq
 
-from ._validate import angle_deg, choice
+from ._validate import angle_deg, choice, integer
 from .closure import FPA, OSL
-from .errors import ConvergenceError, InputTypeError
+from .errors import ConvergenceError, InputTypeError, InvalidInputError
 from .material import Material
 from .strips import rings_of
 
@@ -76,7 +76,14 @@ def _surface_samples(pile, per_edge=25):
 
 
 def stability(pile, n=150) -> Stability:
-    """Evaluate ``Upsilon`` on an ``n x n`` grid and just inside every free surface."""
+    """Evaluate ``Upsilon`` on an ``n x n`` grid and just inside every free surface.
+
+    ``n`` (an integer from 2 to 5000) sets the grid; the free surfaces are sampled in
+    any case, so even a coarse grid finds yield that starts at the surface.
+    """
+    if not (hasattr(pile, "stress") and hasattr(pile, "polygon")):
+        raise InputTypeError(f"stability needs a raypile.Pile, got {type(pile).__name__}.")
+    n = integer(n, "n (grid points per direction)", 2, 5000)
     minx, _, maxx, maxy = pile.polygon.bounds
     gx, gy = np.meshgrid(np.linspace(minx, maxx, n), np.linspace(0.0, maxy, n))
     scale = pile.rho_g * max(maxy, 1e-300)
@@ -112,23 +119,42 @@ def stability(pile, n=150) -> Stability:
     return Stability(stable, umax, where, frac, gx, gy, ups, verdict)
 
 
-def _max_upsilon_selfsimilar(pile, n=4001):
-    """Max Upsilon of a pile whose stress is self-similar about its apex: sample the base."""
+def _max_upsilon_selfsimilar(pile):
+    """Max Upsilon of a pile whose stress is self-similar about its apex: sample the base.
+
+    The base stress is exactly linear between breakpoints, so each piece is sampled at its
+    middle and just inside both ends (the one-sided limits at the kinks). Where the stress
+    vanishes at an end (a foot of a free surface) the end sample is mere rounding noise; but
+    there the whole piece is proportional to the distance from the foot and Upsilon is
+    constant on it, so the middle sample already holds its value.
+    """
     b = pile.base_breakpoints()
-    lo, hi = b[0], b[-1]
-    w = hi - lo
-    # near the feet the stress is linear, so Upsilon there equals its limit at the surface
-    x = np.concatenate([np.linspace(lo, hi, n), b - 1e-6 * w, b + 1e-6 * w])
-    x = x[(x >= lo + 1e-6 * w) & (x <= hi - 1e-6 * w)]
+    w = np.diff(b)
+    d = 1e-9 * w
+    x = np.concatenate([b[:-1] + 0.5 * w, b[:-1] + d, b[1:] - d])
     st = pile.base_stress(x)
-    ups = st.upsilon(pile.material.phi_deg)
-    return float(np.nanmax(np.where(np.isnan(ups), -1.0, ups)))
+    P = st.P.reshape(3, -1)
+    ups = st.upsilon(pile.material.phi_deg).reshape(3, -1)
+    live = P > 1e-6 * np.max(P[0])  # P of each end against the largest middle value
+    live[1:] &= P[1:] > 1e-6 * P[0]
+    return float(np.max(np.where(live & ~np.isnan(ups), ups, -1.0)))
 
 
-def _material(phi_deg):
-    if isinstance(phi_deg, Material):
-        return phi_deg
-    return Material(phi_deg)
+def _material(phi_deg, closure=None, needs_linear=True):
+    """The material of ``phi_deg`` (degrees or a Material), checked against ``closure``."""
+    m = phi_deg if isinstance(phi_deg, Material) else Material(phi_deg)
+    if closure is not None:
+        if not isinstance(closure, OSL if needs_linear else object):
+            raise InputTypeError(
+                f"closure must be a linear closure (OSL, BCC, FPA), got {type(closure).__name__}."
+            )
+        if closure.material.phi_deg != m.phi_deg:
+            raise InvalidInputError(
+                f"phi_deg = {m.phi_deg:g} but the closure {closure!r} is for phi = "
+                f"{closure.material.phi_deg:g} deg; give one angle (pass the closure's own "
+                "material, or leave closure out)."
+            )
+    return m
 
 
 def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
@@ -149,7 +175,7 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     from .pile import Pile
 
     choice(method, "method", {"closed", "engine"})
-    m = _material(phi_deg)
+    m = _material(phi_deg, closure)
     if method == "closed":
         if closure is not None and not isinstance(closure, FPA):
             raise InputTypeError(
@@ -158,8 +184,6 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
         psi = m.psi
         return math.degrees(psi - math.atan(math.tan(psi) ** 3))
     closure = FPA(m) if closure is None else closure
-    if not isinstance(closure, OSL):
-        raise InputTypeError("beta_max(method='engine') needs a linear closure (OSL, BCC, FPA).")
     parent = Pile.normal(closure, 1.0)
     # the face must not shed the left medium's inward ray: beta < atan(1/v_plus)
     b_adm = math.degrees(math.atan(1.0 / closure.left_medium.v_plus))
@@ -167,7 +191,8 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     def excess(beta):
         return _max_upsilon_selfsimilar(parent.one_sided(beta)) - 1.0 - _ROOT_TOL
 
-    lo, hi = 1.0, min(b_adm, m.phi_deg) - 1e-9
+    hi = min(b_adm, m.phi_deg) * (1.0 - 1e-9)
+    lo = min(1.0, 0.5 * hi)
     if excess(hi) <= 0:
         return hi
     if excess(lo) > 0:
@@ -186,7 +211,7 @@ def tilted_repose(phi_deg, t_deg, *, closure=None) -> float:
     """
     from .pile import Pile
 
-    m = _material(phi_deg)
+    m = _material(phi_deg, closure)
     t = angle_deg(t_deg, "t_deg", 0.0, 90.0 - m.phi_deg, lo_open=False)
     closure = FPA(m) if closure is None else closure
 

@@ -12,12 +12,37 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._validate import angle_deg
+from .errors import InputTypeError, InvalidInputError
+
 __all__ = ["Stress", "upsilon", "psi", "mohr"]
+
+
+def _components(szz, sxz, sxx):
+    """The three components as float arrays of one broadcast shape (NaN allowed: a pile's
+    stress is NaN outside its material)."""
+    out = []
+    for name, a in (("szz", szz), ("sxz", sxz), ("sxx", sxx)):
+        if isinstance(a, (str, bytes)) or a is None:
+            raise InputTypeError(f"{name} must be a number or an array, got {a!r:.60}.")
+        arr = np.asarray(a)
+        if arr.dtype.kind not in "fiu":
+            raise InputTypeError(
+                f"{name} must be real numbers, got an array of dtype {arr.dtype} "
+                "(complex, boolean or object values are not stresses)."
+            )
+        out.append(arr.astype(float))
+    try:
+        return np.broadcast_arrays(*out)
+    except ValueError:
+        raise InvalidInputError(
+            f"szz, sxz and sxx must broadcast to one shape; got {[a.shape for a in out]}."
+        ) from None
 
 
 def mohr(szz, sxz, sxx):
     """Mean stress ``P`` and Mohr radius ``R`` (eq. (eqPRPsitosigma))."""
-    szz, sxz, sxx = (np.asarray(a, dtype=float) for a in (szz, sxz, sxx))
+    szz, sxz, sxx = _components(szz, sxz, sxx)
     return 0.5 * (szz + sxx), np.hypot(0.5 * (szz - sxx), sxz)
 
 
@@ -28,6 +53,7 @@ def upsilon(szz, sxz, sxx, phi_deg):
     or zero with a non-zero Mohr radius, the result is ``inf``. Where the stress vanishes
     altogether (a free surface, outside the material) it is NaN.
     """
+    phi_deg = angle_deg(phi_deg, "phi_deg", 0.0, 90.0)
     p, r = mohr(szz, sxz, sxx)
     with np.errstate(invalid="ignore", divide="ignore"):
         out = r / (p * np.sin(np.radians(phi_deg)))
@@ -37,7 +63,7 @@ def upsilon(szz, sxz, sxx, phi_deg):
 
 def psi(szz, sxz, sxx):
     """Angle (degrees) of the major principal axis to the downward vertical."""
-    szz, sxz, sxx = (np.asarray(a, dtype=float) for a in (szz, sxz, sxx))
+    szz, sxz, sxx = _components(szz, sxz, sxx)
     ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
     return np.where(ang <= -90.0, ang + 180.0, ang)
 

@@ -20,10 +20,14 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon, box
 from shapely.geometry.polygon import orient
 
+from .errors import WeightBalanceError
 from .history import History
 from .medium import Medium
 
-__all__ = ["Chord", "StripIntegrator", "rings_of"]
+__all__ = ["Chord", "StripIntegrator", "balanced_engine", "rings_of"]
+
+#: the base must carry the weight (and no net shear) to this fraction of the weight
+WEIGHT_RTOL = 1e-9
 
 
 def _polygons(geom):
@@ -46,6 +50,11 @@ def rings_of(geom):
     return rings
 
 
+#: breakpoints of one ray family closer than this fraction of the family's offset span are
+#: one breakpoint: an edge between them is parallel to the family up to rounding
+SNAP_RTOL = 1e-11
+
+
 class Chord:
     """Vertical extent ``h(u)`` of the lines ``x = u - v y`` inside a polygon.
 
@@ -60,60 +69,85 @@ class Chord:
     Notes
     -----
     Walking up a line, the boundary is entered where an edge has ``du > 0`` and left where
-    ``du < 0``; ``h = sum(exits y) - sum(entries y)``. Each edge contributes a linear function
-    of ``u`` on its offset range, accumulated with difference arrays over the sorted
-    breakpoints in ``O((n) log n)``. ``h`` is exact; it may jump where an edge is parallel to
-    the family.
+    ``du < 0``; ``h = sum(exits y) - sum(entries y)``, linear in ``u`` between the vertices'
+    offsets. Offsets closer than ``SNAP_RTOL`` of the offset span are merged into one
+    breakpoint, so an edge parallel to the family up to rounding contributes a clean jump
+    instead of a slope of ``1/rounding`` (which would destroy the table). The table holds the
+    one-sided limits ``h(b-)`` and ``h(b+)`` at every breakpoint, each summed from the edges
+    that span it, evaluated locally on the edge: no long running sums, so no cancellation.
+    The cost is the number of (edge, spanned breakpoint) pairs, a few per breakpoint for
+    piles; ``h`` is exact to rounding and may jump only where an edge is parallel to the
+    family.
     """
 
     def __init__(self, rings, v: float):
-        self.v = float(v)
+        self.v = v = float(v)
+        rings = [np.asarray(r, dtype=float) for r in rings if len(r) > 3]
         if rings:
-            pts = [(r[:-1], r[1:]) for r in rings if len(r) > 1]
-            a = np.concatenate([p[0] for p in pts])
-            b = np.concatenate([p[1] for p in pts])
+            verts = [r[:-1] for r in rings]
+            nxt = []
+            start = 0
+            for r in verts:
+                n = len(r)
+                nxt.append(start + (np.arange(n) + 1) % n)
+                start += n
+            xy = np.concatenate(verts)
+            ib = np.concatenate(nxt)
         else:
-            a = b = np.zeros((0, 2))
-        ua = a[:, 0] + v * a[:, 1]
-        ub = b[:, 0] + v * b[:, 1]
-        du = ub - ua
-        keep = du != 0.0
-        ua, ub, du = ua[keep], ub[keep], du[keep]
-        ya, yb = a[keep, 1], b[keep, 1]
-        sgn = -np.sign(du)
-        beta = sgn * (yb - ya) / du
-        alpha = sgn * ya - beta * ua
-        breaks = np.unique(np.concatenate([ua, ub]))
-        lo = np.searchsorted(breaks, np.minimum(ua, ub))
-        hi = np.searchsorted(breaks, np.maximum(ua, ub))
-        da = np.zeros(breaks.size + 1)
-        db = np.zeros(breaks.size + 1)
-        np.add.at(da, lo, alpha)
-        np.add.at(da, hi, -alpha)
-        np.add.at(db, lo, beta)
-        np.add.at(db, hi, -beta)
+            xy = np.zeros((0, 2))
+            ib = np.zeros(0, dtype=int)
+        u = xy[:, 0] + v * xy[:, 1]
+        y = xy[:, 1]
+        if u.size:
+            order = np.argsort(u, kind="stable")
+            su = u[order]
+            tol = SNAP_RTOL * max(su[-1] - su[0], np.max(np.abs(su)) * 1e-5, 1e-300)
+            new = np.concatenate([[True], np.diff(su) > tol])
+            cid_sorted = np.cumsum(new) - 1
+            breaks = su[new]
+            cid = np.empty(u.size, dtype=int)
+            cid[order] = cid_sorted
+        else:
+            breaks = np.zeros(0)
+            cid = np.zeros(0, dtype=int)
+        ca, cb = cid, cid[ib]
+        keep = ca != cb  # edges parallel to the family (up to rounding) only make a jump
+        ca, cb = ca[keep], cb[keep]
+        ya, yb = y[keep], y[ib][keep]
+        sgn = np.where(cb > ca, -1.0, 1.0)  # du > 0 enters the material, du < 0 leaves it
+        lo, hi = np.minimum(ca, cb), np.maximum(ca, cb)
+        y_lo = np.where(cb > ca, ya, yb)
+        y_hi = np.where(cb > ca, yb, ya)
+        m = breaks.size
+        counts = hi - lo + 1
+        edge = np.repeat(np.arange(lo.size), counts)
+        offs = np.concatenate([[0], np.cumsum(counts)[:-1]]) if lo.size else np.zeros(0, int)
+        k = lo[edge] + (np.arange(edge.size) - offs[edge])
+        t = (breaks[k] - breaks[lo[edge]]) / (breaks[hi[edge]] - breaks[lo[edge]])
+        val = sgn[edge] * (y_lo[edge] + t * (y_hi[edge] - y_lo[edge]))
+        plus = k < hi[edge]  # contributes to h just right of breaks[k]
+        minus = k > lo[edge]  # ... and just left of it
         self.breaks = breaks
-        n = max(breaks.size - 1, 0)
-        # padded so that searchsorted's 0 (left of all) and len(breaks) (right) give h = 0
-        self.alpha = np.zeros(n + 2)
-        self.beta = np.zeros(n + 2)
-        self.alpha[1 : n + 1] = np.cumsum(da)[:n]
-        self.beta[1 : n + 1] = np.cumsum(db)[:n]
-        # h is continuous unless an edge is parallel to the family; then it jumps
-        left = self.alpha[:-1] + self.beta[:-1] * breaks
-        right = self.alpha[1:] + self.beta[1:] * breaks
-        scale = float(np.max(np.abs(right), initial=0.0))
-        self.continuous = breaks.size >= 2 and bool(
-            np.all(np.abs(right - left) <= 1e-12 * max(scale, 1e-300))
+        self.h_right = np.bincount(k[plus], weights=val[plus], minlength=m)[:m]
+        self.h_left = np.bincount(k[minus], weights=val[minus], minlength=m)[:m]
+        scale = float(np.max(np.abs(self.h_right), initial=0.0))
+        self.continuous = m >= 2 and bool(
+            np.all(np.abs(self.h_right - self.h_left) <= 1e-12 * max(scale, 1e-300))
         )
-        self.values = right
 
     def __call__(self, u):
         u = np.asarray(u, dtype=float)
+        b = self.breaks
+        if b.size < 2:
+            return np.zeros(u.shape)
         if self.continuous:
-            return np.interp(u, self.breaks, self.values, left=0.0, right=0.0)
-        k = np.searchsorted(self.breaks, u, side="right")
-        return self.alpha[k] + self.beta[k] * u
+            return np.interp(u, b, self.h_right, left=0.0, right=0.0)
+        k = np.searchsorted(b, u, side="right") - 1
+        inside = (k >= 0) & (k < b.size - 1)
+        kk = np.clip(k, 0, b.size - 2)
+        t = (u - b[kk]) / (b[kk + 1] - b[kk])
+        h = self.h_right[kk] + t * (self.h_left[kk + 1] - self.h_right[kk])
+        return np.where(inside, h, 0.0)
 
 
 class _Side:
@@ -174,19 +208,30 @@ class StripIntegrator:
 
     The geometry is split at the interface; each side is tabulated once. Left-side points
     are evaluated in a mirror image so that one kernel serves both sides.
+
+    All tables live in local, scaled coordinates: the interface (or the middle of the
+    footprint) at ``x = 0`` and the pile's size ``L`` as the unit of length. Stress scales
+    with ``L``, so the same relative accuracy holds for piles of any size and at any
+    position (within the ranges of :mod:`raypile._validate`).
     """
 
     def __init__(self, geom, history: History):
         self.history = history
         iface = history.interface
+        minx, miny, maxx, maxy = geom.bounds
+        self.scale = L = max(maxx - minx, maxy - miny, 1e-300)
+        to_local = lambda g, x0: shapely.affinity.scale(  # noqa: E731
+            shapely.affinity.translate(g, -x0, 0.0), 1.0 / L, 1.0 / L, origin=(0.0, 0.0)
+        )
         if iface is None:
-            self.xc = 0.0
-            self.sides = {"all": _Side(history.media[0], None, rings_of(geom), None, 0, 0)}
+            self.xc = 0.5 * (minx + maxx)
+            local = to_local(geom, self.xc)
+            self.sides = {"all": _Side(history.media[0], None, rings_of(local), None, 0, 0)}
             return
         self.xc = xc = iface.x
-        # work in local coordinates with the interface at exactly x = 0, so that the
-        # clipping box and vertices on the interface agree to the last bit
-        local = shapely.affinity.translate(geom, -xc, 0.0)
+        # the interface at exactly x = 0, so that the clipping box and vertices on the
+        # interface agree to the last bit
+        local = to_local(geom, xc)
         minx, miny, maxx, maxy = local.bounds
         pad = 1.0 + (maxx - minx) + (maxy - miny)
         right = shapely.intersection(local, box(0.0, miny - pad, max(maxx, 0.0) + pad, maxy + pad))
@@ -219,54 +264,88 @@ class StripIntegrator:
 
         ``y=None`` evaluates on the base ``y = 0``.
         """
-        x = np.asarray(x, dtype=float)
+        L = self.scale
+        x = (np.asarray(x, dtype=float) - self.xc) / L
         if y is not None:
-            x, y = np.broadcast_arrays(x, np.asarray(y, dtype=float))
+            x, y = np.broadcast_arrays(x, np.asarray(y, dtype=float) / L)
         if "all" in self.sides:
-            return self.sides["all"].evaluate(x - self.xc, y)
+            return tuple(L * s for s in self.sides["all"].evaluate(x, y))
         szz = np.empty(x.shape)
         sxz = np.empty(x.shape)
         sxx = np.empty(x.shape)
-        right = x >= self.xc
+        right = x >= 0.0
         for name, mask, sign in (("right", right, 1.0), ("left", ~right, -1.0)):
             if not mask.any():
                 continue
-            xs = sign * (x[mask] - self.xc)
+            xs = sign * x[mask]
             a, b, c = self.sides[name].evaluate(xs, None if y is None else y[mask])
-            szz[mask], sxz[mask], sxx[mask] = a, sign * b, c
+            szz[mask], sxz[mask], sxx[mask] = L * a, sign * L * b, L * c
         return szz, sxz, sxx
 
     def base_table(self):
-        """Exact piecewise-linear table of the base stress: ``(breaks, alpha, beta)``.
+        """Exact piecewise-linear table of the base stress: ``(breaks, start, slope)``.
 
-        Between consecutive breakpoints every component is ``alpha[k] + beta[k] x`` (three
-        rows: szz, sxz, sxx; index 0 and the last index are the zero stress off the pile).
-        The coefficients come from exact evaluations at two interior points of each piece.
+        On piece ``k`` (from ``breaks[k-1]`` to ``breaks[k]``) every component is
+        ``start[:, k] + slope[:, k] * (x - breaks[k-1])`` (three rows: szz, sxz, sxx; index
+        0 and the last index are the zero stress off the pile). The coefficients come from
+        exact evaluations at two interior points of each piece, and are kept relative to the
+        piece's start so that no precision is lost to the pile's offset.
         """
         if getattr(self, "_table", None) is None:
             b = self.base_breakpoints()
             lo, hi = b[:-1], b[1:]
-            x1, x2 = lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0
+            w = hi - lo
+            x1, x2 = lo + w / 3.0, lo + 2.0 * w / 3.0
             s1 = np.array(self.evaluate(x1))
             s2 = np.array(self.evaluate(x2))
             dx = x2 - x1
             wide = dx > 0  # a piece narrower than rounding is taken as constant
-            beta = np.where(wide, (s2 - s1) / np.where(wide, dx, 1.0), 0.0)
-            alpha = s1 - beta * x1
+            slope = np.where(wide, (s2 - s1) / np.where(wide, dx, 1.0), 0.0)
+            start = s1 - slope * (x1 - lo)
             pad = np.zeros((3, 1))
-            self._table = (b, np.hstack([pad, alpha, pad]), np.hstack([pad, beta, pad]))
+            self._table = (b, np.hstack([pad, start, pad]), np.hstack([pad, slope, pad]))
         return self._table
 
     def evaluate_base(self, x):
         """Base stress from :meth:`base_table`: one search for all three components."""
-        b, alpha, beta = self.base_table()
+        b, start, slope = self.base_table()
         k = np.searchsorted(b, x, side="right")
-        return tuple(alpha[i][k] + beta[i][k] * x for i in range(3))
+        x0 = np.concatenate([[0.0], b])[k]
+        return tuple(start[i][k] + slope[i][k] * (x - x0) for i in range(3))
 
     def base_breakpoints(self):
         """Sorted x positions on ``y = 0`` between which the base stress is linear."""
+        L = self.scale
         if "all" in self.sides:
-            return np.unique(self.sides["all"].breakpoints_base() + self.xc)
-        r = self.sides["right"].breakpoints_base() + self.xc
-        left = self.xc - self.sides["left"].breakpoints_base()
+            return np.unique(L * self.sides["all"].breakpoints_base() + self.xc)
+        r = L * self.sides["right"].breakpoints_base() + self.xc
+        left = self.xc - L * self.sides["left"].breakpoints_base()
         return np.unique(np.concatenate([r, left, [self.xc]]))
+
+    def force(self):
+        """``(int szz dx, int sxz dx)`` over the base, exactly (midpoint rule on each linear
+        piece, by direct evaluation rather than from the table)."""
+        b = self.base_breakpoints()
+        mid = 0.5 * (b[1:] + b[:-1])
+        szz, sxz, _ = self.evaluate(mid)
+        w = np.diff(b)
+        return float(np.sum(w * szz)), float(np.sum(w * sxz))
+
+
+def balanced_engine(geom, history, what):
+    """The strip integrator of ``geom``, checked: its base carries exactly its weight.
+
+    Force balance is an invariant of the ray construction, so a violation means the geometry
+    defeated the engine; the result is refused rather than returned (no silent weight loss).
+    """
+    engine = StripIntegrator(geom, history)
+    fz, fx = engine.force()
+    area = float(geom.area)
+    if not (abs(fz - area) <= WEIGHT_RTOL * area and abs(fx) <= WEIGHT_RTOL * area):
+        raise WeightBalanceError(
+            f"internal check failed for {what}: the base would carry {fz / area:.12g} of "
+            f"the weight with a net shear of {fx / area:.3g} of it (tolerance "
+            f"{WEIGHT_RTOL:g}). raypile refuses to return this result; please report it "
+            f"with the polygon: {shapely.to_wkt(geom, rounding_precision=17)[:2000]}"
+        )
+    return engine

@@ -9,6 +9,7 @@ from strategies import carved_piles
 
 import raypile as rp
 from raypile.medium import Interface
+from raypile.strips import StripIntegrator
 
 SAND = rp.Material(30)
 
@@ -39,14 +40,21 @@ def test_asymmetric_pile_matches_finite_volumes(closure):
 
 
 def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
-    """The check can fail: with R and T swapped the rays disagree with the PDE by ~10%."""
+    """The check can fail: with R and T swapped the rays disagree with the PDE by ~10%.
+
+    The force-balance invariant catches the swap too (a net base shear of 5% of the weight),
+    so a pile with swapped coefficients cannot even be built; the raw engine shows the PDE
+    disagreement."""
     pile = _fig11(rp.FPA(SAND))
     res = rp.march(pile, nx=800)
     good = _l1(res, pile)[0]
     original = Interface.coefficients
     monkeypatch.setattr(Interface, "coefficients", lambda self, side: original(self, side)[::-1])
-    swapped = pile.carve(pile.polygon)  # rebuilt with the patched coefficients
-    bad = _l1(res, swapped)[0]
+    with pytest.raises(rp.WeightBalanceError, match="net shear"):
+        pile.carve(pile.polygon)  # rebuilt with the patched coefficients
+    szz = StripIntegrator(pile.polygon, pile.history).evaluate(res.x)[0]
+    exact = pile.base_stress(res.x).szz
+    bad = np.sum(np.abs(res.szz - szz)) / np.sum(np.abs(exact))
     assert good < 1e-3 and bad > 0.05
 
 
