@@ -35,14 +35,18 @@ OFFSET_MAX = 1e6
 
 def real_scalar(value, name):
     """Return ``value`` as a finite float or raise with a message naming ``name``."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu":
+        value = value.item()
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
-        if isinstance(value, np.ndarray) and value.ndim == 0:
-            value = value.item()
-        else:
-            raise InputTypeError(
-                f"{name} must be a real number, got {type(value).__name__} ({value!r})."
-            )
-    value = float(value)
+        raise InputTypeError(
+            f"{name} must be a real number, got {type(value).__name__} ({value!r:.60})."
+        )
+    try:
+        value = float(value)
+    except OverflowError:
+        raise NonFiniteInputError(
+            f"{name} is too large for a float ({len(str(value))} digits)."
+        ) from None
     if not np.isfinite(value):
         raise NonFiniteInputError(f"{name} must be finite, got {value!r}.")
     return value
@@ -77,7 +81,12 @@ def real_array(values, name):
             f"{name} must be a number or an array of real numbers, got {type(values).__name__} "
             f"({values!r:.60})."
         )
-    raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    try:
+        raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    except (TypeError, ValueError) as exc:  # ragged nested lists and the like
+        raise InputTypeError(
+            f"{name} must be a number or a regular array of real numbers: {exc}"
+        ) from None
     if raw.dtype.kind == "c":
         raise InputTypeError(
             f"{name} must be real; it has complex values (take .real yourself if that is "
@@ -157,15 +166,20 @@ def extent(bounds, what="the pile"):
 
 
 def choice(value, name, options):
-    if value not in options:
-        raise InvalidInputError(f"{name} must be one of {sorted(options)!r}, got {value!r}.")
+    try:
+        ok = value in options
+    except TypeError:  # unhashable (an array passed in the wrong place)
+        ok = False
+    if not ok:
+        raise InvalidInputError(f"{name} must be one of {sorted(options)!r}, got {value!r:.60}.")
     return value
 
 
-def two_columns(text, where):
+def two_columns(text, where, exact=False):
     """Rows of two numbers from CSV text; ``#`` lines and one leading header are skipped.
 
-    Returns an ``(n, 2)`` float array; refuses a malformed row after data has started.
+    Returns an ``(n, 2)`` float array; refuses a malformed row after data has started, and
+    with ``exact`` a row with more than two non-empty columns.
     """
     rows = []
     for k, row in enumerate(csv.reader(text.splitlines()), 1):
@@ -178,6 +192,12 @@ def two_columns(text, where):
                 raise InvalidInputError(
                     f"{where}, line {k}: expected two numbers, got {row!r}."
                 ) from None
+            continue
+        if exact and len([c for c in row if c.strip()]) > 2:
+            raise InvalidInputError(
+                f"{where}, line {k}: expected two columns, got {len(row)} ({str(row):.60}); "
+                "remove the extra columns."
+            )
     if not rows:
         raise InvalidInputError(f"{where}: no data rows.")
     return np.array(rows, dtype=float)

@@ -13,12 +13,13 @@ import json
 import math
 import runpy
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
-from .errors import RaypileError
+from .errors import InvalidInputError, RaypileError
 
 __all__ = ["main", "gallery_scripts", "render_gallery", "read_polygon", "base_command"]
 
@@ -28,7 +29,7 @@ def _gallery_dir() -> Path:
     for cand in (here / "_gallery", here.parent / "gallery"):
         if cand.is_dir() and any(cand.glob("plot_*.py")):
             return cand
-    raise RaypileError("the gallery scripts were not found next to the raypile package.")
+    raise InvalidInputError("the gallery scripts were not found next to the raypile package.")
 
 
 def gallery_scripts(only: str | None = None) -> list[Path]:
@@ -46,10 +47,18 @@ def render_gallery(out, only: str | None = None, dpi: int = 110, log=print) -> l
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
+    from ._validate import integer
+
+    dpi = integer(dpi, "--dpi", 10, 1200)
+    if not str(out).strip():
+        raise InvalidInputError("--out must name a folder, got an empty string.")
+    scripts = gallery_scripts(only)
+    if not scripts:
+        raise InvalidInputError(f"no gallery script matches {only!r}.")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    for script in gallery_scripts(only):
+    for script in scripts:
         plt.close("all")
         runpy.run_path(str(script), run_name="__main__")
         nums = plt.get_fignums()
@@ -78,7 +87,7 @@ def read_polygon(spec: str):
         raise InputTypeError(f"the polygon must be WKT text or a file name, got {spec!r:.60}.")
     path = Path(spec)
     text = spec
-    if not spec.lstrip().upper().startswith(("POLYGON", "MULTIPOLYGON")):
+    if path.is_file() or not spec.lstrip().upper().startswith(("POLYGON", "MULTIPOLYGON")):
         if not path.is_file():
             raise InvalidInputError(
                 f"{spec!r:.80} is neither POLYGON/MULTIPOLYGON WKT text nor an existing file."
@@ -123,7 +132,9 @@ def read_polygon(spec: str):
                 raise InvalidInputError(f"{path}: NaN or infinite coordinates.")
             return polygon(Polygon(rows), str(path))
     try:
-        geom = shapely.from_wkt(text.strip())
+        with warnings.catch_warnings():  # NaN coordinates: refused below, in one line
+            warnings.simplefilter("ignore", RuntimeWarning)
+            geom = shapely.from_wkt(text.strip())
     except Exception as exc:
         where = "WKT text" if text is spec else str(path)
         raise InputTypeError(f"could not read {where}: {' '.join(str(exc).split())}") from None
@@ -149,7 +160,11 @@ def base_command(args) -> dict:
                 f"--closure {args.closure} does not apply to --history bin: a bin fill has "
                 "BCC-like fabric (no centreline); set its ratio with --eta."
             )
-        for flag, value in (("--apex-x", args.apex_x), ("--height", args.height)):
+        for flag, value in (
+            ("--apex-x", args.apex_x),
+            ("--height", args.height),
+            ("--clip", args.clip or None),
+        ):
             if value is not None:
                 raise InvalidInputError(
                     f"{flag} does not apply to --history bin: a bin-filled pile has no parent "
@@ -176,7 +191,9 @@ def base_command(args) -> dict:
             height = float(np.max(xy[:, 1] + np.abs(xy[:, 0] - apex_x) * sand.tan_phi))
         parent = Pile.normal(closure, height, apex_x, rho_g=args.rho_g)
         pile = parent.carve(poly.intersection(parent.polygon) if args.clip else poly)
-    if args.x:
+    if args.x is not None:
+        if not args.x.strip():
+            raise InvalidInputError("--x is empty; give comma-separated positions or leave it out.")
         try:
             x = np.array([float(v) for v in args.x.split(",")])
         except ValueError:
@@ -319,8 +336,6 @@ def main(argv=None) -> int:
             base_command(args)
         elif args.command == "gallery":
             files = render_gallery(args.out, args.only, args.dpi)
-            if not files:
-                raise RaypileError(f"no gallery script matches {args.only!r}.")
             print(f"{len(files)} figure(s) in {args.out}")
     except (RaypileError, OSError, ValueError, TypeError) as exc:
         print(f"raypile: error: {' '.join(str(exc).split())}", file=sys.stderr)

@@ -13,7 +13,13 @@ import math
 import numpy as np
 
 from ._validate import real_scalar
-from .errors import AngleRangeError, CoulombBoundsError, InputTypeError, InvalidInputError
+from .errors import (
+    AngleRangeError,
+    CoulombBoundsError,
+    InputTypeError,
+    InvalidInputError,
+    SupportedRangeError,
+)
 from .material import Material
 from .medium import Interface, Medium
 
@@ -29,6 +35,16 @@ def _material(material):
     return material
 
 
+def _reduced_shear(U):
+    """``U = s_zr/s_zz`` as a float array (NaN passes: the solvers propagate it)."""
+    if isinstance(U, (float, int, np.floating)) and not isinstance(U, bool):
+        return np.asarray(U, dtype=float)
+    arr = np.asarray(U) if not isinstance(U, (str, bytes)) else np.asarray(None)
+    if arr.dtype.kind not in "fiu":
+        raise InputTypeError(f"U must be real numbers, got {U!r:.60}.")
+    return arr.astype(float, copy=False)
+
+
 class Closure:
     """Base class: a primary constitutive relation ``s_rr/s_zz = C(U)``."""
 
@@ -36,6 +52,11 @@ class Closure:
     linear = False
 
     def __init__(self, material: Material):
+        if type(self) is Closure:
+            raise InputTypeError(
+                "Closure is the abstract base of the closures; use rp.IFE, rp.OSL, rp.BCC or "
+                "rp.FPA, or subclass it and define C(U) and dC(U)."
+            )
         self.material = _material(material)
 
     def C(self, U):
@@ -46,7 +67,7 @@ class Closure:
 
     def upsilon(self, U):
         """Coulomb yield function as a function of U (eq. (eqCoulomb3))."""
-        U = np.asarray(U, dtype=float)
+        U = _reduced_shear(U)
         c = self.C(U)
         return np.sqrt((1.0 - c) ** 2 + 4.0 * U**2) / ((1.0 + c) * self.material.sin_phi)
 
@@ -78,7 +99,7 @@ class IFE(Closure):
             )
 
     def _root(self, U):
-        U = np.asarray(U, dtype=float)
+        U = _reduced_shear(U)
         return np.sqrt(np.clip(1.0 - (self.material.c * U) ** 2, 0.0, None))
 
     def C(self, U):
@@ -87,7 +108,7 @@ class IFE(Closure):
 
     def dC(self, U):
         m = self.material
-        U = np.asarray(U, dtype=float)
+        U = _reduced_shear(U)
         return 2.0 * U / (m.sin_phi * self._root(U))
 
 
@@ -143,12 +164,18 @@ class OSL(Closure):
             )
         self.eta = float(eta)
         self.mu = float(mu)
+        try:  # refuse now, not at first use, slopes the engine cannot carry
+            _ = self.right_medium
+        except SupportedRangeError as exc:
+            raise SupportedRangeError(
+                f"OSL eta = {eta:.6g} (mu = {mu:.6g}) at phi = {m.phi_deg:g} deg: {exc}"
+            ) from None
 
     def C(self, U):
-        return self.eta + self.mu * np.asarray(U, dtype=float)
+        return self.eta + self.mu * _reduced_shear(U)
 
     def dC(self, U):
-        return np.full_like(np.asarray(U, dtype=float), self.mu)
+        return np.full_like(_reduced_shear(U), self.mu)
 
     @property
     def right_medium(self) -> Medium:

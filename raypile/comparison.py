@@ -22,7 +22,7 @@ import numpy as np
 from shapely.geometry import Polygon, box
 
 from ._validate import choice, real_array, real_scalar
-from .errors import InvalidInputError
+from .errors import InputTypeError, InvalidInputError
 from .material import Material
 from .strips import Chord, rings_of
 
@@ -60,13 +60,16 @@ def trollope_profile(material: Material, k: float, S, *, c0: float | None = None
     The vertical extents are the exact chord tables of :mod:`raypile.strips`.
     """
     if not isinstance(material, Material):
-        raise InvalidInputError("material must be a raypile.Material.")
+        raise InputTypeError(f"material must be a raypile.Material, got {type(material).__name__}.")
     k = real_scalar(k, "k")
     if not 0 <= k <= 1:
         raise InvalidInputError(f"k = {k} must lie in [0, 1] (A2/A1).")
     c0 = float(np.sqrt(material.eta0)) if c0 is None else real_scalar(c0, "c0")
-    if c0 <= 0:
-        raise InvalidInputError("c0 must be positive.")
+    if not 0 < c0 <= material.c:
+        raise InvalidInputError(
+            f"c0 = {c0:g} must lie in (0, cot(phi) = {material.c:.6g}]: steeper-spread rays "
+            "would leave the pile through its flanks and carry weight out of it."
+        )
     S = real_array(S, "S")
     c = material.c
     tri = Polygon([(-c, 0.0), (c, 0.0), (0.0, 1.0)])

@@ -118,6 +118,16 @@ class D3(Secondary):
 
 
 def _secondary(secondary, primary, mu_tilde):
+    if type(secondary) is Secondary:
+        raise InputTypeError(
+            "Secondary is the abstract base of the secondary closures; use 'D1', 'D2', 'D3' "
+            "(or rp.D1(), rp.D2(), rp.D3(mu_tilde)), or subclass it and define D(U, primary)."
+        )
+    if mu_tilde is not None and not (secondary == "D3" and isinstance(secondary, str)):
+        raise InvalidInputError(
+            f"mu_tilde = {mu_tilde!r} only applies to secondary='D3', not {secondary!r}; "
+            "leave it out (or pass rp.D3(mu_tilde) as the secondary)."
+        )
     if isinstance(secondary, Secondary):
         return secondary
     if secondary == "D1":
@@ -280,6 +290,12 @@ def cone_profile(
         szz = np.where(S >= 1, 0.0, szz)
         szr = np.where(S >= 1, 0.0, szr)
         S0, b0 = None, float(res.szz[0])
+    if not (np.all(np.isfinite(szz)) and np.all(np.isfinite(szr))):
+        raise ConvergenceError(
+            f"the cone solution of {primary.name} + {sec!r} is not finite everywhere; this "
+            "closure pair has no regular radial stress field (for D3, keep mu_tilde near "
+            "the primary's mu)."
+        )
     m = primary.material
     # marched stresses near the surface are small and their ratios noise; there every
     # closure obeys the IFS asymptotics (Sec. 2.4), so report those
@@ -318,14 +334,20 @@ def load_measurements(path):
         )
     p = Path(path)
     if not p.is_file():
-        raise InvalidInputError(f"{path}: no such file.")
+        what = "is a directory, not a file" if p.is_dir() else "no such file"
+        raise InvalidInputError(f"{str(path)!r}: {what}.")
     try:
         text = p.read_bytes().decode("utf-8")
     except UnicodeDecodeError:
         raise InvalidInputError(f"{path}: not a text (CSV) file.") from None
-    a = two_columns(text, str(path))
+    a = two_columns(text, str(path), exact=True)
     if not np.all(np.isfinite(a)):
         raise InvalidInputError(f"{path}: NaN or infinite values.")
     if np.any(a[:, 0] < 0):
         raise InvalidInputError(f"{path}: r/R must be non-negative.")
+    if np.any(a[:, 1] < 0):
+        raise InvalidInputError(
+            f"{path}: a base pressure is negative ({a[:, 1].min():g}); a cohesionless pile "
+            "cannot pull on its base. Check the sign convention (compression positive)."
+        )
     return a[:, 0], a[:, 1]

@@ -85,7 +85,9 @@ def trace_point(history: History, x0: float, y0: float) -> Rays:
         )
         add(x0, y0, v_out, a_out, "outward")
         depth_to_iface = (x0 - xc) / -v_in  # >= 0: inward ray moves towards xc
-        if depth_to_iface < y0:
+        # a ray that meets the interface on the base (to rounding) does not split: its
+        # reflected and transmitted parts would have no length and land where it does
+        if depth_to_iface < y0 - 1e-12 * (abs(y0) + abs(x0 - xc)):
             yq = y0 - depth_to_iface
             add(x0, y0, v_in, a_in, "inward", to_base=False, y_stop=yq)
             r, t = iface.coefficients(side)

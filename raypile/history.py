@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import real_scalar
+from ._validate import real_array, real_scalar
 from .closure import Closure
 from .errors import HistoryError, InputTypeError
 from .material import Material
@@ -44,9 +44,23 @@ class History:
     description: str = ""
 
     def __post_init__(self):
+        if isinstance(self.media, Medium) or not isinstance(self.media, (tuple, list)):
+            raise InputTypeError(
+                "History.media must be a non-empty tuple or list of Medium, got "
+                f"{type(self.media).__name__}."
+            )
         media = tuple(self.media)
         if not media or not all(isinstance(m, Medium) for m in media):
             raise InputTypeError("History.media must be a non-empty sequence of Medium.")
+        if not isinstance(self.interfaces, (tuple, list)):
+            raise InputTypeError(
+                "History.interfaces must be a tuple or list of x positions, got "
+                f"{type(self.interfaces).__name__} (write (x,) for one interface)."
+            )
+        if not isinstance(self.description, str):
+            raise InputTypeError(
+                f"History.description must be a str, got {type(self.description).__name__}."
+            )
         interfaces = tuple(real_scalar(x, "interface x") for x in self.interfaces)
         if len(interfaces) != len(media) - 1:
             raise HistoryError(
@@ -99,9 +113,8 @@ class History:
 
     def band(self, x):
         """Index of the band holding each x (``x`` on an interface belongs to the right)."""
-        return np.searchsorted(
-            np.asarray(self.interfaces), np.asarray(x, dtype=float), side="right"
-        )
+        return np.searchsorted(np.asarray(self.interfaces), real_array(x, "x"), side="right")
 
     def medium_at(self, x: float) -> Medium:
-        return self.media[int(self.band(x))]
+        """The medium at the position ``x`` (a number)."""
+        return self.media[int(self.band(real_scalar(x, "x")))]

@@ -42,8 +42,6 @@ def as_loads(loads):
     """A tuple of loads from one load, a sequence of loads, or nested sequences of them."""
     if isinstance(loads, (PointLoad, SurfaceLoad, AreaLoad)):
         return (loads,)
-    if loads is None:
-        return ()
     if isinstance(loads, (str, bytes, dict)) or not hasattr(loads, "__iter__"):
         raise InputTypeError(
             "loads must be a PointLoad, SurfaceLoad or AreaLoad, or a sequence of them; "
@@ -144,6 +142,10 @@ class LoadResponse:
 
     def force(self, x0=-np.inf, x1=np.inf):
         """Exact vertical force on the base between ``x0`` and ``x1``, deltas included."""
+        x0 = -np.inf if x0 == -np.inf else real_scalar(x0, "x0")
+        x1 = np.inf if x1 == np.inf else real_scalar(x1, "x1")
+        if x1 < x0:
+            raise InvalidInputError(f"force(x0, x1) needs x0 <= x1, got {x0:g} and {x1:g}.")
         f = float(np.sum(self.delta_force[(self.delta_x >= x0) & (self.delta_x < x1)]))
         lo, hi = np.maximum(self.seg_lo, x0), np.minimum(self.seg_hi, x1)
         f += float(np.sum(np.clip(hi - lo, 0.0, None) * self.seg_szz))
@@ -217,6 +219,11 @@ def _push_segment(history, p, q, weight):
             y = p[1] + t * (q[1] - p[1])
             ends.append(trace_point(history, x, y))
         ra, rb = ends
+        if len(ra) != len(rb):  # pragma: no cover - _split_points separates topologies
+            raise InvalidInputError(
+                f"the surface load piece from {p} to {q} changes ray topology inside; "
+                "please report this shape."
+            )
         for k in range(len(ra)):
             if not ra.reaches_base[k]:
                 continue

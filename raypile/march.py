@@ -113,7 +113,13 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     vp = np.array([m.v_plus for m in hist.media])[band]
     vm = np.array([m.v_minus for m in hist.media])[band]
     vmax = float(np.max(np.abs(np.concatenate([vp, vm]))))
-    nz = int(np.ceil(ymax / (cfl * dx / vmax)))
+    steps = ymax / (cfl * dx / vmax)
+    if steps * nx > 2e9:
+        raise InvalidInputError(
+            f"the march would take {steps:.3g} depth steps of {nx} cells; raise cfl "
+            f"(now {cfl:g}) or lower nx."
+        )
+    nz = int(np.ceil(steps))
     dz = ymax / nz
     lam = dz / dx
 

@@ -18,8 +18,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ._validate import real_scalar
-from .errors import InvalidInputError
+from ._validate import real_array, real_scalar
+from .errors import InputTypeError, InvalidInputError, SupportedRangeError
+
+#: characteristic slopes |dx/dz| the engine supports: the chord tables are exact to
+#: 1e-12 times (1 + |slope|) of the pile's size, so the base carries the weight to 1e-9 for
+#: slopes up to 1e3 (FPA and BCC of any phi in [1, 89] degrees lie in 0.012 .. 115)
+SLOPE_MIN, SLOPE_MAX = 1e-3, 1e3
 
 __all__ = ["Medium", "Interface"]
 
@@ -61,6 +66,15 @@ class Medium:
             )
         object.__setattr__(self, "eta", eta)
         object.__setattr__(self, "mu", mu)
+        slopes = (abs(self.v_plus), abs(self.v_minus))
+        if not (SLOPE_MIN <= min(slopes) and max(slopes) <= SLOPE_MAX):
+            raise SupportedRangeError(
+                f"Medium(eta={eta:.6g}, mu={mu:.6g}) has characteristics of slopes dx/dz = "
+                f"{self.v_plus:.6g} and {self.v_minus:.6g}; raypile supports |dx/dz| from "
+                f"{SLOPE_MIN:g} to {SLOPE_MAX:g}: beyond them the rays are so nearly "
+                "vertical or horizontal that the geometry cannot be resolved to the stated "
+                "accuracy. Choose parameters further from that limit."
+            )
 
     @classmethod
     def principal_axis(cls, psi_deg: float) -> Medium:
@@ -76,20 +90,21 @@ class Medium:
 
     @property
     def _root(self) -> float:
-        return math.sqrt(self.mu * self.mu + 4.0 * self.eta)
+        # sqrt(mu^2 + 4 eta) without overflowing mu^2
+        return math.hypot(self.mu, 2.0 * math.sqrt(self.eta))
 
     @property
     def v_plus(self) -> float:
-        return 0.5 * (self.mu + self._root)
+        # each root in the form that does not cancel (Vieta: v_plus v_minus = -eta)
+        if self.mu >= 0:
+            return 0.5 * (self.mu + self._root)
+        return 2.0 * self.eta / (self._root - self.mu)
 
     @property
     def v_minus(self) -> float:
-        # written so that it does not cancel when mu >> eta
-        return (
-            -2.0 * self.eta / (self.mu + self._root)
-            if self.mu > 0
-            else 0.5 * (self.mu - self._root)
-        )
+        if self.mu > 0:
+            return -2.0 * self.eta / (self.mu + self._root)
+        return 0.5 * (self.mu - self._root)
 
     @property
     def slopes(self) -> tuple[float, float]:
@@ -139,7 +154,7 @@ class Medium:
 
     def sxx(self, szz, sxz):
         """The closure itself: ``sxx = eta szz + mu sxz``."""
-        return self.eta * szz + self.mu * sxz
+        return self.eta * real_array(szz, "szz") + self.mu * real_array(sxz, "sxz")
 
 
 @dataclass(frozen=True)
@@ -161,6 +176,15 @@ class Interface:
     x: float
     left: Medium
     right: Medium
+
+    def __post_init__(self):
+        object.__setattr__(self, "x", real_scalar(self.x, "Interface.x"))
+        for name in ("left", "right"):
+            if not isinstance(getattr(self, name), Medium):
+                raise InputTypeError(
+                    f"Interface.{name} must be a raypile.Medium, got "
+                    f"{type(getattr(self, name)).__name__}."
+                )
 
     def coefficients(self, from_side: str) -> tuple[float, float]:
         """``(R, T)`` for a ray arriving from ``'right'`` or ``'left'``."""

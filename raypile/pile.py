@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 from . import shapes
-from ._validate import angle_deg, extent, length, positive_scalar, real_array, real_scalar
+from ._validate import angle_deg, extent, positive_scalar, real_array, real_scalar
 from ._validate import polygon as _check_geometry
 from .closure import BCC, OSL, Closure
 from .errors import (
@@ -32,7 +32,7 @@ from .loads import PointLoad, as_loads, load_response
 from .material import Material
 from .medium import Medium
 from .stress import Stress, psi, upsilon
-from .strips import balanced_engine, rings_of
+from .strips import balanced_engine, one_side, rings_of
 
 __all__ = ["Pile"]
 
@@ -92,11 +92,18 @@ class Pile:
         self.polygon = _check_geometry(polygon)
         self.history = history
         self.rho_g = positive_scalar(rho_g, "rho_g")
-        self.outline = self.polygon if outline is None else outline
+        self.outline = self.polygon if outline is None else _check_geometry(outline, "outline")
+        if parent is not None:
+            if not (isinstance(parent, tuple) and len(parent) == 3):
+                raise InputTypeError(
+                    f"parent must be None or a tuple (apex_x, height, c), got {parent!r:.60}."
+                )
+            parent = shapes._parent(*parent)
         #: ``(apex_x, height, c)`` of the normal pile this one was carved from, if any
         self.parent = parent
         size = extent(self.polygon.bounds, "the pile's polygon")
-        if history.interfaces:  # the engine works relative to the centreline
+        if one_side(self.polygon, history) is None and history.interfaces:
+            # the engine works relative to the centreline where rays meet it
             minx, miny, maxx, maxy = self.polygon.bounds
             xc = history.interfaces[0]
             extent((min(minx, xc), miny, max(maxx, xc), maxy), "the pile with its centreline")
@@ -127,8 +134,7 @@ class Pile:
         Its flanks are at the angle of repose; base on ``y = 0``, apex at ``(apex_x, height)``.
         """
         history = History.normal(closure, apex_x)
-        height = length(height, "height")
-        parent = (history.interfaces[0], height, closure.material.c)
+        parent = shapes._parent(history.interfaces[0], height, closure.material.c)
         tri = shapes.parent_triangle(*parent)
         return cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
 
@@ -178,8 +184,7 @@ class Pile:
         slope = alpha + t
         if not 0 < slope < 90:
             raise InvalidInputError(f"alpha + t = {slope:g} degrees must lie in (0, 90).")
-        height = positive_scalar(height, "height")
-        apex_x = real_scalar(apex_x, "apex_x")
+        apex_x, height, _ = shapes._parent(apex_x, height, 1.0 / math.tan(math.radians(slope)))
         right = closure.right_medium.rotated(-t)
         hist = History(
             (right.mirrored(), right),
@@ -226,34 +231,51 @@ class Pile:
             )
         return self.parent
 
+    def _carved(self, what, geom) -> Pile:
+        """Carve the part of ``geom`` (a shape cut from the parent) that this pile still has.
+
+        Helpers compose: ``pile.truncate(0.6).crater(0.2, 15)`` removes both.
+        """
+        kept = geom.intersection(self.polygon) if geom is not None else geom
+        if kept is None or kept.is_empty or kept.area <= GEOMETRY_RTOL**2 * self.area:
+            raise InvalidInputError(f"{what} leaves no material: nothing of the pile remains.")
+        if not isinstance(kept, (shapely.Polygon, shapely.MultiPolygon)):
+            kept = shapely.MultiPolygon(
+                [g for g in shapely.get_parts(kept) if isinstance(g, shapely.Polygon)]
+            )
+        return self.carve(kept)
+
     def truncate(self, top: float) -> Pile:
         """Remove everything above ``y = top`` from the parent (Fig. 12)."""
-        return self.carve(shapes.truncated(*self._parent_geometry("truncate"), top))
+        geom = shapes.truncated(*self._parent_geometry("truncate"), top)
+        return self._carved(f"truncate(top={top!r})", geom)
 
     def flatten(self, alpha_deg: float) -> Pile:
         """Cut the top off to leave a symmetric pile of slope ``alpha`` (Fig. 9a)."""
-        return self.carve(shapes.flattened(*self._parent_geometry("flatten"), alpha_deg))
+        geom = shapes.flattened(*self._parent_geometry("flatten"), alpha_deg)
+        return self._carved(f"flatten(alpha_deg={alpha_deg!r})", geom)
 
     def one_sided(self, beta_deg: float, side: str = "left", foot: float = 0.0) -> Pile:
         """Keep material from one half only, with a new face of slope ``beta`` (Fig. 10a)."""
-        return self.carve(
-            shapes.one_sided(*self._parent_geometry("one_sided"), beta_deg, side, foot)
-        )
+        geom = shapes.one_sided(*self._parent_geometry("one_sided"), beta_deg, side, foot)
+        return self._carved(f"one_sided(beta_deg={beta_deg!r}, side={side!r})", geom)
 
     def asymmetric(self, alpha_left_deg: float, alpha_right_deg: float) -> Pile:
         """Keep the apex on the centreline with flanks at two slopes (Fig. 11)."""
         geom = shapes.asymmetric(
             *self._parent_geometry("asymmetric"), alpha_left_deg, alpha_right_deg
         )
-        return self.carve(geom)
+        return self._carved(f"asymmetric({alpha_left_deg!r}, {alpha_right_deg!r})", geom)
 
     def crater(self, depth: float, inner_deg: float) -> Pile:
         """Open a V-shaped crater under the apex with inner walls at ``inner_deg``."""
-        return self.carve(shapes.crater(*self._parent_geometry("crater"), depth, inner_deg))
+        geom = shapes.crater(*self._parent_geometry("crater"), depth, inner_deg)
+        return self._carved(f"crater(depth={depth!r}, inner_deg={inner_deg!r})", geom)
 
     def terraced(self, levels, bench: float) -> Pile:
         """Cut benches of width ``bench`` at heights ``levels`` into both flanks."""
-        return self.carve(shapes.terraced(*self._parent_geometry("terraced"), levels, bench))
+        geom = shapes.terraced(*self._parent_geometry("terraced"), levels, bench)
+        return self._carved(f"terraced(levels={levels!r}, bench={bench!r})", geom)
 
     def stability(self, n: int = 150):
         """Yield function over the pile and a verdict (:class:`~raypile.stability.Stability`)."""
@@ -262,6 +284,13 @@ class Pile:
         return stability(self, n)
 
     def _check_admissible(self):
+        holes = sum(len(p.interiors) for p in shapely.get_parts(self.polygon))
+        if holes:
+            raise InadmissibleShapeError(
+                f"the polygon has {holes} hole(s): the roof of a hole is a free surface "
+                "facing down, through which every downward ray would leave the material, so "
+                "it cannot stand under any history. Fill the hole (or split the pile there)."
+            )
         xc = self.history.interfaces[0] if self.history.interfaces else None
         for p, q, n in _free_edges(self.polygon, xc, self._tol):
             mx = 0.5 * (p[0] + q[0])
@@ -273,9 +302,13 @@ class Pile:
             # otherwise edges were split at the interface, so the midpoint tells the side
             band = int(self.history.band(mx))
             medium = self.history.media[band]
+            # a face parallel to a ray is admissible; allow for the rounding of its ends'
+            # coordinates, which tilts a short face far from x = 0 by up to eps |x| / length
+            mag = max(abs(p[0]), abs(q[0]), abs(p[1]), abs(q[1]))
+            tilt = 1e-9 + 64.0 * np.finfo(float).eps * mag / math.hypot(q[0] - p[0], q[1] - p[1])
             for v in medium.slopes:
                 d = np.array([v, -1.0]) / math.hypot(v, 1.0)
-                if d[0] * n[0] + d[1] * n[1] > 1e-9:
+                if d[0] * n[0] + d[1] * n[1] > tilt:
                     side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
                     face = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
                     ray = math.degrees(math.atan2(-1.0, v))
@@ -344,7 +377,7 @@ class Pile:
             the base, which have no value at a point: use :meth:`load_response` for them.
         """
         x = real_array(x, "x")
-        loads = as_loads(loads)
+        loads = () if loads is None else as_loads(loads)
         if loads:
             if any(isinstance(ld, PointLoad) for ld in loads):
                 raise InvalidInputError(

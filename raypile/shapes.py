@@ -11,8 +11,8 @@ import math
 
 from shapely.geometry import Polygon, box
 
-from ._validate import angle_deg, positive_scalar, real_scalar
-from .errors import InputTypeError, InvalidInputError
+from ._validate import OFFSET_MAX, angle_deg, length, positive_scalar, real_scalar
+from .errors import InputTypeError, InvalidInputError, SupportedRangeError
 
 __all__ = [
     "parent_triangle",
@@ -25,12 +25,30 @@ __all__ = [
 ]
 
 
+def _parent(a, H, c):
+    """Check the parent's apex ``(a, H)`` and ``c = cot(phi)`` against the supported ranges."""
+    a = real_scalar(a, "apex_x")
+    H = length(H, "height")
+    c = positive_scalar(c, "c (cot of the repose angle)")
+    width = 2.0 * c * H
+    if abs(a) > OFFSET_MAX * width:
+        raise SupportedRangeError(
+            f"apex_x = {a:.6g} is {abs(a) / width:.3g} times the pile's width {width:.3g}; "
+            f"raypile supports offsets up to {OFFSET_MAX:g} times the size, beyond which "
+            "double precision cannot resolve the pile. Measure x from nearer the pile."
+        )
+    return a, H, c
+
+
 def parent_triangle(a, H, c):
+    """The normal pile with apex ``(a, H)`` and flanks ``|x - a| = c (H - y)``."""
+    a, H, c = _parent(a, H, c)
     return Polygon([(a - c * H, 0.0), (a + c * H, 0.0), (a, H)])
 
 
 def truncated(a, H, c, top):
     """Fig. 12: the normal pile with everything above ``y = top`` removed."""
+    a, H, c = _parent(a, H, c)
     top = positive_scalar(top, "top")
     if top >= H:
         raise InvalidInputError(f"top = {top:g} must be below the apex height {H:g}.")
@@ -39,6 +57,7 @@ def truncated(a, H, c, top):
 
 def flattened(a, H, c, alpha_deg):
     """Fig. 9a: the symmetric pile of slope ``alpha`` on the same base (top removed)."""
+    a, H, c = _parent(a, H, c)
     phi = math.degrees(math.atan(1.0 / c)) + 1e-9  # the repose angle itself is allowed
     alpha = angle_deg(alpha_deg, "alpha_deg", 0.0, phi, hi_open=False)
     h = c * H * math.tan(math.radians(alpha))
@@ -51,12 +70,16 @@ def one_sided(a, H, c, beta_deg, side="left", foot=0.0):
     The kept flank is the parent's own; the new face runs from the base at ``a - foot``
     (left half; ``foot >= 0`` moves it away from the centreline) up to that flank.
     """
+    a, H, c = _parent(a, H, c)
     if side not in ("left", "right"):
         raise InvalidInputError(f"side must be 'left' or 'right', got {side!r}.")
     beta = math.radians(angle_deg(beta_deg, "beta_deg", 0.0, 90.0))
     foot = real_scalar(foot, "foot")
-    if foot < 0 or foot >= c * H:
-        raise InvalidInputError(f"foot = {foot:g} must lie in [0, {c * H:g}).")
+    if foot < 0 or foot >= c * H * (1.0 - 1e-9):
+        raise InvalidInputError(
+            f"foot = {foot:g} must lie in [0, {c * H:g}) and leave more than a sliver of the "
+            "half pile."
+        )
     tp, tb = 1.0 / c, math.tan(beta)
     # flank y = (x - (a - cH)) tan(phi); face y = ((a - foot) - x) tan(beta)
     width = c * H - foot
@@ -75,6 +98,7 @@ def asymmetric(a, H, c, alpha_left_deg, alpha_right_deg):
 
     The apex is as high as both flanks allow inside the parent.
     """
+    a, H, c = _parent(a, H, c)
     phi = math.degrees(math.atan(1.0 / c)) + 1e-9  # the repose angle itself is allowed
     al = math.radians(angle_deg(alpha_left_deg, "alpha_left_deg", 0.0, phi, hi_open=False))
     ar = math.radians(angle_deg(alpha_right_deg, "alpha_right_deg", 0.0, phi, hi_open=False))
@@ -84,6 +108,7 @@ def asymmetric(a, H, c, alpha_left_deg, alpha_right_deg):
 
 def crater(a, H, c, depth, inner_deg):
     """A volcano crater: a V-shaped hole under the apex, walls at ``inner_deg``."""
+    a, H, c = _parent(a, H, c)
     depth = positive_scalar(depth, "depth")
     theta = math.radians(angle_deg(inner_deg, "inner_deg", 0.0, 90.0))
     yb = H - depth
@@ -98,8 +123,9 @@ def terraced(a, H, c, levels, bench):
     Below the first level the flanks are the parent's; each bench sets the face above it
     back by ``bench`` (faces parallel to the parent flanks, benches horizontal).
     """
+    a, H, c = _parent(a, H, c)
     bench = positive_scalar(bench, "bench")
-    if isinstance(levels, (str, bytes)) or not hasattr(levels, "__iter__"):
+    if isinstance(levels, (str, bytes, dict, set)) or not hasattr(levels, "__iter__"):
         raise InputTypeError(f"levels must be a sequence of heights, got {levels!r}.")
     ys = sorted(real_scalar(y, "level") for y in levels)
     if not ys or ys[0] <= 0 or ys[-1] >= H:

@@ -196,7 +196,11 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     if excess(hi) <= 0:
         return hi
     if excess(lo) > 0:
-        raise ConvergenceError("even a nearly flat face yields; no stable one-sided pile.")
+        raise ConvergenceError(
+            f"under {closure!r} even a face at {lo:.3g} deg yields, so no one-sided pile of "
+            "this closure is stable (its centre is at the Coulomb limit); choose an eta "
+            "inside the Rankine bounds."
+        )
     return brentq(excess, lo, hi, xtol=1e-10)
 
 

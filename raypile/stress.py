@@ -43,7 +43,8 @@ def _components(szz, sxz, sxx):
 def mohr(szz, sxz, sxx):
     """Mean stress ``P`` and Mohr radius ``R`` (eq. (eqPRPsitosigma))."""
     szz, sxz, sxx = _components(szz, sxz, sxx)
-    return 0.5 * (szz + sxx), np.hypot(0.5 * (szz - sxx), sxz)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return 0.5 * (szz + sxx), np.hypot(0.5 * (szz - sxx), sxz)
 
 
 def upsilon(szz, sxz, sxx, phi_deg):
@@ -64,7 +65,8 @@ def upsilon(szz, sxz, sxx, phi_deg):
 def psi(szz, sxz, sxx):
     """Angle (degrees) of the major principal axis to the downward vertical."""
     szz, sxz, sxx = _components(szz, sxz, sxx)
-    ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
+    with np.errstate(over="ignore", invalid="ignore"):
+        ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
     return np.where(ang <= -90.0, ang + 180.0, ang)
 
 

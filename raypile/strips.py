@@ -24,7 +24,7 @@ from .errors import WeightBalanceError
 from .history import History
 from .medium import Medium
 
-__all__ = ["Chord", "StripIntegrator", "balanced_engine", "rings_of"]
+__all__ = ["Chord", "StripIntegrator", "balanced_engine", "one_side", "rings_of"]
 
 #: the base must carry the weight (and no net shear) to this fraction of the weight
 WEIGHT_RTOL = 1e-9
@@ -52,7 +52,7 @@ def rings_of(geom):
 
 #: breakpoints of one ray family closer than this fraction of the family's offset span are
 #: one breakpoint: an edge between them is parallel to the family up to rounding
-SNAP_RTOL = 1e-11
+SNAP_RTOL = 1e-12
 
 
 class Chord:
@@ -101,7 +101,7 @@ class Chord:
         if u.size:
             order = np.argsort(u, kind="stable")
             su = u[order]
-            tol = SNAP_RTOL * max(su[-1] - su[0], np.max(np.abs(su)) * 1e-5, 1e-300)
+            tol = SNAP_RTOL * max(su[-1] - su[0], np.max(np.abs(su)) * 1e-4, 1e-300)
             new = np.concatenate([[True], np.diff(su) > tol])
             cid_sorted = np.cumsum(new) - 1
             breaks = su[new]
@@ -203,6 +203,26 @@ class _Side:
         return out[out >= 0] if self.far is not None else out
 
 
+def one_side(geom, history: History):
+    """Index of the medium if every ray of ``geom`` stays on one side of the interface.
+
+    A source on the right of the interface meets it only through its inward ray, which lands
+    on the base at ``x + v_minus y``; if that is right of the interface for every vertex (the
+    condition is linear, so vertices suffice) the interface plays no part. Returns ``None``
+    when the interface matters (or there is none).
+    """
+    iface = history.interface
+    if iface is None:
+        return None
+    xy = shapely.get_coordinates(geom)
+    x, y = xy[:, 0] - iface.x, xy[:, 1]
+    if np.all(x >= 0) and np.all(x + iface.right.v_minus * y >= 0):
+        return 1
+    if np.all(x <= 0) and np.all(x + iface.left.v_plus * y <= 0):
+        return 0
+    return None
+
+
 class StripIntegrator:
     """Exact stress of the self-weight of ``geom`` under ``history`` (rho g = 1).
 
@@ -218,6 +238,10 @@ class StripIntegrator:
     def __init__(self, geom, history: History):
         self.history = history
         iface = history.interface
+        side = one_side(geom, history)
+        if side is not None:  # no ray meets the interface: one medium is all there is
+            history = History.uniform(history.media[side], history.material)
+            iface = None
         minx, miny, maxx, maxy = geom.bounds
         self.scale = L = max(maxx - minx, maxy - miny, 1e-300)
         to_local = lambda g, x0: shapely.affinity.scale(  # noqa: E731
@@ -309,18 +333,31 @@ class StripIntegrator:
     def evaluate_base(self, x):
         """Base stress from :meth:`base_table`: one search for all three components."""
         b, start, slope = self.base_table()
+        if getattr(self, "_x0", None) is None:
+            self._x0 = np.concatenate([[0.0], b])
         k = np.searchsorted(b, x, side="right")
-        x0 = np.concatenate([[0.0], b])[k]
-        return tuple(start[i][k] + slope[i][k] * (x - x0) for i in range(3))
+        d = x - self._x0[k]
+        return tuple(start[i].take(k) + slope[i].take(k) * d for i in range(3))
 
     def base_breakpoints(self):
-        """Sorted x positions on ``y = 0`` between which the base stress is linear."""
-        L = self.scale
+        """Sorted x positions on ``y = 0`` between which the base stress is linear.
+
+        Breakpoints closer than ``SNAP_RTOL`` of the pile's size are one: the same kink seen
+        through two ray families, rounded differently. A piece narrower than rounding would
+        otherwise get a slope from two nearly equal points, i.e. noise.
+        """
         if "all" in self.sides:
-            return np.unique(L * self.sides["all"].breakpoints_base() + self.xc)
-        r = L * self.sides["right"].breakpoints_base() + self.xc
-        left = self.xc - L * self.sides["left"].breakpoints_base()
-        return np.unique(np.concatenate([r, left, [self.xc]]))
+            local = self.sides["all"].breakpoints_base()
+        else:
+            local = np.concatenate(
+                [self.sides["right"].breakpoints_base(), -self.sides["left"].breakpoints_base()]
+            )
+        b = np.unique(local)
+        if b.size:
+            b = b[np.concatenate([[True], np.diff(b) > SNAP_RTOL * max(b[-1] - b[0], 1.0)])]
+        if "all" not in self.sides:  # the interface itself, exactly: szz may jump there
+            b = np.union1d(b[np.abs(b) > SNAP_RTOL], [0.0])
+        return self.scale * b + self.xc
 
     def force(self):
         """``(int szz dx, int sxz dx)`` over the base, exactly (midpoint rule on each linear

@@ -36,11 +36,31 @@ def slope_range(medium, shrink=0.97):
     return -shrink / medium.v_plus, shrink / -medium.v_minus
 
 
+def _slope(draw, medium, parallel):
+    """A top-surface slope dy/dx that no ray of ``medium`` leaves through; with
+    ``parallel`` it is often exactly at a limit, i.e. the face is parallel to a ray."""
+    lo, hi = slope_range(medium)
+    if parallel:
+        lim = slope_range(medium, shrink=1.0)
+        return draw(st.one_of(st.sampled_from(lim), st.floats(lo, hi)))
+    return draw(st.floats(lo, hi))
+
+
 @st.composite
-def carved_piles(draw, closure=None, min_knots=3, max_knots=12):
+def carved_piles(draw, closure=None, min_knots=3, max_knots=12, parallel=False):
     closure = draw(closures()) if closure is None else closure
     height = draw(st.floats(min_value=0.3, max_value=3.0))
     apex = draw(st.floats(min_value=-2.0, max_value=2.0))
+    pile = rp.Pile.normal(closure, height, apex)
+    return pile, pile.carve(
+        draw(carved_polygons(closure, height, apex, min_knots, max_knots, parallel))
+    )
+
+
+@st.composite
+def carved_polygons(draw, closure, height, apex, min_knots=3, max_knots=12, parallel=False):
+    """The part of the normal pile ``(closure, height, apex)`` under a random admissible
+    piecewise-linear top surface (``parallel``: many faces exactly parallel to a ray)."""
     pile = rp.Pile.normal(closure, height, apex)
     half = height * closure.material.c
     n_left = draw(st.integers(min_value=min_knots // 2 + 1, max_value=max_knots // 2 + 1))
@@ -55,11 +75,9 @@ def carved_piles(draw, closure=None, min_knots=3, max_knots=12):
     k = int(np.searchsorted(xs, apex))
     ys[k] = y_apex
     for i in range(k + 1, xs.size):  # walk right from the centreline
-        lo, hi = slope_range(closure.right_medium)
-        ys[i] = ys[i - 1] + draw(st.floats(lo, hi)) * (xs[i] - xs[i - 1])
+        ys[i] = ys[i - 1] + _slope(draw, closure.right_medium, parallel) * (xs[i] - xs[i - 1])
     for i in range(k - 1, -1, -1):  # walk left
-        lo, hi = slope_range(closure.left_medium)
-        ys[i] = ys[i + 1] - draw(st.floats(lo, hi)) * (xs[i + 1] - xs[i])
+        ys[i] = ys[i + 1] - _slope(draw, closure.left_medium, parallel) * (xs[i + 1] - xs[i])
     floor = -2.0 * height
     ys = np.maximum(ys, -height)  # below the base anyway; keeps the outline simple
     under = Polygon([(xs[0], floor), *zip(xs, ys), (xs[-1], floor)])
@@ -69,8 +87,59 @@ def carved_piles(draw, closure=None, min_knots=3, max_knots=12):
     ]
     if not parts:
         parts = [pile.polygon]
-    geom = parts[0] if len(parts) == 1 else MultiPolygon(parts)
-    return pile, pile.carve(geom)
+    return parts[0] if len(parts) == 1 else MultiPolygon(parts)
+
+
+@st.composite
+def extreme_piles(draw):
+    """A carved pile at unit scale with faces parallel to rays, and the same pile scaled by
+    ``lam`` (1e-12 .. 1e12) and moved to ``x = offset * lam`` (|offset| up to 1e6):
+    ``(unit_pile, pile, lam, offset)``."""
+    closure = draw(closures())
+    unit = rp.Pile.normal(closure, 1.0)
+    poly = draw(carved_polygons(closure, 1.0, 0.0, parallel=True))
+    lam = 10.0 ** draw(st.floats(-12.0, 12.0))
+    offset = draw(
+        st.one_of(st.just(0.0), st.floats(-6.0, 6.0).map(lambda e: np.sign(e) * 10 ** abs(e)))
+    )
+    far = rp.Pile.normal(closure, lam, offset * lam)
+    moved = shapely.affinity.affine_transform(poly, [lam, 0.0, 0.0, lam, offset * lam, 0.0])
+    return unit.carve(poly), far.carve(moved), lam, offset
+
+
+def with_near_duplicates(geom, rng_seed, rel=1e-13):
+    """``geom`` with extra vertices on its edges: pairs ``rel`` of the size apart, and
+    points nudged ``rel`` into the material (near-degenerate vertices)."""
+    rng = np.random.default_rng(rng_seed)
+    minx, miny, maxx, maxy = geom.bounds
+    eps = rel * max(maxx - minx, maxy - miny)
+    out = []
+    for poly in shapely.get_parts(geom):
+        ring = np.asarray(shapely.geometry.polygon.orient(poly).exterior.coords)
+        pts = [ring[0]]
+        for a, b in zip(ring[:-1], ring[1:]):
+            d = b - a
+            ln = float(np.hypot(*d))
+            if ln > 1e3 * eps and rng.random() < 0.5:
+                t = rng.uniform(0.2, 0.8)
+                inward = np.array([-d[1], d[0]]) / ln  # material on the left
+                pts += [
+                    a + t * d,
+                    a + (t + eps / ln) * d,
+                    a + (t + 0.5 * (1 - t)) * d + eps * inward,
+                ]
+            pts.append(b)
+        dented = Polygon(pts)
+        # a nudge next to a sharp vertex can cross the other side: keep the duplicates only
+        out.append(dented if dented.is_valid else Polygon(_drop_nudges(pts, ring)))
+    return out[0] if len(out) == 1 else MultiPolygon(out)
+
+
+def _drop_nudges(pts, ring):
+    """The points of ``pts`` that lie on the edges of ``ring`` (up to rounding)."""
+    line = shapely.geometry.LinearRing(ring)
+    scale = max(np.ptp(ring[:, 0]), np.ptp(ring[:, 1]))
+    return [p for p in pts if line.distance(shapely.geometry.Point(p)) < 1e-15 * scale]
 
 
 def mirror(geom, x0):
