@@ -79,7 +79,9 @@ class IFE(Closure):
     """Incipient failure everywhere: ``Upsilon = 1`` throughout (eq. (eqgrrIFE)).
 
     ``C(U) = (1 + sin^2 phi - 2 sin phi sqrt(1 - (U cot phi)^2)) / cos^2 phi``, the root
-    corresponding to downward incipient slip. Defined for ``|U| <= tan phi``.
+    corresponding to downward incipient slip. Defined for ``|U| <= tan phi``; beyond it
+    ``C`` is held at its boundary value (the square root clipped at 0) so that solvers
+    stepping just past the edge stay finite, and ``dC`` is infinite.
     """
 
     name = "IFE"

@@ -86,7 +86,16 @@ class Medium:
         psi = math.radians(real_scalar(psi_deg, "psi_deg"))
         if not 0 < abs(psi) < math.pi / 2:
             raise InvalidInputError(f"psi_deg = {psi_deg!r} must satisfy 0 < |psi_deg| < 90.")
-        return cls(1.0, -2.0 / math.tan(2.0 * psi)) if abs(psi) != math.pi / 4 else cls(1.0, 0.0)
+        try:
+            return (
+                cls(1.0, -2.0 / math.tan(2.0 * psi)) if abs(psi) != math.pi / 4 else cls(1.0, 0.0)
+            )
+        except SupportedRangeError as exc:
+            raise SupportedRangeError(
+                f"principal_axis(psi_deg={psi_deg!r}): the principal axis is within "
+                f"{min(abs(psi_deg), 90 - abs(psi_deg)):.3g} deg of the vertical or the "
+                f"horizontal. {exc}"
+            ) from None
 
     @property
     def _root(self) -> float:

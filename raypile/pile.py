@@ -41,24 +41,27 @@ GEOMETRY_RTOL = 1e-9
 
 
 def _free_edges(geom, xc, tol):
-    """Boundary edges (split at the interface) that are not on the base, with outward normals."""
-    for ring in rings_of(geom):
-        a, b = ring[:-1], ring[1:]
-        for (xa, ya), (xb, yb) in zip(a, b):
-            pieces = [((xa, ya), (xb, yb))]
-            if xc is not None and (xa - xc) * (xb - xc) < 0:
-                s = (xc - xa) / (xb - xa)
-                m = (xc, ya + s * (yb - ya))
-                pieces = [((xa, ya), m), (m, (xb, yb))]
-            for p, q in pieces:
-                dx, dy = q[0] - p[0], q[1] - p[1]
-                length = math.hypot(dx, dy)
-                if length <= 10.0 * tol:
-                    continue  # slivers from rounding: far too short to shed any weight
-                n = (dy / length, -dx / length)  # outward: material is on the left
-                if abs(p[1]) <= tol and abs(q[1]) <= tol and n[1] < 0:
-                    continue  # resting on the base
-                yield p, q, n
+    """Boundary edges (split at the interface) that are not on the base.
+
+    Returns arrays ``(p, q, n)``: start and end points ``(m, 2)`` and outward unit normals
+    (the material is on the left of every edge).
+    """
+    rings = rings_of(geom)
+    a = np.concatenate([r[:-1] for r in rings])
+    b = np.concatenate([r[1:] for r in rings])
+    if xc is not None:  # split the edges that cross the interface
+        cross = (a[:, 0] - xc) * (b[:, 0] - xc) < 0
+        s = (xc - a[cross, 0]) / (b[cross, 0] - a[cross, 0])
+        m = np.stack([np.full(s.size, xc), a[cross, 1] + s * (b[cross, 1] - a[cross, 1])], 1)
+        a = np.concatenate([a[~cross], a[cross], m])
+        b = np.concatenate([b[~cross], m, b[cross]])
+    d = b - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    keep = length > 10.0 * tol  # slivers from rounding are far too short to shed any weight
+    a, b, d, length = a[keep], b[keep], d[keep], length[keep]
+    n = np.stack([d[:, 1], -d[:, 0]], 1) / length[:, None]
+    on_base = (np.abs(a[:, 1]) <= tol) & (np.abs(b[:, 1]) <= tol) & (n[:, 1] < 0)
+    return a[~on_base], b[~on_base], n[~on_base]
 
 
 class Pile:
@@ -292,37 +295,42 @@ class Pile:
                 "it cannot stand under any history. Fill the hole (or split the pile there)."
             )
         xc = self.history.interfaces[0] if self.history.interfaces else None
-        for p, q, n in _free_edges(self.polygon, xc, self._tol):
-            mx = 0.5 * (p[0] + q[0])
-            on_interface = (
-                xc is not None and abs(p[0] - xc) <= self._tol and abs(q[0] - xc) <= self._tol
-            )
-            if on_interface:  # a face on the centreline: its medium is on the material side
-                mx = xc + (1.0 if n[0] < 0 else -1.0) * self._tol
-            # otherwise edges were split at the interface, so the midpoint tells the side
-            band = int(self.history.band(mx))
-            medium = self.history.media[band]
-            # a face parallel to a ray is admissible; allow for the rounding of its ends'
-            # coordinates, which tilts a short face far from x = 0 by up to eps |x| / length
-            mag = max(abs(p[0]), abs(q[0]), abs(p[1]), abs(q[1]))
-            tilt = 1e-9 + 64.0 * np.finfo(float).eps * mag / math.hypot(q[0] - p[0], q[1] - p[1])
+        p, q, n = _free_edges(self.polygon, xc, self._tol)
+        mx = 0.5 * (p[:, 0] + q[:, 0])
+        if xc is not None:
+            # a face on the centreline: its medium is on the material side; other edges were
+            # split at the interface, so their midpoints tell the side
+            on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
+            mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
+        band = self.history.band(mx)
+        # a face parallel to a ray is admissible; allow for the rounding of its ends'
+        # coordinates, which tilts a short face far from x = 0 by up to eps |x| / length
+        mag = np.max(np.abs(np.concatenate([p, q], 1)), axis=1)
+        length = np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
+        tilt = 1e-9 + 64.0 * np.finfo(float).eps * mag / length
+        for k, medium in enumerate(self.history.media):
             for v in medium.slopes:
-                d = np.array([v, -1.0]) / math.hypot(v, 1.0)
-                if d[0] * n[0] + d[1] * n[1] > tilt:
-                    side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
-                    face = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
-                    ray = math.degrees(math.atan2(-1.0, v))
-                    raise InadmissibleShapeError(
-                        f"the free surface from ({p[0]:.6g}, {p[1]:.6g}) to ({q[0]:.6g}, "
-                        f"{q[1]:.6g}) (direction {face:.2f} deg) cannot stand under this "
-                        f"history: the ray dx/dz = {v:.6g} of the {side} medium (pointing "
-                        f"{ray:.2f} deg from +x) leaves the material through it, so weight "
-                        "would leave the pile there. Make that face gentler or keep the "
-                        "material beyond it.",
-                        edge=(p, q),
-                        slope=v,
-                        side=side,
-                    )
+                # downward ray direction (v, -1); it leaves through the face if d . n > 0
+                out = (band == k) & ((v * n[:, 0] - n[:, 1]) / math.hypot(v, 1.0) > tilt)
+                if out.any():
+                    i = int(np.flatnonzero(out)[0])
+                    self._refuse_face(tuple(p[i]), tuple(q[i]), v, k)
+
+    def _refuse_face(self, p, q, v, band):
+        side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
+        face = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
+        ray = math.degrees(math.atan2(-1.0, v))
+        raise InadmissibleShapeError(
+            f"the free surface from ({p[0]:.6g}, {p[1]:.6g}) to ({q[0]:.6g}, "
+            f"{q[1]:.6g}) (direction {face:.2f} deg) cannot stand under this "
+            f"history: the ray dx/dz = {v:.6g} of the {side} medium (pointing "
+            f"{ray:.2f} deg from +x) leaves the material through it, so weight "
+            "would leave the pile there. Make that face gentler or keep the "
+            "material beyond it.",
+            edge=(p, q),
+            slope=v,
+            side=side,
+        )
 
     # ------------------------------------------------------------------ properties
     @property

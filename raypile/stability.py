@@ -116,6 +116,8 @@ def stability(pile, n=150) -> Stability:
             f"yields: Upsilon reaches {umax:.4g} near ({where[0]:.3g}, {where[1]:.3g}); "
             f"{100 * frac:.1f}% of the pile is beyond the Coulomb threshold"
         )
+        if not math.isfinite(umax):
+            verdict += " (the material is in tension there, which cohesionless grains cannot carry)"
     return Stability(stable, umax, where, frac, gx, gy, ups, verdict)
 
 

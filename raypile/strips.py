@@ -292,8 +292,12 @@ class StripIntegrator:
         x = (np.asarray(x, dtype=float) - self.xc) / L
         if y is not None:
             x, y = np.broadcast_arrays(x, np.asarray(y, dtype=float) / L)
+        return tuple(L * s for s in self._evaluate_local(x, y))
+
+    def _evaluate_local(self, x, y=None):
+        """Stress per unit ``rho g L`` at local, scaled coordinates."""
         if "all" in self.sides:
-            return tuple(L * s for s in self.sides["all"].evaluate(x, y))
+            return self.sides["all"].evaluate(x, y)
         szz = np.empty(x.shape)
         sxz = np.empty(x.shape)
         sxx = np.empty(x.shape)
@@ -303,7 +307,7 @@ class StripIntegrator:
                 continue
             xs = sign * x[mask]
             a, b, c = self.sides[name].evaluate(xs, None if y is None else y[mask])
-            szz[mask], sxz[mask], sxx[mask] = L * a, sign * L * b, L * c
+            szz[mask], sxz[mask], sxx[mask] = a, sign * b, c
         return szz, sxz, sxx
 
     def base_table(self):
@@ -346,26 +350,31 @@ class StripIntegrator:
         through two ray families, rounded differently. A piece narrower than rounding would
         otherwise get a slope from two nearly equal points, i.e. noise.
         """
-        if "all" in self.sides:
-            local = self.sides["all"].breakpoints_base()
-        else:
-            local = np.concatenate(
-                [self.sides["right"].breakpoints_base(), -self.sides["left"].breakpoints_base()]
-            )
-        b = np.unique(local)
-        if b.size:
-            b = b[np.concatenate([[True], np.diff(b) > SNAP_RTOL * max(b[-1] - b[0], 1.0)])]
-        if "all" not in self.sides:  # the interface itself, exactly: szz may jump there
-            b = np.union1d(b[np.abs(b) > SNAP_RTOL], [0.0])
-        return self.scale * b + self.xc
+        return self.scale * self._local_breakpoints() + self.xc
+
+    def _local_breakpoints(self):
+        if getattr(self, "_local_b", None) is None:
+            if "all" in self.sides:
+                local = self.sides["all"].breakpoints_base()
+            else:
+                local = np.concatenate(
+                    [self.sides["right"].breakpoints_base(), -self.sides["left"].breakpoints_base()]
+                )
+            b = np.unique(local)
+            if b.size:
+                b = b[np.concatenate([[True], np.diff(b) > SNAP_RTOL * max(b[-1] - b[0], 1.0)])]
+            if "all" not in self.sides:  # the interface itself, exactly: szz may jump there
+                b = np.union1d(b[np.abs(b) > SNAP_RTOL], [0.0])
+            self._local_b = b
+        return self._local_b
 
     def force(self):
         """``(int szz dx, int sxz dx)`` over the base, exactly (midpoint rule on each linear
-        piece, by direct evaluation rather than from the table)."""
-        b = self.base_breakpoints()
-        mid = 0.5 * (b[1:] + b[:-1])
-        szz, sxz, _ = self.evaluate(mid)
-        w = np.diff(b)
+        piece, by direct evaluation rather than from the table), in local coordinates so
+        that the pile's offset costs no precision."""
+        b = self._local_breakpoints()
+        szz, sxz, _ = self._evaluate_local(0.5 * (b[1:] + b[:-1]))
+        w = np.diff(b) * self.scale**2
         return float(np.sum(w * szz)), float(np.sum(w * sxz))
 
 

@@ -99,9 +99,13 @@ def extreme_piles(draw):
     unit = rp.Pile.normal(closure, 1.0)
     poly = draw(carved_polygons(closure, 1.0, 0.0, parallel=True))
     lam = 10.0 ** draw(st.floats(-12.0, 12.0))
-    offset = draw(
+    # offsets up to 0.9e6 times the carved shape's own size (the supported range)
+    minx, _, maxx, maxy = poly.bounds
+    size = max(maxx - minx, maxy)
+    ratio = draw(
         st.one_of(st.just(0.0), st.floats(-6.0, 6.0).map(lambda e: np.sign(e) * 10 ** abs(e)))
     )
+    offset = 0.9 * ratio * size
     far = rp.Pile.normal(closure, lam, offset * lam)
     moved = shapely.affinity.affine_transform(poly, [lam, 0.0, 0.0, lam, offset * lam, 0.0])
     return unit.carve(poly), far.carve(moved), lam, offset
