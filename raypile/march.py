@@ -73,6 +73,17 @@ def _column_material(rings, xs, levels):
     return out
 
 
+def _courant(cfl, hi, scheme, default):
+    """A Courant number in ``(0, hi]``, the range in which ``scheme`` is stable."""
+    cfl = real_scalar(cfl, "cfl")
+    if not 0.0 < cfl <= hi:
+        raise InvalidInputError(
+            f"cfl = {cfl:g} must lie in (0, {hi:g}]: {scheme} is stable only for Courant "
+            f"numbers up to {hi:g} ({default:g} is the default)."
+        )
+    return cfl
+
+
 def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchResult:
     """Solve the stress equations of ``pile`` by marching in depth; return base stresses.
 
@@ -89,12 +100,7 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     if not (hasattr(pile, "history") and hasattr(pile, "polygon")):
         raise InputTypeError(f"march needs a raypile.Pile, got {type(pile).__name__}.")
     nx = integer(nx, "nx (cells across the pile)", 8, 200_000)
-    cfl = real_scalar(cfl, "cfl")
-    if not 0.0 < cfl <= 1.0:
-        raise InvalidInputError(
-            f"cfl = {cfl:g} must lie in (0, 1]: the scheme is stable only for Courant numbers "
-            "up to 1 (0.9 is the default)."
-        )
+    cfl = _courant(cfl, 1.0, "the f-wave scheme", 0.9)
     subsamples = integer(subsamples, "subsamples", 1, 64)
     hist = pile.history
     minx, _, maxx, ymax = pile.polygon.bounds
@@ -217,12 +223,7 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
             f"primary must be a raypile closure (IFE, BCC, FPA, OSL), got {type(primary).__name__}."
         )
     nr = integer(nr, "nr (cells across the base)", 8, 100_000)
-    cfl = real_scalar(cfl, "cfl")
-    if not 0.0 < cfl <= 0.5:
-        raise InvalidInputError(
-            f"cfl = {cfl:g} must lie in (0, 0.5]: the MUSCL-Rusanov scheme with SSP-RK2 is "
-            "stable only for Courant numbers up to 0.5 (0.4 is the default)."
-        )
+    cfl = _courant(cfl, 0.5, "the MUSCL-Rusanov scheme with SSP-RK2", 0.4)
     sec = _secondary(secondary, primary, mu_tilde)
     c = primary.material.c
     R = c * (1.0 + 0.04)

@@ -303,11 +303,15 @@ class Pile:
             on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
             mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
         band = self.history.band(mx)
-        # a face parallel to a ray is admissible; allow for the rounding of its ends'
-        # coordinates, which tilts a short face far from x = 0 by up to eps |x| / length
+        # a face parallel to a ray is admissible. Allow it to overhang by a tilt of 1e-9, or
+        # by a sideways shift of its end of 1e-11 of the pile's size (near-duplicate
+        # vertices) or of the rounding of its coordinates (eps |x|): rays leave through
+        # such a face only within a sliver of area tilt * length^2 / 2, which carries
+        # less than 1e-11 of the weight
         mag = np.max(np.abs(np.concatenate([p, q], 1)), axis=1)
         length = np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
-        tilt = 1e-9 + 64.0 * np.finfo(float).eps * mag / length
+        shift = 1e-2 * self._tol + 64.0 * np.finfo(float).eps * mag
+        tilt = 1e-9 + shift / length
         for k, medium in enumerate(self.history.media):
             for v in medium.slopes:
                 # downward ray direction (v, -1); it leaves through the face if d . n > 0

@@ -21,7 +21,11 @@ def base_szz_by_intersections(part, x):
     iface = hist.interface
     xc = iface.x
     poly = part.polygon
-    top = poly.bounds[3] + 1.0
+    minx, _, maxx, maxy = poly.bounds
+    span = max(maxx - minx, maxy, abs(maxx - xc), abs(minx - xc))  # the pile's scale
+    top = maxy + span
+    pad = 10.0 * span * (1.0 + max(abs(iface.left.v_minus), abs(iface.right.v_minus)))
+    nudge = 1e-13 * span
     out = np.zeros_like(x)
 
     def extent(x0, y0, v, y1, side):
@@ -31,9 +35,9 @@ def base_szz_by_intersections(part, x):
             np.stack([np.stack([x0, y0], -1), np.stack([x0 - v * (y1 - y0), y1], -1)], 1)
         )
         half = (
-            shapely.box(xc, -1, xc + 100, top + 100)
+            shapely.box(xc, -span, xc + pad, top + pad)
             if side > 0
-            else shapely.box(xc - 100, -1, xc, top + 100)
+            else shapely.box(xc - pad, -span, xc, top + pad)
         )
         clipped = shapely.intersection(lines, shapely.intersection(poly, half))
         return shapely.length(clipped) / np.hypot(v, 1.0)
@@ -57,8 +61,8 @@ def base_szz_by_intersections(part, x):
         h1 = extent(xs, y, v_out, np.minimum(yq, top), side)
         h2 = extent(xs, y, v_in, np.full_like(xs, top), side)
         qx = np.full_like(xs, xc)
-        h3s = extent(qx + side * 1e-13, yq, v_in, np.maximum(yq, top), side)
-        h3o = extent(qx - side * 1e-13, yq, far_in, np.maximum(yq, top), -side)
+        h3s = extent(qx + side * nudge, yq, v_in, np.maximum(yq, top), side)
+        h3o = extent(qx - side * nudge, yq, far_in, np.maximum(yq, top), -side)
         out[sel] = (
             a_out * h1
             + a_in * h2
