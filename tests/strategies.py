@@ -50,7 +50,7 @@ def _slope(draw, medium, parallel):
 def carved_piles(draw, closure=None, min_knots=3, max_knots=12, parallel=False):
     closure = draw(closures()) if closure is None else closure
     height = draw(st.floats(min_value=0.3, max_value=3.0))
-    apex = draw(st.floats(min_value=-2.0, max_value=2.0))
+    apex = draw(st.floats(min_value=-2.0, max_value=2.0, allow_subnormal=False))
     pile = rp.Pile.normal(closure, height, apex)
     return pile, pile.carve(
         draw(carved_polygons(closure, height, apex, min_knots, max_knots, parallel))

@@ -91,7 +91,12 @@ def test_random_faces_parallel_to_each_ray_family(piles):
     if x.size > 12:
         x = x[np.linspace(0, x.size - 1, 12).astype(int)]
     ref = base_szz_by_intersections(part, x)
-    assert_allclose(part.base_stress(x).szz, ref, atol=1e-9 * max(np.max(np.abs(ref)), 1e-300))
+    assert_allclose(
+        part.base_stress(x).szz,
+        ref,
+        atol=1e-9 * max(np.max(np.abs(ref)), 1e-300),
+        err_msg=f"{part.history.description}: {part.polygon.wkt}",
+    )
 
 
 @settings(max_examples=40)
