@@ -17,6 +17,7 @@ __all__ = [
     "InvalidGeometryError",
     "OutsideMaterialError",
     "HistoryError",
+    "IllPosedInterfaceError",
     "InadmissibleShapeError",
     "ConvergenceError",
     "SupportedRangeError",
@@ -70,6 +71,15 @@ class OutsideMaterialError(InvalidInputError):
 
 class HistoryError(InvalidInputError):
     """A construction history that the engine cannot represent or evaluate."""
+
+
+class IllPosedInterfaceError(HistoryError):
+    """A boundary between two media where the history does not determine the stress.
+
+    Force balance fixes how a characteristic splits at an interface only when exactly two
+    characteristics leave it downwards (:mod:`raypile.interface`); the message names the
+    point and the slopes of the media either side.
+    """
 
 
 class InadmissibleShapeError(InvalidInputError):

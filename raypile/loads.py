@@ -18,10 +18,9 @@ import shapely
 from shapely.geometry import LineString
 
 from ._validate import polygon, real_array, real_scalar
-from .errors import InputTypeError, InvalidInputError, OutsideMaterialError
+from .errors import HistoryError, InputTypeError, InvalidInputError, OutsideMaterialError
 from .green import trace_point
 from .stress import Stress
-from .strips import balanced_engine
 
 __all__ = ["PointLoad", "SurfaceLoad", "AreaLoad", "LoadResponse", "load_response"]
 
@@ -251,12 +250,18 @@ def load_response(pile, loads) -> LoadResponse:
                 raise OutsideMaterialError(
                     f"the point load at ({load.x:g}, {load.y:g}) is not on or in the pile."
                 )
-            rays = trace_point(pile.history, load.x, load.y)
+            rays = pile.green(load.x, load.y)
             dx.append(rays.x_base)
             df.append(rays.base_amplitude * load.weight)
             ds.append(rays.slope[rays.reaches_base])
             total += load.weight
         elif isinstance(load, SurfaceLoad):
+            if not hasattr(pile.history, "interfaces"):
+                raise HistoryError(
+                    "surface loads are carried exactly on band histories (normal, carved, bin "
+                    "and tilted piles); on a general fabric map give the load as point loads "
+                    "(or an AreaLoad of a thin strip) instead."
+                )
             for p, q in _top_surface(pile.polygon, load.x0, load.x1, tol):
                 seg += _push_segment(pile.history, p, q, load.q * (q[0] - p[0]))
             total += load.weight
@@ -269,7 +274,7 @@ def load_response(pile, loads) -> LoadResponse:
                     "on material (intersect the region with pile.polygon)."
                 )
             region = region.intersection(pile.polygon)
-            areas.append((balanced_engine(region, pile.history, "the area load"), load.density))
+            areas.append((pile._balanced(region, "the area load"), load.density))
             total += load.density * region.area
         else:
             raise InputTypeError(

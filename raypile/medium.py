@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from ._validate import real_array, real_scalar
 from .errors import InputTypeError, InvalidInputError, SupportedRangeError
+from .interface import split
 
 #: characteristic slopes |dx/dz| the engine supports: the chord tables are exact to
 #: 1e-12 times (1 + |slope|) of the pile's size, so the base carries the weight to 1e-9 for
@@ -203,5 +204,5 @@ class Interface:
             vi, vr, vt = self.left.v_plus, self.left.v_minus, self.right.v_plus
         else:
             raise InvalidInputError(f"from_side must be 'left' or 'right', got {from_side!r}.")
-        r = (vi - vt) / (vr - vt)
-        return r, 1.0 - r
+        r, t = split(vi, vr, vt)  # the one kernel of every interface (raypile.interface)
+        return float(r), float(t)

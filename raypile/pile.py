@@ -14,9 +14,10 @@ import numpy as np
 import shapely
 
 from . import shapes
-from ._validate import angle_deg, extent, positive_scalar, real_array, real_scalar
+from ._validate import angle_deg, extent, length, positive_scalar, real_array, real_scalar
 from ._validate import polygon as _check_geometry
-from .closure import BCC, OSL, Closure
+from .closure import BCC, FPA, OSL, Closure
+from .engine import balanced as balanced_rays
 from .errors import (
     CoulombBoundsError,
     HistoryError,
@@ -26,6 +27,7 @@ from .errors import (
     OutsideMaterialError,
     SupportedRangeError,
 )
+from .fabric import FabricMap, as_polygon, polygon_parts
 from .green import Rays, trace_point
 from .history import History
 from .loads import PointLoad, as_loads, load_response
@@ -88,11 +90,16 @@ class Pile:
     """
 
     def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None, parent=None):
-        if not isinstance(history, History):
+        if not isinstance(history, (History, FabricMap)):
             raise InputTypeError(
-                f"history must be a raypile.History, got {type(history).__name__}."
+                "history must be a raypile.History or a raypile.FabricMap, got "
+                f"{type(history).__name__}."
             )
         self.polygon = _check_geometry(polygon)
+        if isinstance(history, FabricMap):
+            self._check_inside(history.polygon, "the fabric map's material")
+            if abs(history.polygon.area - self.polygon.area) > 1e-9 * self.polygon.area:
+                history = history.clip(self.polygon)  # carving keeps the grains' fabric
         self.history = history
         self.rho_g = positive_scalar(rho_g, "rho_g")
         self.outline = self.polygon if outline is None else _check_geometry(outline, "outline")
@@ -105,7 +112,11 @@ class Pile:
         #: ``(apex_x, height, c)`` of the normal pile this one was carved from, if any
         self.parent = parent
         size = extent(self.polygon.bounds, "the pile's polygon")
-        if one_side(self.polygon, history) is None and history.interfaces:
+        if (
+            isinstance(history, History)
+            and one_side(self.polygon, history) is None
+            and history.interfaces
+        ):
             # the engine works relative to the centreline where rays meet it
             minx, miny, maxx, maxy = self.polygon.bounds
             xc = history.interfaces[0]
@@ -127,7 +138,22 @@ class Pile:
                 "its weight would have nowhere to go. Extend it down to y = 0."
             )
         self._check_admissible()
-        self._engine = balanced_engine(self.polygon, history, "the pile")
+        self._engine = self._balanced(self.polygon, "the pile")
+
+    def _balanced(self, geom, what):
+        """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
+        if isinstance(self.history, FabricMap):
+            fabric = self.history if geom is self.polygon else self.history.clip(geom)
+            return balanced_rays(fabric, what)
+        return balanced_engine(geom, self.history, what)
+
+    def _check_inside(self, outer, what):
+        outside = self.polygon.difference(outer)
+        if outside.area > GEOMETRY_RTOL * max(self.polygon.area, 1e-300):
+            raise OutsideMaterialError(
+                f"the polygon holds material outside {what} (area {outside.area:.3g}); one "
+                "can only carve material that exists."
+            )
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -139,7 +165,9 @@ class Pile:
         history = History.normal(closure, apex_x)
         parent = shapes._parent(history.interfaces[0], height, closure.material.c)
         tri = shapes.parent_triangle(*parent)
-        return cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
+        pile = cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
+        pile._closure = closure
+        return pile
 
     @classmethod
     def bin(cls, material, polygon, *, eta=None, rho_g=1.0):
@@ -198,6 +226,94 @@ class Pile:
         tri = shapes.parent_triangle(apex_x, height, 1.0 / math.tan(math.radians(slope)))
         return cls(tri, hist, rho_g=rho_g)
 
+    @classmethod
+    def from_regions(cls, regions, *, material, description="", rho_g=1.0) -> Pile:
+        """A pile from its fabric map directly: ``[(polygon, medium), ...]`` (any number of
+        regions, interfaces of any orientation; :mod:`raypile.fabric`)."""
+        fabric = FabricMap(tuple(regions), material, description or "fabric map")
+        return cls(as_polygon(fabric.polygon), fabric, rho_g=rho_g)
+
+    def _grown(self, added, medium_of, what) -> Pile:
+        """This pile with the material ``added`` (a polygon not yet in it) and its media."""
+        fabric = self.fabric
+        new = added.difference(self.polygon)
+        if new.is_empty or new.area <= GEOMETRY_RTOL * self.area:
+            raise InvalidInputError(f"{what} adds no material: the pile already fills it.")
+        regions = list(fabric.regions) + medium_of(new)
+        desc = f"{fabric.description}; then {what}"
+        fab = FabricMap(tuple(regions), fabric.material, desc)
+        outline = as_polygon(shapely.union(self.outline, new))
+        return Pile(
+            as_polygon(fab.polygon), fab, rho_g=self.rho_g, outline=outline, parent=self.parent
+        )
+
+    def pour(self, x: float, height: float, closure: Closure | None = None) -> Pile:
+        """Pour from a point source above ``x`` until the new apex is at ``(x, height)``.
+
+        The new grains fill the normal-pile triangle about ``x`` (flanks at the angle of
+        repose) that is not already material, with the closure's left and right media either
+        side of ``x`` (default: the closure this pile was poured with, or FPA). The fabric of
+        the grains already there is unchanged.
+        """
+        x = real_scalar(x, "x")
+        height = length(height, "height")
+        if closure is None:
+            closure = getattr(self, "_closure", None) or FPA(self.material)
+        if not isinstance(closure, OSL):
+            raise InputTypeError("pour needs a linear closure (OSL, BCC, FPA).")
+        if closure.material != self.material:
+            raise InvalidInputError(
+                f"the closure {closure!r} is for another material than this pile's "
+                f"{self.material!r}; pour the same material."
+            )
+        if shapely.contains_xy(self.polygon, x, height) or shapely.intersects_xy(
+            self.polygon.boundary, x, height
+        ):
+            raise InvalidInputError(
+                f"the new apex ({x:g}, {height:g}) lies inside the pile; pour higher."
+            )
+        tri = shapes.parent_triangle(x, height, closure.material.c)
+        pad = 2.0 * closure.material.c * height + 1.0
+
+        def media(new):
+            left = new.intersection(shapely.box(x - pad, -1.0, x, height + 1.0))
+            right = new.intersection(shapely.box(x, -1.0, x + pad, height + 1.0))
+            return [(g, closure.left_medium) for g in polygon_parts(left)] + [
+                (g, closure.right_medium) for g in polygon_parts(right)
+            ]
+
+        out = self._grown(tri, media, f"poured at x = {x:g} to height {height:g}")
+        out._closure = closure
+        return out
+
+    def add(self, region, medium: Medium) -> Pile:
+        """Add material of the fabric ``medium`` where ``region`` is not yet material
+        (raining onto a pile, a layer, a shell)."""
+        region = _check_geometry(region, "region")
+        if not isinstance(medium, Medium):
+            raise InputTypeError(f"medium must be a raypile.Medium, got {type(medium).__name__}.")
+        out = self._grown(
+            region, lambda new: [(g, medium) for g in polygon_parts(new)], f"added {medium!r}"
+        )
+        out._closure = getattr(self, "_closure", None)
+        return out
+
+    def refabric(self, region, medium: Medium) -> Pile:
+        """Give the grains inside ``region`` the fabric ``medium`` without moving them (a
+        layer that slipped, Sec. 4)."""
+        region = _check_geometry(region, "region")
+        if not isinstance(medium, Medium):
+            raise InputTypeError(f"medium must be a raypile.Medium, got {type(medium).__name__}.")
+        part = region.intersection(self.polygon)
+        if part.is_empty or part.area <= GEOMETRY_RTOL * self.area:
+            raise InvalidInputError("refabric: the region holds none of the pile's material.")
+        fab = self.fabric.with_region(
+            part, medium, f"{self.fabric.description}; then refabricked to {medium!r}"
+        )
+        out = Pile(self.polygon, fab, rho_g=self.rho_g, outline=self.outline, parent=self.parent)
+        out._closure = getattr(self, "_closure", None)
+        return out
+
     def carve(self, polygon) -> Pile:
         """Remove material grain by grain, leaving ``polygon`` (Sec. 4).
 
@@ -221,9 +337,11 @@ class Pile:
                 f"up to {far:.3g} beyond its outline); one can only carve material that "
                 "exists. Intersect it with pile.polygon first if that is what you mean."
             )
-        return Pile(
+        out = Pile(
             polygon, self.history, rho_g=self.rho_g, outline=self.outline, parent=self.parent
         )
+        out._closure = getattr(self, "_closure", None)
+        return out
 
     # ---------------------------------------------------------------- carving helpers
     def _parent_geometry(self, what):
@@ -294,15 +412,7 @@ class Pile:
                 "facing down, through which every downward ray would leave the material, so "
                 "it cannot stand under any history. Fill the hole (or split the pile there)."
             )
-        xc = self.history.interfaces[0] if self.history.interfaces else None
-        p, q, n = _free_edges(self.polygon, xc, self._tol)
-        mx = 0.5 * (p[:, 0] + q[:, 0])
-        if xc is not None:
-            # a face on the centreline: its medium is on the material side; other edges were
-            # split at the interface, so their midpoints tell the side
-            on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
-            mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
-        band = self.history.band(mx)
+        p, q, n, band, media = self._free_faces()
         # a face parallel to a ray is admissible. Allow it to overhang by a tilt of 1e-9, or
         # by a sideways shift of its end of 1e-11 of the pile's size (near-duplicate
         # vertices) or of the rounding of its coordinates (eps |x|): rays leave through
@@ -312,7 +422,7 @@ class Pile:
         length = np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
         shift = 1e-2 * self._tol + 64.0 * np.finfo(float).eps * mag
         tilt = 1e-9 + shift / length
-        for k, medium in enumerate(self.history.media):
+        for k, medium in enumerate(media):
             for v in medium.slopes:
                 # downward ray direction (v, -1); it leaves through the face if d . n > 0
                 out = (band == k) & ((v * n[:, 0] - n[:, 1]) / math.hypot(v, 1.0) > tilt)
@@ -320,8 +430,54 @@ class Pile:
                     i = int(np.flatnonzero(out)[0])
                     self._refuse_face(tuple(p[i]), tuple(q[i]), v, k)
 
+    def _free_faces(self):
+        """Free-surface edges ``(p, q, n)``, the index of the medium behind each, and the
+        media: split at the centreline of a band history, or region by region of a fabric
+        map (a region's boundary that no other region shares, off the base)."""
+        hist = self.history
+        if isinstance(hist, History):
+            xc = hist.interfaces[0] if hist.interfaces else None
+            p, q, n = _free_edges(self.polygon, xc, self._tol)
+            mx = 0.5 * (p[:, 0] + q[:, 0])
+            if xc is not None:
+                # a face on the centreline: its medium is on the material side; other edges
+                # were split at the interface, so their midpoints tell the side
+                on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
+                mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
+            return p, q, n, hist.band(mx), hist.media
+        ps, qs, ns, ks = [], [], [], []
+        polys = [g for g, _ in hist.regions]
+        for k, poly in enumerate(polys):
+            others = shapely.union_all(polys[:k] + polys[k + 1 :])
+            free = poly.boundary.difference(others) if not others.is_empty else poly.boundary
+            for line in shapely.get_parts(shapely.line_merge(free)):
+                c = shapely.get_coordinates(line)
+                if len(c) < 2:
+                    continue
+                a, b = c[:-1], c[1:]
+                d = b - a
+                ln = np.hypot(d[:, 0], d[:, 1])
+                keep = ln > 10.0 * self._tol
+                a, b, d, ln = a[keep], b[keep], d[keep], ln[keep]
+                nn = np.stack([d[:, 1], -d[:, 0]], 1) / ln[:, None]
+                mid = a + 0.5 * d
+                inside = shapely.contains_xy(poly, *(mid - 1e3 * self._tol * nn).T)
+                nn = np.where(inside[:, None], nn, -nn)  # outward from the region
+                on_base = (np.abs(a[:, 1]) <= self._tol) & (np.abs(b[:, 1]) <= self._tol)
+                on_base &= nn[:, 1] < 0
+                ps.append(a[~on_base])
+                qs.append(b[~on_base])
+                ns.append(nn[~on_base])
+                ks.append(np.full(int((~on_base).sum()), k))
+        cat = lambda parts, w: np.concatenate(parts) if parts else np.zeros((0, w))  # noqa: E731
+        band = np.concatenate(ks).astype(int) if ks else np.zeros(0, int)
+        return cat(ps, 2), cat(qs, 2), cat(ns, 2), band, hist.media
+
     def _refuse_face(self, p, q, v, band):
-        side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
+        if isinstance(self.history, FabricMap):
+            side = f"region {band}"
+        else:
+            side = ("left", "right")[band] if len(self.history.media) == 2 else "all"
         face = math.degrees(math.atan2(q[1] - p[1], q[0] - p[0]))
         ray = math.degrees(math.atan2(-1.0, v))
         raise InadmissibleShapeError(
@@ -340,6 +496,18 @@ class Pile:
     @property
     def material(self):
         return self.history.material
+
+    @property
+    def fabric(self) -> FabricMap:
+        """The fabric map: which medium holds where (a band history, mapped)."""
+        if isinstance(self.history, FabricMap):
+            return self.history
+        return FabricMap.from_history(self.history, self.polygon)
+
+    @property
+    def regions(self) -> tuple:
+        """``(Polygon, Medium)`` pairs that tile the pile."""
+        return self.fabric.regions
 
     @property
     def area(self) -> float:
@@ -405,7 +573,7 @@ class Pile:
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
-        szz, sxz, sxx = balanced_engine(region, self.history, "sources").evaluate(x)
+        szz, sxz, sxx = self._balanced(region, "sources").evaluate(x)
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
@@ -468,4 +636,6 @@ class Pile:
             raise OutsideMaterialError(
                 f"the point ({x0:g}, {y0:g}) is not inside the pile's material."
             )
+        if isinstance(self.history, FabricMap):
+            return self._engine.green(x0, y0)
         return trace_point(self.history, x0, y0)

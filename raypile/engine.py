@@ -1,0 +1,431 @@
+"""The ray engine on fabric maps: forward Green trees and exact backward sums.
+
+Works on any :class:`~raypile.fabric.FabricMap` (many media, interfaces of any
+orientation), next to :mod:`raypile.strips`, which handles band histories with tabulated
+chords; on the histories both can describe they agree to rounding (tests).
+
+Backward sum (the stress at a point ``P``, ERRATA item 2 generalised). Follow each of the
+two characteristics of ``P``'s medium upwards. Every element of weight on that line, in
+``P``'s region, sends its amplitude ``A`` down it, so the line contributes ``A`` times its
+vertical extent up to where it leaves the region. If it leaves through an interface at
+``J``, the ray below ``J`` is an outgoing ray of the split there (:mod:`raypile.interface`):
+it is fed by the incoming characteristics at ``J`` (of either side), each with the split
+amplitude times the ratio of bundle widths; follow those upwards in turn. A line that
+leaves through a free surface ends (no weight above it). Each branch climbs, so the tree is
+finite; ``szz`` is the sum over all branches, and ``sxz``, ``sxx`` add ``v`` and ``v^2`` of
+the two first rays.
+
+Forward tree (the Green function of a point weight, Fig. 5a generalised): the rays of the
+source's medium go down, splitting at every interface, to the base.
+
+Exactness: the base stress is piecewise linear between the base points that the forward
+trees of all vertices reach (where a backward path passes a vertex). It is tabulated from
+two exact evaluations per piece and checked at a third; the base must carry the weight.
+All geometry runs in coordinates relative to the middle of the footprint, scaled by the
+pile's size.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from .errors import WeightBalanceError
+from .fabric import FabricMap
+from .green import Rays
+from .interface import check_well_posed, outgoing, split, width_ratio
+from .strips import WEIGHT_RTOL, rings_of
+
+__all__ = ["RayEngine"]
+
+#: branches carrying less than this fraction of a unit source are dropped (their weight is
+#: still accounted for by the force-balance check of every pile)
+PRUNE = 1e-14
+#: steps (in units of the pile's size) for probing which region lies beyond a point
+_PROBE = 1e-9
+_TMIN = 1e-12
+
+
+class RayEngine:
+    """Exact stresses of the self-weight of a fabric map (``rho g = 1``).
+
+    Parameters
+    ----------
+    fabric : FabricMap
+        The pile: its regions and their media.
+    """
+
+    def __init__(self, fabric: FabricMap):
+        fabric = fabric.merged()
+        self.fabric = fabric
+        geom = fabric.polygon
+        minx, miny, maxx, maxy = geom.bounds
+        self.scale = L = max(maxx - minx, maxy - miny, 1e-300)
+        self.xc = 0.5 * (minx + maxx)
+        self._to_local = lambda g: shapely.affinity.scale(  # noqa: E731
+            shapely.affinity.translate(g, -self.xc, 0.0), 1.0 / L, 1.0 / L, origin=(0.0, 0.0)
+        )
+        self.polys = [self._to_local(p) for p, _ in fabric.regions]
+        for p in self.polys:
+            shapely.prepare(p)
+        media = fabric.media
+        self.vp = np.array([m.v_plus for m in media])
+        self.vm = np.array([m.v_minus for m in media])
+        self.ap = np.array([m.a_plus for m in media])
+        self.am = np.array([m.a_minus for m in media])
+        self.edges = []
+        for p in self.polys:
+            rings = rings_of(p)
+            a = np.concatenate([r[:-1] for r in rings])
+            b = np.concatenate([r[1:] for r in rings])
+            keep = np.hypot(*(b - a).T) > 0
+            self.edges.append((a[keep], b[keep]))
+        self._check_interfaces()
+
+    # ------------------------------------------------------------------ geometry kernels
+    def _slopes(self, region, k):
+        return np.where(k == 0, self.vp[region], self.vm[region])
+
+    def _amplitude(self, region, k):
+        return np.where(k == 0, self.ap[region], self.am[region])
+
+    def region_at(self, x, y):
+        """Region index at local points (``-1`` in the void)."""
+        out = np.full(np.shape(x), -1, dtype=int)
+        for r, poly in enumerate(self.polys):
+            todo = out < 0
+            if not todo.any():
+                break
+            hit = shapely.contains_xy(poly, x[todo], y[todo])
+            out[np.flatnonzero(todo)[hit]] = r
+        return out
+
+    def _cast(self, px, py, v, region, down):
+        """First boundary crossing of the rays from ``(px, py)`` with slopes ``v`` in their
+        regions, going up (``down=False``) or down. Returns ``(t, edge, ex, ey)``: the
+        vertical distance, the edge index in the region, and the edge's direction."""
+        n = px.size
+        t = np.full(n, np.inf)
+        edge = np.zeros(n, dtype=int)
+        tx = np.zeros(n)
+        ty = np.zeros(n)
+        sgn = -1.0 if down else 1.0
+        for r in np.unique(region):
+            sel = np.flatnonzero(region == r)
+            a, b = self.edges[r]
+            e = b - a
+            chunk = max(1, 2_000_000 // max(len(a), 1))
+            for lo in range(0, sel.size, chunk):
+                s = sel[lo : lo + chunk]
+                ux, uy = (-sgn * v[s])[:, None], sgn
+                wx = a[None, :, 0] - px[s, None]
+                wy = a[None, :, 1] - py[s, None]
+                den = ux * e[None, :, 1] - uy * e[None, :, 0]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    tt = (wx * e[None, :, 1] - wy * e[None, :, 0]) / den
+                    ss = (wx * uy - wy * ux) / den
+                ok = (np.abs(den) > 1e-14) & (ss >= -1e-12) & (ss <= 1 + 1e-12) & (tt > _TMIN)
+                tt = np.where(ok, tt, np.inf)
+                k = np.argmin(tt, axis=1)
+                best = tt[np.arange(s.size), k]
+                t[s] = best
+                edge[s] = k
+                tx[s] = e[k, 0]
+                ty[s] = e[k, 1]
+        norm = np.hypot(tx, ty)
+        norm[norm == 0] = 1.0
+        return t, edge, tx / norm, ty / norm
+
+    def _junction(self, jx, jy, ux, uy, ra, tx, ty):
+        """The region beyond ``J`` along ``u`` and the split there.
+
+        Returns ``(rb, n_a, out_a, out_b, in_a, in_b)`` with ``rb = -1`` for the void.
+        """
+        rb = self.region_at(jx + _PROBE * ux, jy + _PROBE * uy)
+        # unit normal into side a (where the ray comes from): against u
+        nx, ny = -ty, tx
+        flip = nx * ux + ny * uy > 0
+        nx = np.where(flip, -nx, nx)
+        ny = np.where(flip, -ny, ny)
+        n_a = np.stack([nx, ny], -1)
+        rbs = np.where(rb >= 0, rb, ra)
+        sa = np.stack([self.vp[ra], self.vm[ra]], -1)
+        sb = np.stack([self.vp[rbs], self.vm[rbs]], -1)
+        out_a, out_b, in_a, in_b = outgoing(n_a, sa, sb)
+        return rb, n_a, sa, sb, out_a, out_b, in_a, in_b
+
+    def _check_interfaces(self):
+        """Every interface segment must have exactly two outgoing characteristics."""
+        for line, i, j in self.fabric.interfaces():
+            c = np.asarray(line.coords)
+            line_local = (c - [self.xc, 0.0]) / self.scale
+            a, b = line_local[:-1], line_local[1:]
+            d = b - a
+            ln = np.hypot(d[:, 0], d[:, 1])
+            keep = ln > 1e-12
+            a, d, ln = a[keep], d[keep], ln[keep]
+            t = d / ln[:, None]
+            mid = a + 0.5 * d
+            n_a = np.stack([-t[:, 1], t[:, 0]], -1)
+            # orient the normal into region i
+            probe = mid + _PROBE * n_a
+            inside = shapely.contains_xy(self.polys[i], probe[:, 0], probe[:, 1])
+            n_a = np.where(inside[:, None], n_a, -n_a)
+            sa = np.tile([self.vp[i], self.vm[i]], (len(a), 1))
+            sb = np.tile([self.vp[j], self.vm[j]], (len(a), 1))
+            out_a, out_b, _, _ = outgoing(n_a, sa, sb)
+            count = out_a.sum(-1) + out_b.sum(-1)
+            where = [
+                f"({m[0] * self.scale + self.xc:.6g}, {m[1] * self.scale:.6g}) between regions "
+                f"{i} and {j}"
+                for m in mid
+            ]
+            slopes = [
+                f"{tuple(np.round(sa[k], 6))} | {tuple(np.round(sb[k], 6))}" for k in range(len(a))
+            ]
+            check_well_posed(count, where, slopes)
+
+    # ------------------------------------------------------------------ backward sums
+    def _backward(self, px, py, region):
+        """Per-family ``szz`` densities at local points: ``(n, 2)`` for families 0, 1."""
+        n = px.size
+        acc = np.zeros((n, 2))
+        pts = np.arange(n)
+        valid = region >= 0
+        bx = np.concatenate([px[valid], px[valid]])
+        by = np.concatenate([py[valid], py[valid]])
+        br = np.concatenate([region[valid], region[valid]])
+        bk = np.concatenate([np.zeros(valid.sum(), int), np.ones(valid.sum(), int)])
+        bw = np.ones(bx.size)
+        bp = np.concatenate([pts[valid], pts[valid]])
+        bf = bk.copy()
+        for _ in range(10_000):
+            if bx.size == 0:
+                break
+            v = self._slopes(br, bk)
+            t, _, tx, ty = self._cast(bx, by, v, br, down=False)
+            lost = ~np.isfinite(t)  # no boundary above: cannot happen inside a polygon
+            t = np.where(lost, 0.0, t)
+            np.add.at(acc, (bp, bf), bw * self._amplitude(br, bk) * t)
+            ux, uy = -v / np.hypot(v, 1.0), 1.0 / np.hypot(v, 1.0)
+            jx, jy = bx - v * t, by + t
+            rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(jx, jy, ux, uy, br, tx, ty)
+            go = (rb >= 0) & ~lost
+            if not go.any():
+                break
+            # the two outgoing rays (side, family) at each junction; ours is (a, bk)
+            o_side = np.concatenate([np.zeros_like(out_a), np.ones_like(out_b)], -1)
+            o_fam = np.tile([0, 1, 0, 1], (bx.size, 1))
+            o_mask = np.concatenate([out_a, out_b], -1)
+            o_slope = np.concatenate([sa, sb], -1)
+            count = o_mask.sum(-1)
+            go &= count == 2
+            order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
+            rows = np.arange(bx.size)[:, None]
+            v1, v2 = (o_slope[rows, order][:, i] for i in (0, 1))
+            first = (o_side[rows, order][:, 0] == 0) & (o_fam[rows, order][:, 0] == bk)
+            new = []
+            i_mask = np.concatenate([in_a, in_b], -1)
+            for col in range(4):
+                sel = np.flatnonzero(go & i_mask[:, col])
+                if not sel.size:
+                    continue
+                vin = o_slope[sel, col]
+                a1, a2 = split(vin, v1[sel], v2[sel])
+                coef = np.where(first[sel], a1, a2)
+                t_vec = np.stack([tx[sel], ty[sel]], -1)
+                coef = coef * width_ratio(t_vec, v[sel], vin)
+                side_b = col >= 2
+                reg = np.where(side_b, rb[sel], br[sel])
+                w = bw[sel] * coef
+                keep = np.abs(w) > PRUNE
+                sel, reg, w = sel[keep], reg[keep], w[keep]
+                new.append((jx[sel], jy[sel], reg, np.full(sel.size, col % 2), w, bp[sel], bf[sel]))
+            if not new:
+                break
+            bx, by, br, bk, bw, bp, bf = (np.concatenate(c) for c in zip(*new))
+        return acc
+
+    def _stress_local(self, px, py, region):
+        acc = self._backward(px, py, region)
+        r = np.maximum(region, 0)
+        v0, v1 = self.vp[r], self.vm[r]
+        szz = acc[:, 0] + acc[:, 1]
+        sxz = v0 * acc[:, 0] + v1 * acc[:, 1]
+        sxx = v0 * v0 * acc[:, 0] + v1 * v1 * acc[:, 1]
+        bad = region < 0
+        return (np.where(bad, 0.0, szz), np.where(bad, 0.0, sxz), np.where(bad, 0.0, sxx))
+
+    def evaluate(self, x, y=None):
+        """``(szz, sxz, sxx)`` at points inside the material (``y=None``: on the base)."""
+        x = np.asarray(x, dtype=float)
+        shape = np.broadcast_shapes(x.shape, np.shape(y)) if y is not None else x.shape
+        L = self.scale
+        lx = np.broadcast_to((x - self.xc) / L, shape).ravel()
+        if y is None:
+            ly = np.zeros(lx.size)
+            region = self.region_at(lx, ly + _PROBE)
+        else:
+            ly = np.broadcast_to(np.asarray(y, dtype=float) / L, shape).ravel()
+            region = self.region_at(lx, ly)
+        out = self._stress_local(lx, ly, region)
+        return tuple(L * o.reshape(shape) for o in out)
+
+    # ------------------------------------------------------------------ forward trees
+    def _forward(self, px, py, region, k, amp):
+        """Forward trees from local points: base landings ``(x, amplitude, slope)`` and all
+        segments ``(x0, y0, x1, y1, slope, amplitude, reaches_base)``."""
+        segs = []
+        for _ in range(10_000):
+            if px.size == 0:
+                break
+            v = self._slopes(region, k)
+            t, _, tx, ty = self._cast(px, py, v, region, down=True)
+            t = np.where(np.isfinite(t), t, py)  # nothing below: straight to the base
+            t = np.minimum(t, py)  # the base is y = 0
+            jx, jy = px + v * t, py - t
+            base = jy <= 1e-12
+            segs.append((px, py, jx, np.where(base, 0.0, jy), v, amp, base))
+            inner = ~base
+            if not inner.any():
+                break
+            px, py, v, region, amp = px[inner], py[inner], v[inner], region[inner], amp[inner]
+            jx, jy, tx, ty, k = jx[inner], jy[inner], tx[inner], ty[inner], k[inner]
+            ux, uy = v / np.hypot(v, 1.0), -1.0 / np.hypot(v, 1.0)
+            rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(
+                jx, jy, ux, uy, region, tx, ty
+            )
+            # our ray arrives from side a; the junction's outgoing rays take its force
+            o_mask = np.concatenate([out_a, out_b], -1)
+            o_slope = np.concatenate([sa, sb], -1)
+            ok = (rb >= 0) & (o_mask.sum(-1) == 2)
+            order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
+            rows = np.arange(px.size)[:, None]
+            oc = order
+            v1, v2 = o_slope[rows, oc][:, 0], o_slope[rows, oc][:, 1]
+            a1, a2 = split(v, v1, v2)
+            nxt = []
+            for i, aa in ((0, a1), (1, a2)):
+                col = oc[:, i]
+                reg = np.where(col >= 2, rb, region)
+                sel = ok & (np.abs(amp * aa) > PRUNE)
+                nxt.append((jx[sel], jy[sel], reg[sel], col[sel] % 2, (amp * aa)[sel]))
+            px, py, region, k, amp = (np.concatenate(c) for c in zip(*nxt))
+        return [np.concatenate(c) for c in zip(*segs)] if segs else [np.zeros(0)] * 7
+
+    def green(self, x0, y0):
+        """Rays of a unit point weight at ``(x0, y0)`` (global coordinates)."""
+        L = self.scale
+        lx, ly = np.array([(x0 - self.xc) / L]), np.array([y0 / L])
+        r = self.region_at(lx, ly)
+        if r[0] < 0:
+            r = self.region_at(lx, ly - _PROBE)
+        region = np.array([r[0], r[0]])
+        k = np.array([0, 1])
+        amp = self._amplitude(region, k).astype(float)
+        x0s, y0s, x1s, y1s, v, a, base = self._forward(
+            np.repeat(lx, 2), np.repeat(ly, 2), region, k, amp
+        )
+        kind = np.where(base, "to base", "to interface").astype(object)
+        return Rays(
+            x_start=x0s * L + self.xc,
+            y_start=y0s * L,
+            x_end=x1s * L + self.xc,
+            y_end=y1s * L,
+            slope=v,
+            amplitude=a,
+            kind=kind,
+            reaches_base=base.astype(bool),
+        )
+
+    # ------------------------------------------------------------------ the base table
+    def _local_breakpoints(self):
+        if getattr(self, "_local_b", None) is not None:
+            return self._local_b
+        starts = []
+        for r, (a, _) in enumerate(self.edges):
+            pts = np.unique(np.concatenate([np.asarray(a) for a, _ in self.edges]), axis=0)
+            for k in (0, 1):
+                v = self.vp[r] if k == 0 else self.vm[r]
+                d = np.array([v, -1.0]) / np.hypot(v, 1.0)
+                probe = pts + _PROBE * d
+                inside = shapely.contains_xy(self.polys[r], probe[:, 0], probe[:, 1])
+                near = shapely.dwithin(self.polys[r], shapely.points(pts), 1e-9)
+                sel = inside & near & (pts[:, 1] > 1e-12)
+                starts.append((pts[sel], np.full(sel.sum(), r), np.full(sel.sum(), k)))
+        p = np.concatenate([s[0] for s in starts])
+        region = np.concatenate([s[1] for s in starts])
+        k = np.concatenate([s[2] for s in starts])
+        x0, y0, x1, y1, v, a, base = self._forward(p[:, 0], p[:, 1], region, k, np.ones(len(p)))
+        verts = np.concatenate([np.asarray(a) for a, _ in self.edges])
+        feet = verts[np.abs(verts[:, 1]) <= 1e-12, 0]
+        b = np.unique(np.concatenate([x1[base], feet]))
+        if b.size:
+            b = b[np.concatenate([[True], np.diff(b) > 1e-12 * max(b[-1] - b[0], 1.0)])]
+        self._local_b = b
+        return b
+
+    def base_breakpoints(self):
+        return self.scale * self._local_breakpoints() + self.xc
+
+    def base_table(self):
+        """Exact piecewise-linear base stress, as in :meth:`StripIntegrator.base_table`."""
+        if getattr(self, "_table", None) is None:
+            b = self._local_breakpoints()
+            lo, hi = b[:-1], b[1:]
+            w = hi - lo
+            xs = np.concatenate([lo + w / 3.0, lo + 2.0 * w / 3.0, lo + 0.5 * w])
+            ys = np.zeros(xs.size)
+            region = self.region_at(xs, ys + _PROBE)
+            s = np.array(self._stress_local(xs, ys, region)).reshape(3, 3, -1)
+            s1, s2, sm = s[:, 0], s[:, 1], s[:, 2]
+            slope = (s2 - s1) / np.where(w > 0, w / 3.0, 1.0)
+            start = s1 - slope * (w / 3.0)
+            check = start + slope * (0.5 * w)
+            scale = max(float(np.max(np.abs(sm), initial=0.0)), 1e-300)
+            if np.max(np.abs(check - sm), initial=0.0) > 1e-9 * scale:
+                k = int(np.argmax(np.max(np.abs(check - sm), axis=0)))
+                raise WeightBalanceError(
+                    "internal check failed: the base stress is not linear between "
+                    f"x = {lo[k] * self.scale + self.xc:.9g} and "
+                    f"{hi[k] * self.scale + self.xc:.9g} (a breakpoint was missed); "
+                    "raypile refuses the result. Please report this fabric map."
+                )
+            L = self.scale
+            gb = L * b + self.xc
+            pad = np.zeros((3, 1))
+            self._table = (
+                gb,
+                np.hstack([pad, L * start, pad]),
+                np.hstack([pad, slope, pad]),
+            )
+            self._x0 = np.concatenate([[0.0], gb])
+            self._mid = (sm, w)
+        return self._table
+
+    def evaluate_base(self, x):
+        b, start, slope = self.base_table()
+        k = np.searchsorted(b, x, side="right")
+        d = x - self._x0[k]
+        return tuple(start[i].take(k) + slope[i].take(k) * d for i in range(3))
+
+    def force(self):
+        """``(int szz dx, int sxz dx)`` over the base, exactly (pieces' midpoints)."""
+        self.base_table()
+        sm, w = self._mid
+        L2 = self.scale**2
+        return float(np.sum(w * sm[0]) * L2), float(np.sum(w * sm[1]) * L2)
+
+
+def balanced(fabric, what="the pile"):
+    """A :class:`RayEngine` whose base carries exactly the fabric's weight (else refuse)."""
+    eng = RayEngine(fabric)
+    fz, fx = eng.force()
+    area = float(fabric.polygon.area)
+    if not (abs(fz - area) <= WEIGHT_RTOL * area and abs(fx) <= WEIGHT_RTOL * area):
+        raise WeightBalanceError(
+            f"internal check failed for {what}: the base would carry {fz / area:.12g} of the "
+            f"weight with a net shear of {fx / area:.3g} of it (tolerance {WEIGHT_RTOL:g}); "
+            "raypile refuses to return this result. Please report this fabric map."
+        )
+    return eng
