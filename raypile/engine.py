@@ -55,7 +55,7 @@ class RayEngine:
         The pile: its regions and their media.
     """
 
-    def __init__(self, fabric: FabricMap):
+    def __init__(self, fabric: FabricMap, sources=None):
         fabric = fabric.merged()
         self.fabric = fabric
         geom = fabric.polygon
@@ -81,6 +81,10 @@ class RayEngine:
             keep = np.hypot(*(b - a).T) > 0
             self.edges.append((a[keep], b[keep]))
         self._check_interfaces()
+        # only the weight inside ``sources`` counts (its rays still run through the pile)
+        self.sources = None if sources is None else self._to_local(sources)
+        if self.sources is not None:
+            shapely.prepare(self.sources)
 
     # ------------------------------------------------------------------ geometry kernels
     def _slopes(self, region, k):
@@ -89,15 +93,18 @@ class RayEngine:
     def _amplitude(self, region, k):
         return np.where(k == 0, self.ap[region], self.am[region])
 
-    def region_at(self, x, y):
-        """Region index at local points (``-1`` in the void)."""
+    def region_at(self, x, y, boundary=False):
+        """Region index at local points (``-1`` in the void). With ``boundary``, a point on
+        the boundary between regions belongs to the first region that touches it."""
         out = np.full(np.shape(x), -1, dtype=int)
-        for r, poly in enumerate(self.polys):
-            todo = out < 0
-            if not todo.any():
-                break
-            hit = shapely.contains_xy(poly, x[todo], y[todo])
-            out[np.flatnonzero(todo)[hit]] = r
+        tests = (shapely.contains_xy, shapely.intersects_xy) if boundary else (shapely.contains_xy,)
+        for test in tests:
+            for r, poly in enumerate(self.polys):
+                todo = out < 0
+                if not todo.any():
+                    return out
+                hit = test(poly, x[todo], y[todo])
+                out[np.flatnonzero(todo)[hit]] = r
         return out
 
     def _cast(self, px, py, v, region, down):
@@ -206,9 +213,10 @@ class RayEngine:
             t, _, tx, ty = self._cast(bx, by, v, br, down=False)
             lost = ~np.isfinite(t)  # no boundary above: cannot happen inside a polygon
             t = np.where(lost, 0.0, t)
-            np.add.at(acc, (bp, bf), bw * self._amplitude(br, bk) * t)
             ux, uy = -v / np.hypot(v, 1.0), 1.0 / np.hypot(v, 1.0)
             jx, jy = bx - v * t, by + t
+            h = t if self.sources is None else self._source_extent(bx, by, jx, jy, v)
+            np.add.at(acc, (bp, bf), bw * self._amplitude(br, bk) * h)
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(jx, jy, ux, uy, br, tx, ty)
             go = (rb >= 0) & ~lost
             if not go.any():
@@ -246,6 +254,11 @@ class RayEngine:
             bx, by, br, bk, bw, bp, bf = (np.concatenate(c) for c in zip(*new))
         return acc
 
+    def _source_extent(self, x0, y0, x1, y1, v):
+        """Vertical extent of the source region on the segments ``(x0, y0)-(x1, y1)``."""
+        lines = shapely.linestrings(np.stack([np.stack([x0, y0], -1), np.stack([x1, y1], -1)], 1))
+        return shapely.length(shapely.intersection(lines, self.sources)) / np.hypot(v, 1.0)
+
     def _stress_local(self, px, py, region):
         acc = self._backward(px, py, region)
         r = np.maximum(region, 0)
@@ -262,12 +275,12 @@ class RayEngine:
         shape = np.broadcast_shapes(x.shape, np.shape(y)) if y is not None else x.shape
         L = self.scale
         lx = np.broadcast_to((x - self.xc) / L, shape).ravel()
-        if y is None:
+        if y is None:  # on the base the stress is the limit from the right, as in the table
             ly = np.zeros(lx.size)
-            region = self.region_at(lx, ly + _PROBE)
+            region = self.region_at(lx + _PROBE, ly + _PROBE)
         else:
             ly = np.broadcast_to(np.asarray(y, dtype=float) / L, shape).ravel()
-            region = self.region_at(lx, ly)
+            region = self.region_at(lx, ly, boundary=True)
         out = self._stress_local(lx, ly, region)
         return tuple(L * o.reshape(shape) for o in out)
 
@@ -343,8 +356,11 @@ class RayEngine:
         if getattr(self, "_local_b", None) is not None:
             return self._local_b
         starts = []
-        for r, (a, _) in enumerate(self.edges):
-            pts = np.unique(np.concatenate([np.asarray(a) for a, _ in self.edges]), axis=0)
+        verts = [np.asarray(a) for a, _ in self.edges]
+        if self.sources is not None:
+            verts.append(shapely.get_coordinates(self.sources))
+        pts = np.unique(np.concatenate(verts), axis=0)
+        for r in range(len(self.polys)):
             for k in (0, 1):
                 v = self.vp[r] if k == 0 else self.vm[r]
                 d = np.array([v, -1.0]) / np.hypot(v, 1.0)
@@ -357,8 +373,7 @@ class RayEngine:
         region = np.concatenate([s[1] for s in starts])
         k = np.concatenate([s[2] for s in starts])
         x0, y0, x1, y1, v, a, base = self._forward(p[:, 0], p[:, 1], region, k, np.ones(len(p)))
-        verts = np.concatenate([np.asarray(a) for a, _ in self.edges])
-        feet = verts[np.abs(verts[:, 1]) <= 1e-12, 0]
+        feet = pts[np.abs(pts[:, 1]) <= 1e-12, 0]
         b = np.unique(np.concatenate([x1[base], feet]))
         if b.size:
             b = b[np.concatenate([[True], np.diff(b) > 1e-12 * max(b[-1] - b[0], 1.0)])]
@@ -376,7 +391,7 @@ class RayEngine:
             w = hi - lo
             xs = np.concatenate([lo + w / 3.0, lo + 2.0 * w / 3.0, lo + 0.5 * w])
             ys = np.zeros(xs.size)
-            region = self.region_at(xs, ys + _PROBE)
+            region = self.region_at(xs, ys + _PROBE, boundary=True)
             s = np.array(self._stress_local(xs, ys, region)).reshape(3, 3, -1)
             s1, s2, sm = s[:, 0], s[:, 1], s[:, 2]
             slope = (s2 - s1) / np.where(w > 0, w / 3.0, 1.0)
@@ -417,11 +432,12 @@ class RayEngine:
         return float(np.sum(w * sm[0]) * L2), float(np.sum(w * sm[1]) * L2)
 
 
-def balanced(fabric, what="the pile"):
-    """A :class:`RayEngine` whose base carries exactly the fabric's weight (else refuse)."""
-    eng = RayEngine(fabric)
+def balanced(fabric, what="the pile", sources=None):
+    """A :class:`RayEngine` whose base carries exactly the weight (of ``sources``, if given)
+    of the fabric map (else refuse)."""
+    eng = RayEngine(fabric, sources)
     fz, fx = eng.force()
-    area = float(fabric.polygon.area)
+    area = float((fabric.polygon if sources is None else sources).area)
     if not (abs(fz - area) <= WEIGHT_RTOL * area and abs(fx) <= WEIGHT_RTOL * area):
         raise WeightBalanceError(
             f"internal check failed for {what}: the base would carry {fz / area:.12g} of the "

@@ -19,6 +19,7 @@ from shapely.geometry import LineString
 
 from ._validate import polygon, real_array, real_scalar
 from .errors import HistoryError, InputTypeError, InvalidInputError, OutsideMaterialError
+from .fabric import FabricMap
 from .green import trace_point
 from .stress import Stress
 
@@ -135,7 +136,7 @@ class LoadResponse:
         sxz = np.sum(inside * self.seg_szz * self.seg_slope, axis=-1)
         sxx = np.sum(inside * self.seg_szz * self.seg_slope**2, axis=-1)
         for eng, dens in self._areas:
-            a, b, c = eng.evaluate(x)
+            a, b, c = eng.evaluate_base(x)
             szz, sxz, sxx = szz + dens * a, sxz + dens * b, sxx + dens * c
         return Stress(szz, sxz, sxx)
 
@@ -256,7 +257,7 @@ def load_response(pile, loads) -> LoadResponse:
             ds.append(rays.slope[rays.reaches_base])
             total += load.weight
         elif isinstance(load, SurfaceLoad):
-            if not hasattr(pile.history, "interfaces"):
+            if isinstance(pile.history, FabricMap):
                 raise HistoryError(
                     "surface loads are carried exactly on band histories (normal, carved, bin "
                     "and tilted piles); on a general fabric map give the load as point loads "

@@ -22,6 +22,7 @@ import numpy as np
 from ._validate import integer, real_scalar
 from .closure import Closure
 from .errors import InputTypeError, InvalidInputError
+from .fabric import FabricMap
 from .strips import rings_of
 
 __all__ = ["MarchResult", "march", "ConeMarchResult", "march_cone"]
@@ -73,6 +74,29 @@ def _column_material(rings, xs, levels):
     return out
 
 
+def _fill_void(idx):
+    """Region indices with the void (``-1``) filled from the nearest cell of the same row,
+    and rows that are all void from the row below them."""
+    idx = idx.copy()
+    nz, nx = idx.shape
+    cols = np.arange(nx)
+    for n in range(nz - 1, -1, -1):
+        row = idx[n]
+        have = row >= 0
+        if not have.any():
+            idx[n] = idx[n + 1] if n + 1 < nz else 0
+            continue
+        src = cols[have]
+        k = np.clip(np.searchsorted(src, cols), 1, src.size - 1) if src.size > 1 else None
+        if k is None:
+            idx[n] = row[have][0]
+            continue
+        left, right = src[k - 1], src[k]
+        near = np.where(np.abs(cols - left) <= np.abs(right - cols), left, right)
+        idx[n] = np.where(have, row, row[near])
+    return idx
+
+
 def _courant(cfl, hi, scheme, default):
     """A Courant number in ``(0, hi]``, the range in which ``scheme`` is stable."""
     cfl = real_scalar(cfl, "cfl")
@@ -107,18 +131,15 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     pad = 0.02 * (maxx - minx)
     lo, hi = minx - pad, maxx + pad
     dx = (hi - lo) / nx
-    if hist.interfaces:
+    bands = not isinstance(hist, FabricMap)
+    if bands and hist.interfaces:
         xc = hist.interfaces[0]
         lo = xc + np.floor((lo - xc) / dx) * dx
         nx = int(np.ceil((hi - lo) / dx))
     edges = lo + dx * np.arange(nx + 1)
     xm = 0.5 * (edges[1:] + edges[:-1])
-    band = hist.band(xm)
-    eta = np.array([m.eta for m in hist.media])[band]
-    mu = np.array([m.mu for m in hist.media])[band]
-    vp = np.array([m.v_plus for m in hist.media])[band]
-    vm = np.array([m.v_minus for m in hist.media])[band]
-    vmax = float(np.max(np.abs(np.concatenate([vp, vm]))))
+    media = hist.media
+    vmax = max(max(abs(m.v_plus), abs(m.v_minus)) for m in media)
     steps = ymax / (cfl * dx / vmax)
     if steps * nx > 2e9:
         raise InvalidInputError(
@@ -128,6 +149,16 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     nz = int(np.ceil(steps))
     dz = ymax / nz
     lam = dz / dx
+    # the medium of every cell: per column for a band history, per cell (mid-step) for a
+    # fabric map; cells in the void take the medium of their nearest material neighbour
+    if bands:
+        idx = np.broadcast_to(hist.band(xm), (nz, nx))
+    else:
+        ymid = ymax - dz * (np.arange(nz) + 0.5)
+        X, Y = np.meshgrid(xm, ymid)
+        idx = _fill_void(hist.region_at(X, Y))
+    table = np.array([(m.eta, m.mu, m.v_plus, m.v_minus) for m in media])
+    eta_g, mu_g, vp_g, vm_g = (table[:, i][idx] for i in range(4))
 
     sub = lo + dx * (np.arange(nx * subsamples) + 0.5) / subsamples
     levels = ymax - dz * np.arange(nz + 1)
@@ -136,8 +167,6 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
 
     szz = np.zeros(nx)
     sxz = np.zeros(nx)
-    # face f between cells f and f+1 (interior faces only; the ends stay empty)
-    vl, vr = vm[:-1], vp[1:]  # left-going speed of left cell, right-going of right cell
 
     def limiter(theta):
         return np.maximum(
@@ -145,6 +174,10 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         )
 
     for n in range(nz):
+        eta, mu = eta_g[n], mu_g[n]
+        # face f between cells f and f+1 (interior faces only; the ends stay empty):
+        # left-going speed of the left cell, right-going speed of the right cell
+        vl, vr = vm_g[n, :-1], vp_g[n, 1:]
         szz += 0.5 * source[n] * pile.rho_g
         fz = sxz
         fx = eta * szz + mu * sxz

@@ -143,8 +143,8 @@ class Pile:
     def _balanced(self, geom, what):
         """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
         if isinstance(self.history, FabricMap):
-            fabric = self.history if geom is self.polygon else self.history.clip(geom)
-            return balanced_rays(fabric, what)
+            sources = None if geom is self.polygon else geom
+            return balanced_rays(self.history, what, sources)
         return balanced_engine(geom, self.history, what)
 
     def _check_inside(self, outer, what):
@@ -573,7 +573,7 @@ class Pile:
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
-        szz, sxz, sxx = self._balanced(region, "sources").evaluate(x)
+        szz, sxz, sxx = self._balanced(region, "sources").evaluate_base(x)
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
