@@ -31,7 +31,7 @@ import numpy as np
 import shapely
 
 from .errors import WeightBalanceError
-from .fabric import FabricMap
+from .fabric import FabricMap, as_polygon
 from .green import Rays
 from .interface import check_well_posed, outgoing, split, width_ratio
 from .strips import WEIGHT_RTOL, rings_of
@@ -43,7 +43,7 @@ __all__ = ["RayEngine"]
 PRUNE = 1e-14
 #: steps (in units of the pile's size) for probing which region lies beyond a point
 _PROBE = 1e-9
-_TMIN = 1e-12
+_TMIN = 1e-15
 
 
 class RayEngine:
@@ -81,8 +81,20 @@ class RayEngine:
             keep = np.hypot(*(b - a).T) > 0
             self.edges.append((a[keep], b[keep]))
         self._check_interfaces()
+        # which region rests on each stretch of the base (x in [lo, hi): the right limit)
+        lo, hi, reg = [], [], []
+        for r, (a, b) in enumerate(self.edges):
+            flat = (np.abs(a[:, 1]) <= 1e-12) & (np.abs(b[:, 1]) <= 1e-12)
+            lo.append(np.minimum(a[flat, 0], b[flat, 0]))
+            hi.append(np.maximum(a[flat, 0], b[flat, 0]))
+            reg.append(np.full(int(flat.sum()), r))
+        self.base_edges = [
+            (np.abs(a[:, 1]) <= 1e-12) & (np.abs(b[:, 1]) <= 1e-12) for a, b in self.edges
+        ]
+        order = np.argsort(np.concatenate(lo))
+        self._base = tuple(np.concatenate(c)[order] for c in (lo, hi, reg))
         # only the weight inside ``sources`` counts (its rays still run through the pile)
-        self.sources = None if sources is None else self._to_local(sources)
+        self.sources = None if sources is None else self._to_local(as_polygon(sources))
         if self.sources is not None:
             shapely.prepare(self.sources)
 
@@ -107,10 +119,35 @@ class RayEngine:
                 out[np.flatnonzero(todo)[hit]] = r
         return out
 
-    def _cast(self, px, py, v, region, down):
+    def base_region(self, lx):
+        """Region resting on the base at local ``x`` (``-1`` off the footprint)."""
+        lo, hi, reg = self._base
+        k = np.searchsorted(lo, lx, side="right") - 1
+        kk = np.clip(k, 0, max(lo.size - 1, 0))
+        ok = (k >= 0) & (lx < hi[kk]) if lo.size else np.zeros(np.shape(lx), bool)
+        return np.where(ok, reg[kk] if lo.size else -1, -1)
+
+    def _edge_at(self, jx, jy, region):
+        """Index of the edge of each point's region that passes nearest to the point."""
+        out = np.zeros(jx.size, dtype=int)
+        for r in np.unique(region):
+            sel = np.flatnonzero(region == r)
+            a, b = self.edges[r]
+            e = b - a
+            wx = jx[sel, None] - a[None, :, 0]
+            wy = jy[sel, None] - a[None, :, 1]
+            ee = np.maximum(np.einsum("ij,ij->i", e, e), 1e-300)
+            t = np.clip((wx * e[None, :, 0] + wy * e[None, :, 1]) / ee, 0.0, 1.0)
+            d = np.hypot(wx - t * e[None, :, 0], wy - t * e[None, :, 1])
+            out[sel] = np.argmin(d, axis=1)
+        return out
+
+    def _cast(self, px, py, v, region, down, skip=None):
         """First boundary crossing of the rays from ``(px, py)`` with slopes ``v`` in their
-        regions, going up (``down=False``) or down. Returns ``(t, edge, ex, ey)``: the
-        vertical distance, the edge index in the region, and the edge's direction."""
+        regions, going up (``down=False``) or down. ``skip`` names an edge (of the ray's
+        region) each ray starts on, which it must not meet again; rays going up never meet
+        the base. Returns ``(t, edge, ex, ey)``: the vertical distance, the edge index in
+        the region, and the edge's unit direction."""
         n = px.size
         t = np.full(n, np.inf)
         edge = np.zeros(n, dtype=int)
@@ -128,10 +165,15 @@ class RayEngine:
                 wx = a[None, :, 0] - px[s, None]
                 wy = a[None, :, 1] - py[s, None]
                 den = ux * e[None, :, 1] - uy * e[None, :, 0]
-                with np.errstate(divide="ignore", invalid="ignore"):
+                with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                     tt = (wx * e[None, :, 1] - wy * e[None, :, 0]) / den
                     ss = (wx * uy - wy * ux) / den
-                ok = (np.abs(den) > 1e-14) & (ss >= -1e-12) & (ss <= 1 + 1e-12) & (tt > _TMIN)
+                tmin = _TMIN * (1.0 + np.abs(v[s]))[:, None]  # rounding of a start on a vertex
+                ok = (np.abs(den) > 1e-14) & (ss >= -1e-12) & (ss <= 1 + 1e-12) & (tt > tmin)
+                if not down:
+                    ok &= ~self.base_edges[r][None, :]
+                if skip is not None:
+                    ok &= np.arange(len(a))[None, :] != skip[s, None]
                 tt = np.where(ok, tt, np.inf)
                 k = np.argmin(tt, axis=1)
                 best = tt[np.arange(s.size), k]
@@ -162,35 +204,21 @@ class RayEngine:
         return rb, n_a, sa, sb, out_a, out_b, in_a, in_b
 
     def _check_interfaces(self):
-        """Every interface segment must have exactly two outgoing characteristics."""
-        for line, i, j in self.fabric.interfaces():
-            c = np.asarray(line.coords)
-            line_local = (c - [self.xc, 0.0]) / self.scale
-            a, b = line_local[:-1], line_local[1:]
-            d = b - a
-            ln = np.hypot(d[:, 0], d[:, 1])
-            keep = ln > 1e-12
-            a, d, ln = a[keep], d[keep], ln[keep]
-            t = d / ln[:, None]
-            mid = a + 0.5 * d
-            n_a = np.stack([-t[:, 1], t[:, 0]], -1)
-            # orient the normal into region i
-            probe = mid + _PROBE * n_a
-            inside = shapely.contains_xy(self.polys[i], probe[:, 0], probe[:, 1])
-            n_a = np.where(inside[:, None], n_a, -n_a)
-            sa = np.tile([self.vp[i], self.vm[i]], (len(a), 1))
-            sb = np.tile([self.vp[j], self.vm[j]], (len(a), 1))
-            out_a, out_b, _, _ = outgoing(n_a, sa, sb)
-            count = out_a.sum(-1) + out_b.sum(-1)
-            where = [
-                f"({m[0] * self.scale + self.xc:.6g}, {m[1] * self.scale:.6g}) between regions "
-                f"{i} and {j}"
-                for m in mid
-            ]
-            slopes = [
-                f"{tuple(np.round(sa[k], 6))} | {tuple(np.round(sb[k], 6))}" for k in range(len(a))
-            ]
-            check_well_posed(count, where, slopes)
+        """Every interface piece must have exactly two outgoing characteristics."""
+        p, q, n, region, other = self.fabric.boundary_pieces()
+        sel = (other >= 0) & (np.hypot(*(q - p).T) > 1e-12 * self.scale)
+        p, q, n, i, j = p[sel], q[sel], n[sel], region[sel], other[sel]
+        n_a = -n  # into region i
+        sa = np.stack([self.vp[i], self.vm[i]], -1)
+        sb = np.stack([self.vp[j], self.vm[j]], -1)
+        out_a, out_b, _, _ = outgoing(n_a, sa, sb)
+        count = out_a.sum(-1) + out_b.sum(-1)
+        mid = 0.5 * (p + q)
+        where = [
+            f"({m[0]:.6g}, {m[1]:.6g}) between regions {a} and {b}" for m, a, b in zip(mid, i, j)
+        ]
+        slopes = [f"{tuple(np.round(x, 6))} | {tuple(np.round(y, 6))}" for x, y in zip(sa, sb)]
+        check_well_posed(count, where, slopes)
 
     # ------------------------------------------------------------------ backward sums
     def _backward(self, px, py, region):
@@ -206,11 +234,12 @@ class RayEngine:
         bw = np.ones(bx.size)
         bp = np.concatenate([pts[valid], pts[valid]])
         bf = bk.copy()
+        bs = np.full(bx.size, -1)  # the edge a branch starts on (-1: none)
         for _ in range(10_000):
             if bx.size == 0:
                 break
             v = self._slopes(br, bk)
-            t, _, tx, ty = self._cast(bx, by, v, br, down=False)
+            t, edge, tx, ty = self._cast(bx, by, v, br, down=False, skip=bs)
             lost = ~np.isfinite(t)  # no boundary above: cannot happen inside a polygon
             t = np.where(lost, 0.0, t)
             ux, uy = -v / np.hypot(v, 1.0), 1.0 / np.hypot(v, 1.0)
@@ -248,10 +277,13 @@ class RayEngine:
                 w = bw[sel] * coef
                 keep = np.abs(w) > PRUNE
                 sel, reg, w = sel[keep], reg[keep], w[keep]
-                new.append((jx[sel], jy[sel], reg, np.full(sel.size, col % 2), w, bp[sel], bf[sel]))
+                start = edge[sel] if not side_b else self._edge_at(jx[sel], jy[sel], reg)
+                new.append(
+                    (jx[sel], jy[sel], reg, np.full(sel.size, col % 2), w, bp[sel], bf[sel], start)
+                )
             if not new:
                 break
-            bx, by, br, bk, bw, bp, bf = (np.concatenate(c) for c in zip(*new))
+            bx, by, br, bk, bw, bp, bf, bs = (np.concatenate(c) for c in zip(*new))
         return acc
 
     def _source_extent(self, x0, y0, x1, y1, v):
@@ -277,7 +309,7 @@ class RayEngine:
         lx = np.broadcast_to((x - self.xc) / L, shape).ravel()
         if y is None:  # on the base the stress is the limit from the right, as in the table
             ly = np.zeros(lx.size)
-            region = self.region_at(lx + _PROBE, ly + _PROBE)
+            region = self.base_region(lx)
         else:
             ly = np.broadcast_to(np.asarray(y, dtype=float) / L, shape).ravel()
             region = self.region_at(lx, ly, boundary=True)
@@ -289,11 +321,12 @@ class RayEngine:
         """Forward trees from local points: base landings ``(x, amplitude, slope)`` and all
         segments ``(x0, y0, x1, y1, slope, amplitude, reaches_base)``."""
         segs = []
+        skip = np.full(px.size, -1)
         for _ in range(10_000):
             if px.size == 0:
                 break
             v = self._slopes(region, k)
-            t, _, tx, ty = self._cast(px, py, v, region, down=True)
+            t, edge, tx, ty = self._cast(px, py, v, region, down=True, skip=skip)
             t = np.where(np.isfinite(t), t, py)  # nothing below: straight to the base
             t = np.minimum(t, py)  # the base is y = 0
             jx, jy = px + v * t, py - t
@@ -304,6 +337,7 @@ class RayEngine:
                 break
             px, py, v, region, amp = px[inner], py[inner], v[inner], region[inner], amp[inner]
             jx, jy, tx, ty, k = jx[inner], jy[inner], tx[inner], ty[inner], k[inner]
+            edge = edge[inner]
             ux, uy = v / np.hypot(v, 1.0), -1.0 / np.hypot(v, 1.0)
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(
                 jx, jy, ux, uy, region, tx, ty
@@ -322,8 +356,14 @@ class RayEngine:
                 col = oc[:, i]
                 reg = np.where(col >= 2, rb, region)
                 sel = ok & (np.abs(amp * aa) > PRUNE)
-                nxt.append((jx[sel], jy[sel], reg[sel], col[sel] % 2, (amp * aa)[sel]))
-            px, py, region, k, amp = (np.concatenate(c) for c in zip(*nxt))
+                start = np.where(col >= 2, -1, edge)[sel]
+                side_b = col[sel] >= 2
+                if side_b.any():
+                    start[side_b] = self._edge_at(
+                        jx[sel][side_b], jy[sel][side_b], reg[sel][side_b]
+                    )
+                nxt.append((jx[sel], jy[sel], reg[sel], col[sel] % 2, (amp * aa)[sel], start))
+            px, py, region, k, amp, skip = (np.concatenate(c) for c in zip(*nxt))
         return [np.concatenate(c) for c in zip(*segs)] if segs else [np.zeros(0)] * 7
 
     def green(self, x0, y0):
@@ -358,7 +398,13 @@ class RayEngine:
         starts = []
         verts = [np.asarray(a) for a, _ in self.edges]
         if self.sources is not None:
+            # the sources' corners, and where their boundary crosses a region's boundary:
+            # there the extent of source material along a branch ending on it kinks
             verts.append(shapely.get_coordinates(self.sources))
+            cross = shapely.intersection(
+                self.sources.boundary, shapely.union_all([p.boundary for p in self.polys])
+            )
+            verts.append(shapely.get_coordinates(cross))
         pts = np.unique(np.concatenate(verts), axis=0)
         for r in range(len(self.polys)):
             for k in (0, 1):
@@ -391,7 +437,7 @@ class RayEngine:
             w = hi - lo
             xs = np.concatenate([lo + w / 3.0, lo + 2.0 * w / 3.0, lo + 0.5 * w])
             ys = np.zeros(xs.size)
-            region = self.region_at(xs, ys + _PROBE, boundary=True)
+            region = self.base_region(xs)
             s = np.array(self._stress_local(xs, ys, region)).reshape(3, 3, -1)
             s1, s2, sm = s[:, 0], s[:, 1], s[:, 2]
             slope = (s2 - s1) / np.where(w > 0, w / 3.0, 1.0)

@@ -26,6 +26,8 @@ __all__ = ["FabricMap"]
 
 #: regions may overlap (or leave gaps) by this fraction of the pile's area: rounding
 AREA_RTOL = 1e-9
+#: region coordinates are snapped to a grid of this fraction of the map's size
+SNAP_RTOL = 1e-13
 
 
 def polygon_parts(geom):
@@ -74,6 +76,13 @@ class FabricMap:
             out.append((poly, medium))
         if not out:
             raise HistoryError("a fabric map needs at least one region.")
+        # vertices closer than SNAP_RTOL of the map's size (or rounding far from x = 0) are
+        # one vertex, within and across regions: boundaries that agree to rounding become
+        # one and slivers thinner than that vanish; every other vertex stays exactly put
+        minx, miny, maxx, maxy = shapely.total_bounds([p for p, _ in out])
+        mag = max(abs(minx), abs(maxx), abs(maxy))
+        tol = max(SNAP_RTOL * max(maxx - minx, maxy - miny), 64 * np.finfo(float).eps * mag)
+        out = _merge_close_vertices(out, tol) or out
         total = sum(p.area for p, _ in out)
         union = shapely.union_all([p for p, _ in out])
         overlap = total - union.area
@@ -112,8 +121,15 @@ class FabricMap:
     # ------------------------------------------------------------------ queries
     @property
     def polygon(self):
-        """The material: the union of the regions."""
-        return shapely.union_all([p for p, _ in self.regions])
+        """The material: the union of the regions (pinholes left by rounding between
+        regions, smaller than AREA_RTOL of the area, filled)."""
+        union = shapely.union_all([p for p, _ in self.regions])
+        area = union.area
+        parts = []
+        for g in polygon_parts(union):
+            keep = [r for r in g.interiors if Polygon(r).area > AREA_RTOL * area]
+            parts.append(Polygon(g.exterior, keep))
+        return parts[0] if len(parts) == 1 else MultiPolygon(parts)
 
     @property
     def media(self) -> tuple:
@@ -170,6 +186,56 @@ class FabricMap:
             regions.extend((g, m) for g in polygon_parts(shapely.union_all(polys)))
         return FabricMap(tuple(regions), self.material, self.description)
 
+    def boundary_pieces(self, tol=None):
+        """Every region's boundary cut into pieces that are either free or shared.
+
+        Each edge of each region (rings oriented with the material on the left, so the
+        outward normal is exact even for slivers) is split at the vertices of the other
+        regions that lie on it; a piece is shared if the point just beyond its middle lies
+        in another region. Returns arrays ``p, q`` (``(m, 2)`` ends), ``n`` (outward unit
+        normals), ``region`` and ``other`` (``-1`` where the piece is a free surface).
+        """
+        from .strips import rings_of
+
+        polys = [g for g, _ in self.regions]
+        minx, miny, maxx, maxy = shapely.total_bounds(polys)
+        size = max(maxx - minx, maxy - miny, 1e-300)
+        tol = 1e-9 * size if tol is None else tol
+        verts = [np.concatenate([r[:-1] for r in rings_of(g)]) for g in polys]
+        out = {k: [] for k in ("p", "q", "n", "region")}
+        for k, g in enumerate(polys):
+            rings = rings_of(g)
+            a = np.concatenate([r[:-1] for r in rings])
+            b = np.concatenate([r[1:] for r in rings])
+            others = np.concatenate(
+                [verts[j] for j in range(len(polys)) if j != k] or [np.zeros((0, 2))]
+            )
+            for pa, pb in zip(a, b):
+                d = pb - pa
+                ln = float(np.hypot(*d))
+                if ln <= 1e-14 * size:
+                    continue
+                ts = [0.0, 1.0]
+                if len(others):
+                    w = others - pa
+                    t = (w @ d) / ln**2
+                    off = np.abs(w[:, 0] * d[1] - w[:, 1] * d[0]) / ln
+                    ts += list(t[(off <= tol) & (t > tol / ln) & (t < 1 - tol / ln)])
+                ts = np.unique(ts)
+                pts = pa + ts[:, None] * d
+                out["p"].append(pts[:-1])
+                out["q"].append(pts[1:])
+                nrm = np.array([d[1], -d[0]]) / ln  # material on the left
+                out["n"].append(np.tile(nrm, (len(ts) - 1, 1)))
+                out["region"].append(np.full(len(ts) - 1, k))
+        p, q, n = (np.concatenate(out[k]) for k in ("p", "q", "n"))
+        region = np.concatenate(out["region"])
+        ln = np.hypot(*(q - p).T)
+        step = np.minimum(1e-7 * size, 0.25 * ln)
+        probe = 0.5 * (p + q) + step[:, None] * n
+        other = self.region_at(probe[:, 0], probe[:, 1])
+        return p, q, n, region, np.where(other == region, -1, other)
+
     def interfaces(self):
         """Boundaries between regions of different media: ``(LineString, i, j)`` triples."""
         out = []
@@ -186,6 +252,42 @@ class FabricMap:
 
     def __repr__(self):
         return f"FabricMap({len(self.regions)} regions, {self.description!r})"
+
+
+def _merge_close_vertices(regions, tol):
+    """Regions with every cluster of vertices closer than ``tol`` replaced by its first."""
+    coords = [shapely.get_coordinates(p) for p, _ in regions]
+    xy = np.concatenate(coords)
+    order = np.lexsort((xy[:, 1], xy[:, 0]))
+    parent = np.arange(len(xy))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    sx = xy[order]
+    for a in range(len(sx)):
+        b = a + 1
+        while b < len(sx) and sx[b, 0] - sx[a, 0] <= tol:
+            if abs(sx[b, 1] - sx[a, 1]) <= tol:
+                ra, rb = find(order[a]), find(order[b])
+                if ra != rb:
+                    parent[max(ra, rb)] = min(ra, rb)
+            b += 1
+    roots = np.array([find(i) for i in range(len(xy))])
+    if np.all(roots == np.arange(len(xy))):
+        return list(regions)  # nothing to merge: leave the geometry untouched
+    new_xy = xy[roots]
+    out, start = [], 0
+    for (poly, medium), c in zip(regions, coords):
+        g = shapely.set_coordinates(poly, new_xy[start : start + len(c)].copy())
+        start += len(c)
+        if not g.is_valid:
+            g = shapely.make_valid(g)
+        out.extend((p, medium) for p in polygon_parts(g) if p.area > 0)
+    return out
 
 
 def as_polygon(geom):

@@ -445,33 +445,11 @@ class Pile:
                 on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
                 mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
             return p, q, n, hist.band(mx), hist.media
-        ps, qs, ns, ks = [], [], [], []
-        polys = [g for g, _ in hist.regions]
-        for k, poly in enumerate(polys):
-            others = shapely.union_all(polys[:k] + polys[k + 1 :])
-            free = poly.boundary.difference(others) if not others.is_empty else poly.boundary
-            for line in shapely.get_parts(shapely.line_merge(free)):
-                c = shapely.get_coordinates(line)
-                if len(c) < 2:
-                    continue
-                a, b = c[:-1], c[1:]
-                d = b - a
-                ln = np.hypot(d[:, 0], d[:, 1])
-                keep = ln > 10.0 * self._tol
-                a, b, d, ln = a[keep], b[keep], d[keep], ln[keep]
-                nn = np.stack([d[:, 1], -d[:, 0]], 1) / ln[:, None]
-                mid = a + 0.5 * d
-                inside = shapely.contains_xy(poly, *(mid - 1e3 * self._tol * nn).T)
-                nn = np.where(inside[:, None], nn, -nn)  # outward from the region
-                on_base = (np.abs(a[:, 1]) <= self._tol) & (np.abs(b[:, 1]) <= self._tol)
-                on_base &= nn[:, 1] < 0
-                ps.append(a[~on_base])
-                qs.append(b[~on_base])
-                ns.append(nn[~on_base])
-                ks.append(np.full(int((~on_base).sum()), k))
-        cat = lambda parts, w: np.concatenate(parts) if parts else np.zeros((0, w))  # noqa: E731
-        band = np.concatenate(ks).astype(int) if ks else np.zeros(0, int)
-        return cat(ps, 2), cat(qs, 2), cat(ns, 2), band, hist.media
+        p, q, n, region, other = hist.boundary_pieces(self._tol)
+        ln = np.hypot(*(q - p).T)
+        on_base = (np.abs(p[:, 1]) <= self._tol) & (np.abs(q[:, 1]) <= self._tol) & (n[:, 1] < 0)
+        free = (other < 0) & ~on_base & (ln > 10.0 * self._tol)
+        return p[free], q[free], n[free], region[free], hist.media
 
     def _refuse_face(self, p, q, v, band):
         if isinstance(self.history, FabricMap):
@@ -569,7 +547,7 @@ class Pile:
             return Stress(own.szz + extra.szz, own.sxz + extra.sxz, own.sxx + extra.sxx)
         if sources is None:
             return self._stress(x, None)
-        region = _check_geometry(sources, "sources").intersection(self.polygon)
+        region = as_polygon(_check_geometry(sources, "sources").intersection(self.polygon))
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())

@@ -1,0 +1,305 @@
+"""Fabric maps (issue 7): the split kernel, construction operations, the ray engine on any
+fabric map against the band engine, the direct march, and the identities."""
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from shapely.geometry import Polygon, box
+from strategies import carved_piles, closures, mirror
+
+import raypile as rp
+from raypile.interface import outgoing, split, width_ratio
+
+SAND = rp.Material(30)
+FPA = rp.FPA(SAND)
+BCC = rp.BCC(SAND)
+C = SAND.c
+
+
+def windrow(closure=FPA, h=0.45):
+    """Six pours: three small rows, two in the valleys, one on top (a windrow stockpile)."""
+    p = rp.Pile.normal(closure, h, -1.6)
+    for x, y in ((0.0, h), (1.6, h), (-0.8, 1.8 * h), (0.8, 1.8 * h), (0.0, 2.6 * h)):
+        p = p.pour(x, y)
+    return p
+
+
+def leaning(closure=FPA, drift=0.3):
+    """A centreline that leans: the source drifted by ``drift`` while the pile rose."""
+    tri = rp.shapes.parent_triangle(0.0, 1.0, closure.material.c)
+    left = tri.intersection(Polygon([(-5, 0), (drift, 0), (0, 1), (-5, 1)]))
+    right = tri.difference(left)
+    return rp.Pile.from_regions(
+        [(left, closure.left_medium), (right, closure.right_medium)], material=closure.material
+    )
+
+
+# ------------------------------------------------------------------ the kernel
+@pytest.mark.parametrize("closure", [FPA, BCC, rp.OSL(SAND, eta=0.7), rp.OSL(SAND, eta=1.8)])
+def test_vertical_interface_reproduces_reflection_and_transmission(closure):
+    c1, c2 = closure.c1, closure.c2
+    R, T = (1 - abs(c2 / c1)) / 2, (1 + abs(c2 / c1)) / 2  # eq. (reftrans)
+    r, t = split(c2, c1, -c1)  # incoming inward ray -> reflected (c1), transmitted (-c1)
+    assert r == pytest.approx(R, abs=1e-15) and t == pytest.approx(T, abs=1e-15)
+    assert closure.R == pytest.approx(R, abs=1e-15) and closure.T == pytest.approx(T, abs=1e-15)
+
+
+def test_a_layer_on_an_older_surface_sends_both_rays_down():
+    """A nearly horizontal interface: both outgoing rays are on the lower side."""
+    n_up = np.array([[0.2, 1.0]]) / np.hypot(0.2, 1.0)  # normal into the upper side
+    up = np.array([[BCC.right_medium.v_plus, BCC.right_medium.v_minus]])
+    low = np.array([[FPA.right_medium.v_plus, FPA.right_medium.v_minus]])
+    out_up, out_low, in_up, in_low = outgoing(n_up, up, low)
+    assert not out_up.any() and out_low.all() and in_up.all() and not in_low.any()
+    for v_in in up[0]:
+        a1, a2 = split(v_in, *low[0])
+        # force balance: sum a (v, 1) = (v_in, 1)
+        assert a1 + a2 == pytest.approx(1.0) and a1 * low[0, 0] + a2 * low[0, 1] == pytest.approx(
+            v_in
+        )
+
+
+def test_bundle_widths_follow_the_interface_tangent():
+    t = np.array([0.0, 1.0])  # vertical: widths scale with |v|
+    assert width_ratio(t, 0.5, -2.0) == pytest.approx(4.0)
+    assert width_ratio(np.array([1.0, 0.0]), 0.5, -2.0) == pytest.approx(1.0)  # horizontal
+
+
+def test_ill_posed_interface_is_refused():
+    """Three outgoing characteristics: v+ of the left medium < s < v+ of the right one."""
+    left = rp.Medium(1.0, -1.0)  # v+ = 0.618
+    right = rp.Medium(1.0, 1.0)  # v+ = 1.618
+    s = 1.0  # interface x = s z through the apex: dx/dz = 1
+    tri = Polygon([(-3, 0), (3, 0), (0, 1)])
+    a = tri.intersection(Polygon([(-5, 0), (1, 0), (0, 1), (-5, 1)]))
+    assert s > left.v_plus and s < right.v_plus
+    with pytest.raises(rp.IllPosedInterfaceError, match="3 outgoing"):
+        rp.Pile.from_regions([(a, left), (tri.difference(a), right)], material=SAND)
+
+
+# ------------------------------------------------------------------ the new engine vs the old
+@settings(max_examples=40)
+@given(carved_piles())
+def test_fabric_engine_matches_the_band_engine(piles):
+    parent, part = piles
+    # the fabric engine casts rays against edges; it refuses (WeightBalanceError) slivers
+    # thinner than about 1e-12 of the pile that the band engine's chords carry exactly
+    assume(shapely.minimum_clearance(part.polygon) > 1e-6 * parent.height)
+    try:
+        fab = rp.Pile.from_regions(part.regions, material=part.material)
+    except rp.RaypileError as exc:
+        raise AssertionError(f"{part.polygon.wkt} {[p.wkt for p, _ in part.regions]}") from exc
+    x = np.linspace(*part.polygon.bounds[::2], 301)
+    a, b = part.base_stress(x), fab.base_stress(x)
+    # the fabric map snaps its coordinates to 1e-13 of its size (stresses scale as rho g H)
+    scale = max(np.max(np.abs(a.szz)), parent.height)
+    for f in ("szz", "sxz", "sxx"):
+        assert_allclose(getattr(b, f), getattr(a, f), atol=1e-12 * scale)
+    rng = np.random.default_rng(0)
+    minx, _, maxx, maxy = part.polygon.bounds
+    pts = rng.uniform((minx, 0), (maxx, maxy), (200, 2))
+    ai, bi = part.stress(pts[:, 0], pts[:, 1]), fab.stress(pts[:, 0], pts[:, 1])
+    ok = np.isfinite(ai.szz)
+    assert_allclose(bi.szz[ok], ai.szz[ok], atol=1e-12 * scale)
+    assert_allclose(bi.sxz[ok], ai.sxz[ok], atol=1e-12 * scale)
+
+
+@settings(max_examples=25)
+@given(closures(), st.floats(1.05, 3.0))
+def test_pouring_at_the_apex_gives_the_taller_normal_pile_exactly(closure, ratio):
+    pile = rp.Pile.normal(closure, 1.0).pour(0.0, ratio)
+    ref = rp.Pile.normal(closure, ratio)
+    x = np.linspace(-ratio * closure.material.c, ratio * closure.material.c, 401)
+    a, b = pile.base_stress(x), ref.base_stress(x)
+    assert_allclose(a.szz, b.szz, atol=1e-12 * ratio)
+    assert_allclose(a.sxz, b.sxz, atol=1e-12 * ratio)
+    assert pile.weight == pytest.approx(ref.weight, rel=1e-12)
+
+
+def test_two_halves_as_regions_are_the_normal_pile():
+    pile = rp.Pile.normal(FPA, 1.0)
+    fab = rp.Pile.from_regions(pile.regions, material=SAND)
+    x = np.linspace(-C, C, 201)
+    assert_allclose(fab.base_stress(x).szz, pile.base_stress(x).szz, atol=1e-14)
+    assert len(pile.regions) == 2 and {m for _, m in pile.regions} == {
+        FPA.left_medium,
+        FPA.right_medium,
+    }
+
+
+# ------------------------------------------------------------------ random fabric maps
+@st.composite
+def fabric_piles(draw):
+    closure = draw(closures())
+    m = closure.material
+    pile = rp.Pile.normal(closure, 1.0)
+    for _ in range(draw(st.integers(1, 3))):
+        op = draw(st.sampled_from(["pour", "shell", "refabric"]))
+        minx, _, maxx, maxy = pile.polygon.bounds
+        try:
+            if op == "pour":
+                x = draw(st.floats(minx, maxx))
+                h = draw(st.floats(0.3, 1.6)) * maxy
+                pile = pile.pour(x, h)
+            elif op == "shell":
+                t = draw(st.floats(0.05, 0.4))
+                a = 0.5 * (minx + maxx)
+                shell = rp.shapes.parent_triangle(a, maxy + t, m.c).union(
+                    shapely.affinity.translate(pile.polygon, 0, 0)
+                )
+                pile = pile.add(shell, rp.BCC(m).right_medium)
+            else:
+                y0 = draw(st.floats(0.05, 0.6)) * maxy
+                # the grains above y0 slipped and took a normal pile's right-hand fabric
+                pile = pile.refabric(box(minx - 1, y0, maxx + 1, maxy + 1), closure.right_medium)
+        except rp.InvalidInputError:
+            continue  # an operation that adds nothing; the rest still tests the map
+    return pile
+
+
+@settings(max_examples=25)
+@given(fabric_piles())
+def test_random_fabric_maps_carry_their_weight_with_no_net_shear(pile):
+    """(Every pile is checked when built; this makes the property explicit.)"""
+    fz, fx = pile.base_force()
+    assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) <= 1e-9 * pile.weight
+
+
+@settings(max_examples=20)
+@given(fabric_piles())
+def test_random_fabric_maps_are_mirror_symmetric(pile):
+    mirrored = rp.Pile.from_regions(
+        [(mirror(p, 0.0), m.mirrored()) for p, m in pile.regions], material=pile.material
+    )
+    b = pile.base_breakpoints()
+    w = np.diff(b)
+    x = (0.5 * (b[1:] + b[:-1]))[w > 1e-6]
+    a, m = pile.base_stress(x), mirrored.base_stress(-x)
+    scale = np.max(np.abs(a.szz))
+    assert_allclose(m.szz, a.szz, atol=1e-10 * scale)
+    assert_allclose(m.sxz, -a.sxz, atol=1e-10 * scale)
+
+
+@settings(max_examples=15)
+@given(fabric_piles(), st.floats(0.1, 0.9))
+def test_random_fabric_maps_superpose(pile, f):
+    minx, _, maxx, maxy = pile.polygon.bounds
+    cut = box(minx - 1, -1, minx + f * (maxx - minx), maxy + 1)
+    a = pile.polygon.intersection(cut)
+    b = pile.polygon.difference(cut)
+    assume(a.area > 1e-3 * pile.area and b.area > 1e-3 * pile.area)
+    x = np.linspace(minx, maxx, 301)
+    whole = pile.base_stress(x).szz
+    parts = pile.base_stress(x, sources=a).szz + pile.base_stress(x, sources=b).szz
+    assert_allclose(parts, whole, atol=1e-10 * np.max(np.abs(whole)))
+
+
+def test_green_function_on_a_fabric_map_conserves_weight_and_shear():
+    pile = windrow()
+    for x0, y0 in ((0.1, 0.9), (-0.9, 0.5), (1.3, 0.2)):
+        rays = pile.green(x0, y0)
+        a, v = rays.base_amplitude, rays.slope[rays.reaches_base]
+        assert np.sum(a) == pytest.approx(1.0, abs=1e-12)
+        assert abs(np.sum(a * v)) < 1e-12
+        assert len(rays) > 2  # the tree split at interfaces
+
+
+def test_point_loads_reach_the_base_through_the_fabric():
+    pile = windrow()
+    r = pile.load_response(rp.PointLoad(0.2, 1.0, 2.0))
+    assert r.force() == pytest.approx(2.0, rel=1e-12)
+    with pytest.raises(rp.HistoryError, match="surface loads"):
+        pile.load_response(rp.SurfaceLoad(-0.1, 0.1, 1.0))
+
+
+# ------------------------------------------------------------------ the independent march
+def _l1(res, pile):
+    exact = pile.base_stress(res.x).szz
+    return np.sum(np.abs(res.szz - exact)) / np.sum(np.abs(exact))
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        pytest.param(lambda: leaning(), id="leaning"),
+        pytest.param(
+            lambda: rp.Pile.normal(FPA, 1.0).add(
+                rp.shapes.parent_triangle(0, 1.25, C), BCC.right_medium
+            ),
+            id="rained-shell",
+        ),
+        pytest.param(lambda: rp.Pile.normal(FPA, 1.0).pour(0.9, 0.8), id="two-pour"),
+        pytest.param(lambda: windrow(), id="windrow"),
+    ],
+)
+def test_fabric_maps_match_the_direct_march_and_converge(make):
+    pile = make()
+    coarse, fine = (_l1(rp.march(pile, nx=n), pile) for n in (300, 1200))
+    # interfaces cut the grid at any angle, so the march converges at first order there
+    assert fine < 1e-2
+    assert fine < coarse / 1.8
+
+
+# ------------------------------------------------------------------ refusals
+@pytest.mark.parametrize(
+    "call, error, text",
+    [
+        (lambda: rp.Pile.normal(FPA, 1.0).pour(0.0, 0.5), rp.InvalidInputError, "inside the pile"),
+        (lambda: rp.Pile.normal(FPA, 1.0).pour(0.0, 1.0), rp.InvalidInputError, "inside the pile"),
+        (lambda: rp.Pile.normal(FPA, 1.0).pour(0.0, 0.0), rp.InvalidInputError, "height"),
+        (lambda: rp.Pile.normal(FPA, 1.0).pour("a", 1.0), rp.InputTypeError, "x"),
+        (
+            lambda: rp.Pile.normal(FPA, 1.0).pour(0.5, 2.0, rp.FPA(rp.Material(40))),
+            rp.InvalidInputError,
+            "another material",
+        ),
+        (
+            lambda: rp.Pile.normal(FPA, 1.0).add(box(-0.1, 0, 0.1, 0.2), BCC.right_medium),
+            rp.InvalidInputError,
+            "adds no material",
+        ),
+        (
+            lambda: rp.Pile.normal(FPA, 1.0).add(box(-3, 0, 3, 0.1), "BCC"),
+            rp.InputTypeError,
+            "medium",
+        ),
+        (
+            lambda: rp.Pile.normal(FPA, 1.0).refabric(box(5, 0, 6, 1), BCC.right_medium),
+            rp.InvalidInputError,
+            "none of the pile",
+        ),
+        (
+            lambda: rp.Pile.from_regions(
+                [(box(-1, 0, 1, 0.2), BCC.right_medium), (box(0, 0, 2, 0.2), BCC.right_medium)],
+                material=SAND,
+            ),
+            rp.HistoryError,
+            "overlap",
+        ),
+        (lambda: rp.Pile.from_regions([box(0, 0, 1, 1)], material=SAND), rp.InputTypeError, "pair"),
+        (lambda: rp.Pile.from_regions([], material=SAND), rp.HistoryError, "at least one"),
+        (
+            lambda: rp.Pile.from_regions([(box(0, 0, 1, 1), BCC.right_medium)], material=30),
+            rp.InputTypeError,
+            "material",
+        ),
+        (
+            lambda: rp.Pile.from_regions([(box(0, 0, 1, 1), "BCC")], material=SAND),
+            rp.InputTypeError,
+            "medium",
+        ),
+    ],
+)
+def test_construction_refusals(call, error, text):
+    with pytest.raises(rp.RaypileError) as info:
+        call()
+    assert type(info.value) is error and text in str(info.value), str(info.value)
+
+
+def test_a_pour_on_a_pile_that_cannot_stand_is_refused():
+    """A steep bin-filled block: the new material is fine, the old face is not."""
+    with pytest.raises(rp.InadmissibleShapeError):
+        rp.Pile.from_regions([(box(0, 0, 1, 1), FPA.right_medium)], material=SAND)
