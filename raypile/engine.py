@@ -217,7 +217,10 @@ class RayEngine:
         where = [
             f"({m[0]:.6g}, {m[1]:.6g}) between regions {a} and {b}" for m, a, b in zip(mid, i, j)
         ]
-        slopes = [f"{tuple(np.round(x, 6))} | {tuple(np.round(y, 6))}" for x, y in zip(sa, sb)]
+        slopes = [
+            f"({x[0]:.6g}, {x[1]:.6g}) in region {a}, ({y[0]:.6g}, {y[1]:.6g}) in region {b}"
+            for x, y, a, b in zip(sa, sb, i, j)
+        ]
         check_well_posed(count, where, slopes)
 
     # ------------------------------------------------------------------ backward sums

@@ -98,7 +98,12 @@ def stability(pile, n=150) -> Stability:
     ups = ups_at(gx, gy)
     surf = _surface_samples(pile)
     us = ups_at(surf[:, 0], surf[:, 1])
-    allv = np.concatenate([np.nan_to_num(ups.ravel(), nan=-1.0), np.nan_to_num(us, nan=-1.0)])
+    allv = np.concatenate(
+        [
+            np.nan_to_num(ups.ravel(), nan=-1.0, posinf=np.inf),
+            np.nan_to_num(us, nan=-1.0, posinf=np.inf),
+        ]
+    )
     allp = np.concatenate([np.stack([gx.ravel(), gy.ravel()], 1), surf])
     k = int(np.argmax(allv))
     umax = float(allv[k])
