@@ -83,6 +83,21 @@ class FabricMap:
         mag = max(abs(minx), abs(maxx), abs(maxy))
         tol = max(SNAP_RTOL * max(maxx - minx, maxy - miny), 64 * np.finfo(float).eps * mag)
         out = _merge_close_vertices(out, tol) or out
+        # overlay operations leave zero-width spikes along shared boundaries (an
+        # intersection point a rounding off the line it lies on): an inward and outward
+        # mitred offset by ``tol`` removes them and keeps every corner
+        cleaned = []
+        for poly, medium in out:
+            if shapely.minimum_clearance(poly) > 1e3 * tol:
+                cleaned.append((poly, medium))  # no spike: leave the region exactly as given
+                continue
+            g = poly.buffer(-tol, join_style="mitre", mitre_limit=50.0).buffer(
+                tol, join_style="mitre", mitre_limit=50.0
+            )
+            if abs(g.area - poly.area) > AREA_RTOL * poly.area or g.is_empty:
+                g = poly  # a thin region is what it is: keep it as given
+            cleaned.extend((p, medium) for p in polygon_parts(g) if p.area > 0)
+        out = cleaned or out
         total = sum(p.area for p, _ in out)
         union = shapely.union_all([p for p, _ in out])
         overlap = total - union.area
