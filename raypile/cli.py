@@ -147,13 +147,151 @@ def base_command(args) -> dict:
     Everything is computed and checked (the base carries the weight) before anything is
     written, so a failure leaves no partial table, file or figure behind.
     """
-    from . import BCC, FPA, OSL, Material, Pile
+    from . import Material
     from ._validate import integer
     from .errors import InvalidInputError
 
-    poly = read_polygon(args.polygon)
     sand = Material(args.phi)
     points = integer(args.points, "--points", 2, 10_000_000)
+    ops = getattr(args, "ops", None)
+    if ops is not None:
+        for flag, value in (
+            ("--history bin", args.history == "bin" or None),
+            ("--closure", args.closure),
+            ("--eta", args.eta),
+            ("--apex-x", args.apex_x),
+            ("--height", args.height),
+        ):
+            if value is not None:
+                raise InvalidInputError(
+                    f"{flag} does not go with --ops: the operations file says how the pile was "
+                    "built (give the closure and sizes in its 'normal' step)."
+                )
+        pile = pile_from_ops(read_ops(ops), sand, rho_g=args.rho_g)
+        if args.polygon is not None:
+            poly = read_polygon(args.polygon)
+            pile = pile.carve(poly.intersection(pile.polygon) if args.clip else poly)
+    elif args.polygon is None:
+        raise InvalidInputError("give the pile's polygon, or its history with --ops FILE.json.")
+    else:
+        pile = _base_pile(args, read_polygon(args.polygon), sand)
+    return _base_output(args, pile, points)
+
+
+def read_ops(path):
+    """The list of construction operations in a JSON file (see :func:`pile_from_ops`)."""
+    p = Path(path)
+    if not p.is_file():
+        raise InvalidInputError(f"--ops {path!r}: no such file.")
+    try:
+        data = json.loads(p.read_bytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InvalidInputError(f"--ops {path}: not a JSON file ({exc}).") from None
+    if not isinstance(data, list) or not data:
+        raise InvalidInputError(
+            f"--ops {path}: expected a non-empty JSON list of operations, got a "
+            f"{type(data).__name__}."
+        )
+    return data
+
+
+def _medium(spec, sand, where):
+    from . import BCC, FPA, OSL, Medium
+
+    if not isinstance(spec, dict):
+        raise InvalidInputError(f"{where}: a medium is a JSON object, got {spec!r:.60}.")
+    if "principal_axis" in spec:
+        return Medium.principal_axis(spec["principal_axis"])
+    if "closure" in spec:
+        name, side = spec["closure"], spec.get("side", "right")
+        if name not in ("FPA", "BCC", "OSL") or side not in ("left", "right"):
+            raise InvalidInputError(
+                f"{where}: closure must be FPA, BCC or OSL and side left or right, got "
+                f"{name!r}, {side!r}."
+            )
+        cl = (
+            OSL(sand, eta=spec.get("eta"))
+            if name == "OSL"
+            else {"FPA": FPA, "BCC": BCC}[name](sand)
+        )
+        return cl.left_medium if side == "left" else cl.right_medium
+    if "eta" in spec and "mu" in spec:
+        return Medium(spec["eta"], spec["mu"])
+    raise InvalidInputError(
+        f"{where}: give a medium as {{'closure': 'FPA', 'side': 'right'}}, "
+        "{'principal_axis': 30} or {'eta': 1.0, 'mu': -1.15}."
+    )
+
+
+def _closure(spec, sand, where):
+    from . import BCC, FPA, OSL
+
+    name = spec.get("closure", "FPA")
+    if name == "OSL":
+        return OSL(sand, eta=spec.get("eta"))
+    if name not in ("FPA", "BCC"):
+        raise InvalidInputError(f"{where}: closure must be FPA, BCC or OSL, got {name!r}.")
+    return {"FPA": FPA, "BCC": BCC}[name](sand)
+
+
+def pile_from_ops(ops, sand, *, rho_g=1.0):
+    """Build a pile from construction operations (the ``raypile base --ops`` file).
+
+    The first is ``{"op": "normal", "height": 1, "apex_x": 0, "closure": "FPA"}`` (or
+    ``"bin"`` with a ``"polygon"`` in WKT and an optional ``"eta"``); then any of
+    ``{"op": "pour", "x": 0.9, "height": 0.8}``, ``{"op": "add", "region": WKT,
+    "medium": M}``, ``{"op": "refabric", "region": WKT, "medium": M}`` and
+    ``{"op": "carve", "polygon": WKT}``. A medium ``M`` is ``{"closure": "FPA", "side":
+    "right"}`` (with ``"eta"`` for OSL), ``{"principal_axis": 30}`` or ``{"eta": 1, "mu": -1}``.
+    """
+    import shapely
+
+    from . import Pile
+
+    def wkt(op, key, where):
+        if not isinstance(op.get(key), str):
+            raise InvalidInputError(f"{where}: '{key}' must be WKT text.")
+        return read_polygon(op[key])
+
+    pile = None
+    for k, op in enumerate(ops):
+        where = f"--ops step {k + 1}"
+        if not isinstance(op, dict) or "op" not in op:
+            raise InvalidInputError(f"{where}: expected an object with an 'op', got {op!r:.60}.")
+        name = op["op"]
+        if k == 0:
+            if name == "normal":
+                pile = Pile.normal(
+                    _closure(op, sand, where),
+                    op.get("height", 1.0),
+                    op.get("apex_x", 0.0),
+                    rho_g=rho_g,
+                )
+            elif name == "bin":
+                pile = Pile.bin(sand, wkt(op, "polygon", where), eta=op.get("eta"), rho_g=rho_g)
+            else:
+                raise InvalidInputError(f"{where}: the first step must be 'normal' or 'bin'.")
+            continue
+        if name == "pour":
+            cl = _closure(op, sand, where) if "closure" in op else None
+            pile = pile.pour(op.get("x"), op.get("height"), cl)
+        elif name in ("add", "refabric"):
+            region = wkt(op, "region", where)
+            pile = getattr(pile, name)(region, _medium(op.get("medium"), sand, where))
+        elif name == "carve":
+            pile = pile.carve(shapely.intersection(wkt(op, "polygon", where), pile.polygon))
+        else:
+            raise InvalidInputError(
+                f"{where}: unknown op {name!r}; use normal, bin, pour, add, refabric or carve."
+            )
+    return pile
+
+
+def _base_pile(args, poly, sand):
+    """The pile of ``raypile base POLYGON``: carved from a normal pile, or bin-filled."""
+    from . import BCC, FPA, OSL, Pile
+    from .errors import InvalidInputError
+
     if args.history == "bin":
         if args.closure is not None:
             raise InvalidInputError(
@@ -191,6 +329,13 @@ def base_command(args) -> dict:
             height = float(np.max(xy[:, 1] + np.abs(xy[:, 0] - apex_x) * sand.tan_phi))
         parent = Pile.normal(closure, height, apex_x, rho_g=args.rho_g)
         pile = parent.carve(poly.intersection(parent.polygon) if args.clip else poly)
+    return pile
+
+
+def _base_output(args, pile, points):
+    """Compute, check and only then write the table (and figure) of ``raypile base``."""
+    from .errors import InvalidInputError
+
     if args.x is not None:
         if not args.x.strip():
             raise InvalidInputError("--x is empty; give comma-separated positions or leave it out.")
@@ -295,7 +440,18 @@ def main(argv=None) -> int:
         description="Base stress of a pile carved from a normal pile (or a bin-filled pile). "
         "Lengths in metres if --rho-g is in N/m^3 (stresses then in Pa).",
     )
-    b.add_argument("polygon", help="WKT text, or a .wkt/.geojson/.json/.csv file")
+    b.add_argument(
+        "polygon",
+        nargs="?",
+        default=None,
+        help="WKT text, or a .wkt/.geojson/.json/.csv file (with --ops: carve the pile to it)",
+    )
+    b.add_argument(
+        "--ops",
+        default=None,
+        help="JSON file: the pile's construction history as a list of operations "
+        "(normal or bin, then pour, add, refabric, carve)",
+    )
     b.add_argument(
         "--closure",
         choices=["FPA", "BCC", "OSL"],

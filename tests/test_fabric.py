@@ -303,3 +303,66 @@ def test_a_pour_on_a_pile_that_cannot_stand_is_refused():
     """A steep bin-filled block: the new material is fine, the old face is not."""
     with pytest.raises(rp.InadmissibleShapeError):
         rp.Pile.from_regions([(box(0, 0, 1, 1), FPA.right_medium)], material=SAND)
+
+
+# ------------------------------------------------------------------ the CLI
+OPS = [
+    {"op": "normal", "closure": "FPA", "height": 1.0},
+    {"op": "pour", "x": 0.9, "height": 0.8},
+    {
+        "op": "add",
+        "region": "POLYGON ((-3 0, 3 0, 0 1.3, -3 0))",
+        "medium": {"closure": "BCC", "side": "right"},
+    },
+    {
+        "op": "refabric",
+        "region": "POLYGON ((-3 0.9, 3 0.9, 3 2, -3 2, -3 0.9))",
+        "medium": {"principal_axis": 30},
+    },
+    {"op": "carve", "polygon": "POLYGON ((-5 0, 5 0, 5 1.0, -5 1.0, -5 0))"},
+]
+
+
+def test_cli_builds_a_history_from_operations(tmp_path, capsys):
+    import json
+
+    from raypile.cli import main, pile_from_ops
+
+    path = tmp_path / "ops.json"
+    path.write_text(json.dumps(OPS))
+    assert main(["base", "--ops", str(path), "--format", "json", "--points", "11"]) == 0
+    table = json.loads(capsys.readouterr().out)
+    assert table["base_force"] == pytest.approx(table["weight"], rel=1e-9)
+    pile = pile_from_ops(OPS, SAND)
+    x = np.array(table["x"])
+    assert_allclose(table["szz"], pile.base_stress(x).szz, atol=1e-12)
+    assert len(pile.regions) >= 4
+
+
+@pytest.mark.parametrize(
+    "ops, text",
+    [
+        ([{"op": "pour", "x": 0, "height": 1}], "first step"),
+        ([{"op": "normal"}, {"op": "melt"}], "unknown op"),
+        ([{"op": "normal"}, {"op": "add", "region": 3, "medium": {}}], "WKT"),
+        (
+            [
+                {"op": "normal"},
+                {"op": "add", "region": "POLYGON ((0 0, 1 0, 0 1, 0 0))", "medium": 1},
+            ],
+            "medium is a JSON object",
+        ),
+        ([{"op": "normal", "closure": "XYZ"}], "closure must be"),
+        ({"op": "normal"}, "JSON list"),
+    ],
+)
+def test_cli_refuses_bad_operations_in_one_line(tmp_path, capsys, ops, text):
+    import json
+
+    from raypile.cli import main
+
+    path = tmp_path / "ops.json"
+    path.write_text(json.dumps(ops))
+    assert main(["base", "--ops", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and text in err, err
