@@ -138,13 +138,7 @@ class FabricMap:
     def polygon(self):
         """The material: the union of the regions (pinholes left by rounding between
         regions, smaller than AREA_RTOL of the area, filled)."""
-        union = shapely.union_all([p for p, _ in self.regions])
-        area = union.area
-        parts = []
-        for g in polygon_parts(union):
-            keep = [r for r in g.interiors if Polygon(r).area > AREA_RTOL * area]
-            parts.append(Polygon(g.exterior, keep))
-        return parts[0] if len(parts) == 1 else MultiPolygon(parts)
+        return fill_pinholes(shapely.union_all([p for p, _ in self.regions]))
 
     @property
     def media(self) -> tuple:
@@ -303,6 +297,17 @@ def _merge_close_vertices(regions, tol):
             g = shapely.make_valid(g)
         out.extend((p, medium) for p in polygon_parts(g) if p.area > 0)
     return out
+
+
+def fill_pinholes(geom, rtol=AREA_RTOL):
+    """``geom`` as a Polygon or MultiPolygon with holes smaller than ``rtol`` of its area
+    (rounding debris of overlay operations) filled."""
+    area = geom.area
+    parts = []
+    for g in polygon_parts(geom):
+        keep = [r for r in g.interiors if Polygon(r).area > rtol * area]
+        parts.append(Polygon(g.exterior, keep))
+    return parts[0] if len(parts) == 1 else MultiPolygon(parts)
 
 
 def as_polygon(geom):

@@ -27,7 +27,7 @@ from .errors import (
     OutsideMaterialError,
     SupportedRangeError,
 )
-from .fabric import FabricMap, as_polygon, polygon_parts
+from .fabric import FabricMap, as_polygon, fill_pinholes, polygon_parts
 from .green import Rays, trace_point
 from .history import History
 from .loads import PointLoad, as_loads, load_response
@@ -547,7 +547,7 @@ class Pile:
             return Stress(own.szz + extra.szz, own.sxz + extra.sxz, own.sxx + extra.sxx)
         if sources is None:
             return self._stress(x, None)
-        region = as_polygon(_check_geometry(sources, "sources").intersection(self.polygon))
+        region = fill_pinholes(_check_geometry(sources, "sources").intersection(self.polygon))
         if region.is_empty or region.area == 0.0:
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
