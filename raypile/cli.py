@@ -200,10 +200,16 @@ def _medium(spec, sand, where):
 
     if not isinstance(spec, dict):
         raise InvalidInputError(f"{where}: a medium is a JSON object, got {spec!r:.60}.")
+    forms = ({"principal_axis"}, {"closure", "side"}, {"closure", "side", "eta"}, {"eta", "mu"})
+    if set(spec) not in forms:
+        raise InvalidInputError(
+            f"{where}: a medium is {{'closure': 'FPA', 'side': 'right'}} (with 'eta' for OSL), "
+            f"{{'principal_axis': 30}} or {{'eta': 1.0, 'mu': -1.15}}; got keys {sorted(spec)}."
+        )
     if "principal_axis" in spec:
         return Medium.principal_axis(spec["principal_axis"])
     if "closure" in spec:
-        name, side = spec["closure"], spec.get("side", "right")
+        name, side = spec["closure"], spec["side"]
         if name not in ("FPA", "BCC", "OSL") or side not in ("left", "right"):
             raise InvalidInputError(
                 f"{where}: closure must be FPA, BCC or OSL and side left or right, got "
@@ -253,12 +259,25 @@ def pile_from_ops(ops, sand, *, rho_g=1.0):
             raise InvalidInputError(f"{where}: '{key}' must be WKT text.")
         return read_polygon(op[key])
 
+    keys = {
+        "normal": {"closure", "eta", "height", "apex_x"},
+        "bin": {"polygon", "eta"},
+        "pour": {"x", "height", "closure", "eta"},
+        "add": {"region", "medium"},
+        "refabric": {"region", "medium"},
+        "carve": {"polygon"},
+    }
     pile = None
     for k, op in enumerate(ops):
         where = f"--ops step {k + 1}"
         if not isinstance(op, dict) or "op" not in op:
             raise InvalidInputError(f"{where}: expected an object with an 'op', got {op!r:.60}.")
         name = op["op"]
+        extra = set(op) - {"op"} - keys.get(name, set(op))
+        if extra:
+            raise InvalidInputError(
+                f"{where}: {name!r} takes {sorted(keys[name])}, not {sorted(extra)} (misspelt?)."
+            )
         if k == 0:
             if name == "normal":
                 pile = Pile.normal(

@@ -207,6 +207,10 @@ class RayEngine:
         """Every interface piece must have exactly two outgoing characteristics."""
         p, q, n, region, other = self.fabric.boundary_pieces()
         sel = (other >= 0) & (np.hypot(*(q - p).T) > 1e-12 * self.scale)
+        same = (self.vp[np.maximum(other, 0)] == self.vp[region]) & (
+            self.vm[np.maximum(other, 0)] == self.vm[region]
+        )
+        sel &= ~same  # one medium on both sides: no interface
         p, q, n, i, j = p[sel], q[sel], n[sel], region[sel], other[sel]
         n_a = -n  # into region i
         sa = np.stack([self.vp[i], self.vm[i]], -1)
@@ -253,6 +257,10 @@ class RayEngine:
             go = (rb >= 0) & ~lost
             if not go.any():
                 break
+            # one medium on both sides (regions that merely touch): the ray passes on
+            rbs = np.maximum(rb, 0)
+            same = go & (self.vp[rbs] == self.vp[br]) & (self.vm[rbs] == self.vm[br])
+            go &= ~same
             # the two outgoing rays (side, family) at each junction; ours is (a, bk)
             o_side = np.concatenate([np.zeros_like(out_a), np.ones_like(out_b)], -1)
             o_fam = np.tile([0, 1, 0, 1], (bx.size, 1))
@@ -265,6 +273,20 @@ class RayEngine:
             v1, v2 = (o_slope[rows, order][:, i] for i in (0, 1))
             first = (o_side[rows, order][:, 0] == 0) & (o_fam[rows, order][:, 0] == bk)
             new = []
+            if same.any():
+                sel = np.flatnonzero(same)
+                new.append(
+                    (
+                        jx[sel],
+                        jy[sel],
+                        rb[sel],
+                        bk[sel],
+                        bw[sel],
+                        bp[sel],
+                        bf[sel],
+                        self._edge_at(jx[sel], jy[sel], rb[sel]),
+                    )
+                )
             i_mask = np.concatenate([in_a, in_b], -1)
             for col in range(4):
                 sel = np.flatnonzero(go & i_mask[:, col])
@@ -348,13 +370,27 @@ class RayEngine:
             # our ray arrives from side a; the junction's outgoing rays take its force
             o_mask = np.concatenate([out_a, out_b], -1)
             o_slope = np.concatenate([sa, sb], -1)
-            ok = (rb >= 0) & (o_mask.sum(-1) == 2)
+            rbs = np.maximum(rb, 0)
+            same = (rb >= 0) & (self.vp[rbs] == self.vp[region]) & (self.vm[rbs] == self.vm[region])
+            ok = (rb >= 0) & (o_mask.sum(-1) == 2) & ~same
             order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
             rows = np.arange(px.size)[:, None]
             oc = order
             v1, v2 = o_slope[rows, oc][:, 0], o_slope[rows, oc][:, 1]
             a1, a2 = split(v, v1, v2)
             nxt = []
+            if same.any():
+                sel = np.flatnonzero(same)
+                nxt.append(
+                    (
+                        jx[sel],
+                        jy[sel],
+                        rb[sel],
+                        k[sel],
+                        amp[sel],
+                        self._edge_at(jx[sel], jy[sel], rb[sel]),
+                    )
+                )
             for i, aa in ((0, a1), (1, a2)):
                 col = oc[:, i]
                 reg = np.where(col >= 2, rb, region)
@@ -367,7 +403,10 @@ class RayEngine:
                     )
                 nxt.append((jx[sel], jy[sel], reg[sel], col[sel] % 2, (amp * aa)[sel], start))
             px, py, region, k, amp, skip = (np.concatenate(c) for c in zip(*nxt))
-        return [np.concatenate(c) for c in zip(*segs)] if segs else [np.zeros(0)] * 7
+        if not segs:
+            z = np.zeros(0)
+            return [z, z, z, z, z, z, np.zeros(0, dtype=bool)]
+        return [np.concatenate(c) for c in zip(*segs)]
 
     def green(self, x0, y0):
         """Rays of a unit point weight at ``(x0, y0)`` (global coordinates)."""

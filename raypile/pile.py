@@ -27,7 +27,7 @@ from .errors import (
     OutsideMaterialError,
     SupportedRangeError,
 )
-from .fabric import FabricMap, as_polygon, fill_pinholes, polygon_parts
+from .fabric import AREA_RTOL, FabricMap, as_polygon, fill_pinholes, polygon_parts
 from .green import Rays, trace_point
 from .history import History
 from .loads import PointLoad, as_loads, load_response
@@ -230,6 +230,11 @@ class Pile:
     def from_regions(cls, regions, *, material, description="", rho_g=1.0) -> Pile:
         """A pile from its fabric map directly: ``[(polygon, medium), ...]`` (any number of
         regions, interfaces of any orientation; :mod:`raypile.fabric`)."""
+        if isinstance(regions, (str, bytes)) or not hasattr(regions, "__iter__"):
+            raise InputTypeError(
+                "regions must be a sequence of (polygon, medium) pairs, got "
+                f"{type(regions).__name__}."
+            )
         fabric = FabricMap(tuple(regions), material, description or "fabric map")
         return cls(as_polygon(fabric.polygon), fabric, rho_g=rho_g)
 
@@ -239,7 +244,12 @@ class Pile:
         new = added.difference(self.polygon)
         if new.is_empty or new.area <= GEOMETRY_RTOL * self.area:
             raise InvalidInputError(f"{what} adds no material: the pile already fills it.")
-        regions = list(fabric.regions) + medium_of(new)
+        # cracks along shared boundaries (overlay rounding) are not new material
+        min_area = AREA_RTOL * max(self.area, added.area)
+        new = as_polygon(shapely.union_all([g for g in polygon_parts(new) if g.area > min_area]))
+        if new.is_empty:
+            raise InvalidInputError(f"{what} adds no material: the pile already fills it.")
+        regions = list(fabric.regions) + [(g, m) for g, m in medium_of(new) if g.area > min_area]
         desc = f"{fabric.description}; then {what}"
         fab = FabricMap(tuple(regions), fabric.material, desc)
         outline = as_polygon(shapely.union(self.outline, new))

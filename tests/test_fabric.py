@@ -366,3 +366,59 @@ def test_cli_refuses_bad_operations_in_one_line(tmp_path, capsys, ops, text):
     assert main(["base", "--ops", str(path)]) == 2
     out, err = capsys.readouterr()
     assert out == "" and len(err.strip().splitlines()) == 1 and text in err, err
+
+
+@pytest.mark.parametrize(
+    "ops, text",
+    [
+        ([{"op": "normal", "hieght": 3}], "misspelt"),
+        ([{"op": "normal"}, {"op": "pour", "x": 0.9, "height": 0.8, "heigth": 5}], "misspelt"),
+        (
+            [
+                {"op": "normal"},
+                {
+                    "op": "add",
+                    "region": "POLYGON ((-3 0, 3 0, 0 1.3, -3 0))",
+                    "medium": {"closure": "BCC"},
+                },
+            ],
+            "got keys",
+        ),
+        (
+            [
+                {"op": "normal"},
+                {
+                    "op": "add",
+                    "region": "POLYGON ((-3 0, 3 0, 0 1.3, -3 0))",
+                    "medium": {"principal_axis": 30, "eta": 2, "mu": 0},
+                },
+            ],
+            "got keys",
+        ),
+    ],
+)
+def test_cli_refuses_keys_it_would_ignore(tmp_path, capsys, ops, text):
+    import json
+
+    from raypile.cli import main
+
+    path = tmp_path / "ops.json"
+    path.write_text(json.dumps(ops))
+    assert main(["base", "--ops", str(path)]) == 2
+    assert text in capsys.readouterr().err
+
+
+def test_successive_pours_moving_sideways_stand():
+    """Cracks that overlay rounding leaves along old flanks are not new material."""
+    pile = rp.Pile.normal(FPA, 0.5, apex_x=-3).pour(-2.63, 0.57).pour(-2.26, 0.64)
+    fz, fx = pile.base_force()
+    assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) < 1e-9 * pile.weight
+
+
+def test_media_on_the_wrong_sides_are_computed_not_crashed():
+    tri = rp.shapes.parent_triangle(0, 1, C)
+    left, right = tri.intersection(box(-5, 0, 0, 5)), tri.intersection(box(0, 0, 5, 5))
+    pile = rp.Pile.from_regions([(left, FPA.right_medium), (right, FPA.left_medium)], material=SAND)
+    assert pile.base_force()[0] == pytest.approx(pile.weight, rel=1e-9)
+    with pytest.raises(rp.InputTypeError, match="sequence"):
+        rp.Pile.from_regions(None, material=SAND)
