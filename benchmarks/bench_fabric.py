@@ -13,9 +13,9 @@ and ``stress`` on a 200 x 200 interior grid (direct backward sums).
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from bench_base_stress import best_of  # the same timing helper (scripts share a folder)
 
 import raypile as rp
 
@@ -27,15 +27,6 @@ def windrow():
     for x, y in ((0.0, h), (1.6, h), (-0.8, 1.8 * h), (0.8, 1.8 * h), (0.0, 1.6)):
         p = p.pour(x, y)
     return p
-
-
-def best_of(fun, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        res = fun()
-        times.append(time.perf_counter() - t)
-    return min(times), res
 
 
 def main():

@@ -127,6 +127,11 @@ class RayEngine:
         ok = (k >= 0) & (lx < hi[kk]) if lo.size else np.zeros(np.shape(lx), bool)
         return np.where(ok, reg[kk] if lo.size else -1, -1)
 
+    def _same_medium(self, ra, rb):
+        """Whether regions ``ra`` and ``rb`` (``-1``: void, never the same) share a medium."""
+        rbs = np.maximum(rb, 0)
+        return (rb >= 0) & (self.vp[rbs] == self.vp[ra]) & (self.vm[rbs] == self.vm[ra])
+
     def _edge_at(self, jx, jy, region):
         """Index of the edge of each point's region that passes nearest to the point."""
         out = np.zeros(jx.size, dtype=int)
@@ -207,10 +212,7 @@ class RayEngine:
         """Every interface piece must have exactly two outgoing characteristics."""
         p, q, n, region, other = self.fabric.boundary_pieces()
         sel = (other >= 0) & (np.hypot(*(q - p).T) > 1e-12 * self.scale)
-        same = (self.vp[np.maximum(other, 0)] == self.vp[region]) & (
-            self.vm[np.maximum(other, 0)] == self.vm[region]
-        )
-        sel &= ~same  # one medium on both sides: no interface
+        sel &= ~self._same_medium(region, other)  # one medium on both sides: no interface
         p, q, n, i, j = p[sel], q[sel], n[sel], region[sel], other[sel]
         n_a = -n  # into region i
         sa = np.stack([self.vp[i], self.vm[i]], -1)
@@ -258,8 +260,7 @@ class RayEngine:
             if not go.any():
                 break
             # one medium on both sides (regions that merely touch): the ray passes on
-            rbs = np.maximum(rb, 0)
-            same = go & (self.vp[rbs] == self.vp[br]) & (self.vm[rbs] == self.vm[br])
+            same = go & self._same_medium(br, rb)
             go &= ~same
             # the two outgoing rays (side, family) at each junction; ours is (a, bk)
             o_side = np.concatenate([np.zeros_like(out_a), np.ones_like(out_b)], -1)
@@ -370,8 +371,7 @@ class RayEngine:
             # our ray arrives from side a; the junction's outgoing rays take its force
             o_mask = np.concatenate([out_a, out_b], -1)
             o_slope = np.concatenate([sa, sb], -1)
-            rbs = np.maximum(rb, 0)
-            same = (rb >= 0) & (self.vp[rbs] == self.vp[region]) & (self.vm[rbs] == self.vm[region])
+            same = (rb >= 0) & self._same_medium(region, rb)
             ok = (rb >= 0) & (o_mask.sum(-1) == 2) & ~same
             order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
             rows = np.arange(px.size)[:, None]
