@@ -422,3 +422,20 @@ def test_media_on_the_wrong_sides_are_computed_not_crashed():
     assert pile.base_force()[0] == pytest.approx(pile.weight, rel=1e-9)
     with pytest.raises(rp.InputTypeError, match="sequence"):
         rp.Pile.from_regions(None, material=SAND)
+
+
+@pytest.mark.parametrize("phi, well_posed", [(20.0, True), (30.0, True), (40.0, False)])
+def test_a_second_fpa_pour_on_a_flank_is_well_posed_only_up_to_30_degrees(phi, well_posed):
+    """The new grains' inward ray has slope cot(psi); the old flank has slope cot(phi). For
+    phi < 30 deg the ray leaves upwards, at 30 deg it runs along the flank (parallel), and for
+    phi > 30 deg it leaves downwards into the new grains too: three outgoing rays, and the
+    history does not fix the stress on the old flank."""
+    m = rp.Material(phi)
+    pile = rp.Pile.normal(rp.FPA(m), 1.0)
+    x = 0.6 * m.c
+    if well_posed:
+        two = pile.pour(x, 0.9)
+        assert two.base_force()[0] == pytest.approx(two.weight, rel=1e-9)
+    else:
+        with pytest.raises(rp.IllPosedInterfaceError, match="3 outgoing"):
+            pile.pour(x, 0.9)
