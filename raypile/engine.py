@@ -262,17 +262,10 @@ class RayEngine:
             # one medium on both sides (regions that merely touch): the ray passes on
             same = go & self._same_medium(br, rb)
             go &= ~same
-            # the two outgoing rays (side, family) at each junction; ours is (a, bk)
-            o_side = np.concatenate([np.zeros_like(out_a), np.ones_like(out_b)], -1)
-            o_fam = np.tile([0, 1, 0, 1], (bx.size, 1))
-            o_mask = np.concatenate([out_a, out_b], -1)
-            o_slope = np.concatenate([sa, sb], -1)
-            count = o_mask.sum(-1)
-            go &= count == 2
-            order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
-            rows = np.arange(bx.size)[:, None]
-            v1, v2 = (o_slope[rows, order][:, i] for i in (0, 1))
-            first = (o_side[rows, order][:, 0] == 0) & (o_fam[rows, order][:, 0] == bk)
+            # the two outgoing rays at each junction; ours is (side a, family bk)
+            o_slope, cols, v1, v2, two = _outgoing_pair(out_a, out_b, sa, sb)
+            go &= two
+            first = (cols[:, 0] < 2) & (cols[:, 0] % 2 == bk)
             new = []
             if same.any():
                 sel = np.flatnonzero(same)
@@ -369,14 +362,9 @@ class RayEngine:
                 jx, jy, ux, uy, region, tx, ty
             )
             # our ray arrives from side a; the junction's outgoing rays take its force
-            o_mask = np.concatenate([out_a, out_b], -1)
-            o_slope = np.concatenate([sa, sb], -1)
+            _, oc, v1, v2, two = _outgoing_pair(out_a, out_b, sa, sb)
             same = (rb >= 0) & self._same_medium(region, rb)
-            ok = (rb >= 0) & (o_mask.sum(-1) == 2) & ~same
-            order = np.argsort(~o_mask, axis=1, kind="stable")[:, :2]
-            rows = np.arange(px.size)[:, None]
-            oc = order
-            v1, v2 = o_slope[rows, oc][:, 0], o_slope[rows, oc][:, 1]
+            ok = (rb >= 0) & two & ~same
             a1, a2 = split(v, v1, v2)
             nxt = []
             if same.any():
@@ -518,6 +506,21 @@ class RayEngine:
         sm, w = self._mid
         L2 = self.scale**2
         return float(np.sum(w * sm[0]) * L2), float(np.sum(w * sm[1]) * L2)
+
+
+def _outgoing_pair(out_a, out_b, sa, sb):
+    """The two outgoing rays at each junction, from the classification of the kernel.
+
+    Columns 0..3 are side a's plus and minus rays, then side b's. Returns the slopes of all
+    four, the columns of the (first) two outgoing ones, their slopes, and whether there
+    are exactly two.
+    """
+    mask = np.concatenate([out_a, out_b], -1)
+    slope = np.concatenate([sa, sb], -1)
+    cols = np.argsort(~mask, axis=1, kind="stable")[:, :2]
+    rows = np.arange(mask.shape[0])[:, None]
+    v = slope[rows, cols]
+    return slope, cols, v[:, 0], v[:, 1], mask.sum(-1) == 2
 
 
 def balanced(fabric, what="the pile", sources=None):
