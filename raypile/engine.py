@@ -34,7 +34,7 @@ from .errors import WeightBalanceError
 from .fabric import FabricMap, as_polygon
 from .green import Rays
 from .interface import check_well_posed, outgoing, split, width_ratio
-from .strips import WEIGHT_RTOL, rings_of
+from .strips import SNAP_RTOL, WEIGHT_RTOL, ExitTable, rings_of
 
 __all__ = ["RayEngine"]
 
@@ -55,7 +55,7 @@ class RayEngine:
         The pile: its regions and their media.
     """
 
-    def __init__(self, fabric: FabricMap, sources=None):
+    def __init__(self, fabric: FabricMap, sources=None, surface=()):
         fabric = fabric.merged()
         self.fabric = fabric
         geom = fabric.polygon
@@ -84,7 +84,8 @@ class RayEngine:
         # which region rests on each stretch of the base (x in [lo, hi): the right limit)
         lo, hi, reg = [], [], []
         for r, (a, b) in enumerate(self.edges):
-            flat = (np.abs(a[:, 1]) <= 1e-12) & (np.abs(b[:, 1]) <= 1e-12)
+            # on the base, with the material above (rings have the material on the left)
+            flat = (np.abs(a[:, 1]) <= 1e-12) & (np.abs(b[:, 1]) <= 1e-12) & (b[:, 0] > a[:, 0])
             lo.append(np.minimum(a[flat, 0], b[flat, 0]))
             hi.append(np.maximum(a[flat, 0], b[flat, 0]))
             reg.append(np.full(int(flat.sum()), r))
@@ -97,6 +98,12 @@ class RayEngine:
         self.sources = None if sources is None else self._to_local(as_polygon(sources))
         if self.sources is not None:
             shapely.prepare(self.sources)
+        #: uniform surface loads ``(x0, x1, q)`` (global), carried instead of the weight
+        self.surface = tuple((float(a), float(b), float(q)) for a, b, q in surface)
+        self.self_weight = not self.surface
+        self.surface_local = tuple(
+            ((a - self.xc) / L, (b - self.xc) / L, q / L) for a, b, q in self.surface
+        )
 
     # ------------------------------------------------------------------ geometry kernels
     def _slopes(self, region, k):
@@ -147,12 +154,14 @@ class RayEngine:
             out[sel] = np.argmin(d, axis=1)
         return out
 
-    def _cast(self, px, py, v, region, down, skip=None):
+    def _cast(self, px, py, v, region, down, skip=None, start=False):
         """First boundary crossing of the rays from ``(px, py)`` with slopes ``v`` in their
         regions, going up (``down=False``) or down. ``skip`` names an edge (of the ray's
         region) each ray starts on, which it must not meet again; rays going up never meet
-        the base. Returns ``(t, edge, ex, ey)``: the vertical distance, the edge index in
-        the region, and the edge's unit direction."""
+        the base. Only crossings that leave the region count; with ``start``, points on
+        the boundary they leave through meet it at ``t = 0``. Returns
+        ``(t, edge, ex, ey)``: the vertical distance, the edge index in the region, and
+        the edge's unit direction."""
         n = px.size
         t = np.full(n, np.inf)
         edge = np.zeros(n, dtype=int)
@@ -174,7 +183,10 @@ class RayEngine:
                     tt = (wx * e[None, :, 1] - wy * e[None, :, 0]) / den
                     ss = (wx * uy - wy * ux) / den
                 tmin = _TMIN * (1.0 + np.abs(v[s]))[:, None]  # rounding of a start on a vertex
-                ok = (np.abs(den) > 1e-14) & (ss >= -1e-12) & (ss <= 1 + 1e-12) & (tt > tmin)
+                if start:  # a point on its region's boundary leaves through it at once
+                    tmin = -1e3 * tmin
+                # rings have the material on the left, so den > 0 is where a ray leaves
+                ok = (den > 1e-14) & (ss >= -1e-12) & (ss <= 1 + 1e-12) & (tt > tmin)
                 if not down:
                     ok &= ~self.base_edges[r][None, :]
                 if skip is not None:
@@ -230,32 +242,59 @@ class RayEngine:
         check_well_posed(count, where, slopes)
 
     # ------------------------------------------------------------------ backward sums
-    def _backward(self, px, py, region):
-        """Per-family ``szz`` densities at local points: ``(n, 2)`` for families 0, 1."""
+    def _backward(self, px, py, region, family=None, at_edge=None):
+        """Per-family ``szz`` densities at local points: ``(n, 2)`` for families 0, 1.
+
+        With ``family`` and ``at_edge`` (arrays), each point lies on that edge of its
+        region, reached from below along that family: the result is what the rays above
+        the edge send down it (the point's own segment has no length).
+        """
         n = px.size
         acc = np.zeros((n, 2))
         pts = np.arange(n)
         valid = region >= 0
-        bx = np.concatenate([px[valid], px[valid]])
-        by = np.concatenate([py[valid], py[valid]])
-        br = np.concatenate([region[valid], region[valid]])
-        bk = np.concatenate([np.zeros(valid.sum(), int), np.ones(valid.sum(), int)])
+        if at_edge is None:
+            bx = np.concatenate([px[valid], px[valid]])
+            by = np.concatenate([py[valid], py[valid]])
+            br = np.concatenate([region[valid], region[valid]])
+            bk = np.concatenate([np.zeros(valid.sum(), int), np.ones(valid.sum(), int)])
+            bp = np.concatenate([pts[valid], pts[valid]])
+        else:
+            bx, by, br, bk, bp = px[valid], py[valid], region[valid], family[valid], pts[valid]
         bw = np.ones(bx.size)
-        bp = np.concatenate([pts[valid], pts[valid]])
         bf = bk.copy()
         bs = np.full(bx.size, -1)  # the edge a branch starts on (-1: none)
+        first_leg = True
         for _ in range(10_000):
             if bx.size == 0:
                 break
             v = self._slopes(br, bk)
-            t, edge, tx, ty = self._cast(bx, by, v, br, down=False, skip=bs)
+            if first_leg and at_edge is not None:
+                t = np.zeros(bx.size)
+                edge = at_edge[valid]
+                tx, ty = self._edge_direction(br, edge)
+            else:
+                t, edge, tx, ty = self._cast(bx, by, v, br, down=False, skip=bs, start=first_leg)
+            first_leg = False
             lost = ~np.isfinite(t)  # no boundary above: cannot happen inside a polygon
-            t = np.where(lost, 0.0, t)
+            t = np.where(lost, 0.0, np.maximum(t, 0.0))
             ux, uy = -v / np.hypot(v, 1.0), 1.0 / np.hypot(v, 1.0)
             jx, jy = bx - v * t, by + t
-            h = t if self.sources is None else self._source_extent(bx, by, jx, jy, v)
+            if not self.self_weight:
+                h = 0.0
+            elif self.sources is None:
+                h = t
+            else:
+                h = self._source_extent(bx, by, jx, jy, v)
             np.add.at(acc, (bp, bf), bw * self._amplitude(br, bk) * h)
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(jx, jy, ux, uy, br, tx, ty)
+            if self.surface:
+                load = ~lost & (rb < 0)
+                if load.any():
+                    q = self._surface_density(jx[load])
+                    c = np.abs(tx[load]) / np.abs(tx[load] + v[load] * ty[load])
+                    w = bw[load] * self._amplitude(br[load], bk[load]) * q * c
+                    np.add.at(acc, (bp[load], bf[load]), w)
             go = (rb >= 0) & ~lost
             if not go.any():
                 break
@@ -305,6 +344,27 @@ class RayEngine:
             bx, by, br, bk, bw, bp, bf, bs = (np.concatenate(c) for c in zip(*new))
         return acc
 
+    def _to_global(self, p):
+        return (p[0] * self.scale + self.xc, p[1] * self.scale)
+
+    def _edge_direction(self, region, edge):
+        """Unit direction of edge ``edge`` of each point's region."""
+        d = np.zeros((region.size, 2))
+        for r in np.unique(region):
+            sel = np.flatnonzero(region == r)
+            a, b = self.edges[r]
+            d[sel] = (b - a)[edge[sel]]
+        norm = np.hypot(d[:, 0], d[:, 1])
+        norm[norm == 0] = 1.0
+        return d[:, 0] / norm, d[:, 1] / norm
+
+    def _surface_density(self, lx):
+        """Surface load per unit horizontal length at local ``x`` (local units)."""
+        q = np.zeros(lx.size)
+        for x0, x1, dens in self.surface_local:
+            q += np.where((lx >= x0) & (lx < x1), dens, 0.0)
+        return q
+
     def _source_extent(self, x0, y0, x1, y1, v):
         """Vertical extent of the source region on the segments ``(x0, y0)-(x1, y1)``."""
         lines = shapely.linestrings(np.stack([np.stack([x0, y0], -1), np.stack([x1, y1], -1)], 1))
@@ -329,34 +389,55 @@ class RayEngine:
         if y is None:  # on the base the stress is the limit from the right, as in the table
             ly = np.zeros(lx.size)
             region = self.base_region(lx)
+            out = self._stress_local(lx, ly, region)
         else:
             ly = np.broadcast_to(np.asarray(y, dtype=float) / L, shape).ravel()
-            region = self.region_at(lx, ly, boundary=True)
-        out = self._stress_local(lx, ly, region)
+            region = self.region_at(lx, ly)
+            # a point on a boundary between regions: the limit from below (or below right)
+            for dx, dy in ((0.0, -_PROBE), (_PROBE, -_PROBE), (_PROBE, 0.0)):
+                on = np.flatnonzero(region < 0)
+                if on.size:
+                    region[on] = self.region_at(lx[on] + dx, ly[on] + dy)
+            on = np.flatnonzero(region < 0)
+            if on.size:
+                region[on] = self.region_at(lx[on], ly[on], boundary=True)
+            inside = region >= 0
+            out = [np.zeros(lx.size) for _ in range(3)]
+            if self.sources is None and inside.any():
+                vals = self._stress_tabulated(lx[inside], ly[inside], region[inside])
+            else:
+                vals = self._stress_local(lx[inside], ly[inside], region[inside])
+            for o, val in zip(out, vals):
+                o[inside] = val
         return tuple(L * o.reshape(shape) for o in out)
 
     # ------------------------------------------------------------------ forward trees
-    def _forward(self, px, py, region, k, amp):
-        """Forward trees from local points: base landings ``(x, amplitude, slope)`` and all
-        segments ``(x0, y0, x1, y1, slope, amplitude, reaches_base)``."""
+    def _forward(self, px, py, region, k, amp, start=False):
+        """Forward trees from local points: all segments ``(x0, y0, x1, y1, slope,
+        amplitude, reaches_base, kind)`` with ``kind`` 0/1 for the sources' own rays of
+        family 0/1, 2 for a ray reflected at a split (same side) and 3 for a transmitted
+        one. With ``start``, a source on its region's boundary meets it at once (a weight
+        on an interface is the limit from the side of its region)."""
         segs = []
         skip = np.full(px.size, -1)
+        kind = k.copy()
         for _ in range(10_000):
             if px.size == 0:
                 break
             v = self._slopes(region, k)
-            t, edge, tx, ty = self._cast(px, py, v, region, down=True, skip=skip)
+            t, edge, tx, ty = self._cast(px, py, v, region, down=True, skip=skip, start=start)
+            start = False
             t = np.where(np.isfinite(t), t, py)  # nothing below: straight to the base
-            t = np.minimum(t, py)  # the base is y = 0
+            t = np.clip(t, 0.0, py)  # the base is y = 0
             jx, jy = px + v * t, py - t
             base = jy <= 1e-12
-            segs.append((px, py, jx, np.where(base, 0.0, jy), v, amp, base))
+            segs.append((px, py, jx, np.where(base, 0.0, jy), v, amp, base, kind))
             inner = ~base
             if not inner.any():
                 break
             px, py, v, region, amp = px[inner], py[inner], v[inner], region[inner], amp[inner]
             jx, jy, tx, ty, k = jx[inner], jy[inner], tx[inner], ty[inner], k[inner]
-            edge = edge[inner]
+            edge, kind = edge[inner], kind[inner]
             ux, uy = v / np.hypot(v, 1.0), -1.0 / np.hypot(v, 1.0)
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(
                 jx, jy, ux, uy, region, tx, ty
@@ -377,39 +458,54 @@ class RayEngine:
                         k[sel],
                         amp[sel],
                         self._edge_at(jx[sel], jy[sel], rb[sel]),
+                        kind[sel],
                     )
                 )
             for i, aa in ((0, a1), (1, a2)):
                 col = oc[:, i]
                 reg = np.where(col >= 2, rb, region)
                 sel = ok & (np.abs(amp * aa) > PRUNE)
-                start = np.where(col >= 2, -1, edge)[sel]
+                first = np.where(col >= 2, -1, edge)[sel]
                 side_b = col[sel] >= 2
                 if side_b.any():
-                    start[side_b] = self._edge_at(
+                    first[side_b] = self._edge_at(
                         jx[sel][side_b], jy[sel][side_b], reg[sel][side_b]
                     )
-                nxt.append((jx[sel], jy[sel], reg[sel], col[sel] % 2, (amp * aa)[sel], start))
-            px, py, region, k, amp, skip = (np.concatenate(c) for c in zip(*nxt))
+                nxt.append(
+                    (
+                        jx[sel],
+                        jy[sel],
+                        reg[sel],
+                        col[sel] % 2,
+                        (amp * aa)[sel],
+                        first,
+                        np.where(side_b, 3, 2),
+                    )
+                )
+            px, py, region, k, amp, skip, kind = (np.concatenate(c) for c in zip(*nxt))
         if not segs:
             z = np.zeros(0)
-            return [z, z, z, z, z, z, np.zeros(0, dtype=bool)]
+            return [z, z, z, z, z, z, np.zeros(0, dtype=bool), np.zeros(0, dtype=int)]
         return [np.concatenate(c) for c in zip(*segs)]
 
-    def green(self, x0, y0):
-        """Rays of a unit point weight at ``(x0, y0)`` (global coordinates)."""
+    def green(self, x0, y0, family=None):
+        """Rays of a unit point weight at ``(x0, y0)`` (global coordinates); with
+        ``family`` (0 or 1), a unit force sent down that ray family only."""
         L = self.scale
         lx, ly = np.array([(x0 - self.xc) / L]), np.array([y0 / L])
         r = self.region_at(lx, ly)
+        for dx, dy in ((0.0, -_PROBE), (_PROBE, -_PROBE), (-_PROBE, -_PROBE)):
+            if r[0] < 0:
+                r = self.region_at(lx + dx, ly + dy)
         if r[0] < 0:
-            r = self.region_at(lx, ly - _PROBE)
-        region = np.array([r[0], r[0]])
-        k = np.array([0, 1])
-        amp = self._amplitude(region, k).astype(float)
-        x0s, y0s, x1s, y1s, v, a, base = self._forward(
-            np.repeat(lx, 2), np.repeat(ly, 2), region, k, amp
+            r = self.region_at(lx, ly, boundary=True)
+        k = np.array([0, 1]) if family is None else np.array([family])
+        region = np.full(k.size, r[0])
+        amp = self._amplitude(region, k).astype(float) if family is None else np.ones(1)
+        x0s, y0s, x1s, y1s, v, a, base, code = self._forward(
+            np.repeat(lx, k.size), np.repeat(ly, k.size), region, k, amp, start=True
         )
-        kind = np.where(base, "to base", "to interface").astype(object)
+        kind = np.array(["plus", "minus", "reflected", "transmitted"], dtype=object)[code]
         return Rays(
             x_start=x0s * L + self.xc,
             y_start=y0s * L,
@@ -435,6 +531,11 @@ class RayEngine:
                 self.sources.boundary, shapely.union_all([p.boundary for p in self.polys])
             )
             verts.append(shapely.get_coordinates(cross))
+        for x0, x1, _ in self.surface_local:  # where a surface load starts and ends
+            for lx in (x0, x1):
+                top = self._top(lx)
+                if top is not None:
+                    verts.append(np.array([[lx, top]]))
         pts = np.unique(np.concatenate(verts), axis=0)
         for r in range(len(self.polys)):
             for k in (0, 1):
@@ -448,16 +549,135 @@ class RayEngine:
         p = np.concatenate([s[0] for s in starts])
         region = np.concatenate([s[1] for s in starts])
         k = np.concatenate([s[2] for s in starts])
-        x0, y0, x1, y1, v, a, base = self._forward(p[:, 0], p[:, 1], region, k, np.ones(len(p)))
+        x0, y0, x1, y1, v, a, base, _ = self._forward(
+            p[:, 0], p[:, 1], region, k, np.ones(len(p))
+        )
+        #: every point where a vertex's forward tree meets a boundary: where tables break
+        self._tree_points = np.concatenate([pts, np.stack([x1[~base], y1[~base]], -1)])
         feet = pts[np.abs(pts[:, 1]) <= 1e-12, 0]
+        # vertices too close to the base for a probe step (slivers along it): their rays
+        # land within rounding of x + v y
+        low = pts[(pts[:, 1] > 1e-12) & (pts[:, 1] <= 2.0 * _PROBE)]
+        slopes = np.unique(np.concatenate([self.vp, self.vm]))
+        feet = np.concatenate([feet, (low[:, :1] + low[:, 1:] * slopes[None, :]).ravel()])
         b = np.unique(np.concatenate([x1[base], feet]))
         if b.size:
             b = b[np.concatenate([[True], np.diff(b) > 1e-12 * max(b[-1] - b[0], 1.0)])]
         self._local_b = b
         return b
 
+    def _top(self, lx):
+        """Height of the top surface at local ``x`` (``None`` off the material)."""
+        line = shapely.LineString([(lx, -1.0), (lx, 2.0)])
+        cut = shapely.intersection(line, shapely.union_all(self.polys))
+        c = shapely.get_coordinates(cut)
+        return float(c[:, 1].max()) if c.size else None
+
     def base_breakpoints(self):
         return self.scale * self._local_breakpoints() + self.xc
+
+    # ------------------------------------------------------------------ interior tables
+    def _interior_tables(self):
+        """Exact tables for the stress anywhere inside: per region and ray family, an
+        :class:`~raypile.strips.ExitTable` (where the backward ray of a point leaves the
+        region) and, along every edge it leaves through, the piecewise-linear sum ``W(s)``
+        of everything the rays above the edge send down it. ``W`` is linear between the
+        points where the forward trees of the vertices meet the edge; each piece is built
+        from two exact backward sums and checked at a third."""
+        if getattr(self, "_fast", None) is not None:
+            return self._fast
+        self._local_breakpoints()
+        pts = self._tree_points
+        jobs = []
+        for r, (a, b) in enumerate(self.edges):
+            for k in (0, 1):
+                et = ExitTable(a, b, self.vp[r] if k == 0 else self.vm[r])
+                ex = et.exits
+                ea, d = a[ex], (b - a)[ex]
+                dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+                wx = pts[:, None, 0] - ea[None, :, 0]
+                wy = pts[:, None, 1] - ea[None, :, 1]
+                ss = (wx * d[None, :, 0] + wy * d[None, :, 1]) / dd
+                off = np.abs(wx * d[None, :, 1] - wy * d[None, :, 0]) / np.sqrt(dd)
+                near = (off <= 1e-12) & (ss > 0.0) & (ss < 1.0)
+                ip, ie = np.nonzero(near)
+                keys = np.concatenate([2.0 * ex, 2.0 * ex + 1.0, 2.0 * ex[ie] + ss[ip, ie]])
+                keys = np.unique(keys)
+                keys = keys[np.concatenate([[True], np.diff(keys) > 1e-12])]
+                lo, hi = keys[:-1], keys[1:]
+                piece = hi <= 2.0 * np.floor(lo / 2.0) + 1.0 + 1e-12  # both ends on one edge
+                jobs.append((r, k, et, lo[piece], hi[piece]))
+        # all samples in one backward sum
+        xs, ys, rs, ks, es = [], [], [], [], []
+        for r, k, _, lo, hi in jobs:
+            a, b = self.edges[r]
+            e = np.floor(lo / 2.0).astype(int)
+            w = hi - lo
+            for f in (1.0 / 3.0, 2.0 / 3.0, 0.5):
+                sv = lo - 2.0 * e + f * w
+                p = a[e] + sv[:, None] * (b - a)[e]
+                xs.append(p[:, 0])
+                ys.append(p[:, 1])
+                rs.append(np.full(e.size, r))
+                ks.append(np.full(e.size, k))
+                es.append(e)
+        cat = np.concatenate
+        acc = self._backward(cat(xs), cat(ys), cat(rs), family=cat(ks), at_edge=cat(es))
+        val = acc[np.arange(acc.shape[0]), cat(ks)]
+        tables = {}
+        pos = 0
+        for r, k, et, lo, hi in jobs:
+            m = lo.size
+            w1, w2, wm = (val[pos + i * m : pos + (i + 1) * m] for i in range(3))
+            pos += 3 * m
+            w = hi - lo
+            slope = (w2 - w1) / np.where(w > 0, w / 3.0, 1.0)
+            start = w1 - slope * (w / 3.0)
+            err = np.abs(start + slope * (0.5 * w) - wm) - SNAP_RTOL * np.abs(slope)
+            scale = max(float(np.max(np.abs(wm), initial=0.0)), 1e-300)
+            if np.max(err, initial=0.0) > 1e-9 * scale:
+                i = int(np.argmax(err))
+                e = int(lo[i] // 2)
+                a, b = self.edges[r]
+                pa, pb = (self._to_global(p) for p in (a[e], b[e]))
+                raise WeightBalanceError(
+                    "internal check failed: the stress inside is not linear along the "
+                    f"boundary of region {r} from ({pa[0]:.9g}, {pa[1]:.9g}) to "
+                    f"({pb[0]:.9g}, {pb[1]:.9g}), between {lo[i] - 2 * e:.9g} and "
+                    f"{hi[i] - 2 * e:.9g} of its length (ray family {k}; a breakpoint was "
+                    f"missed, error {err[i]:.3g}); raypile refuses the result. Please report "
+                    "this fabric map."
+                )
+            tables[r, k] = (et, lo, start, slope)
+        self._fast = tables
+        return tables
+
+    def _stress_tabulated(self, px, py, region):
+        """``(szz, sxz, sxx)`` at local points from the interior tables (``region >= 0``);
+        points the tables cannot place (none, in exact arithmetic) are summed directly."""
+        tables = self._interior_tables()
+        acc = np.zeros((px.size, 2))
+        lost = np.zeros(px.size, dtype=bool)
+        for r in np.unique(region):
+            sel = np.flatnonzero(region == r)
+            for k in (0, 1):
+                et, lo, start, slope = tables[r, k]
+                t, e, sv = et.query(px[sel], py[sel])
+                key = 2.0 * e + sv
+                j = np.clip(np.searchsorted(lo, key, side="right") - 1, 0, max(lo.size - 1, 0))
+                if lo.size:
+                    w = start[j] + slope[j] * (key - lo[j])
+                    amp = self.ap[r] if k == 0 else self.am[r]
+                    acc[sel, k] = (amp * t if self.self_weight else 0.0) + w
+                lost[sel] |= ~np.isfinite(t) | (lo.size == 0)
+        if lost.any():
+            acc[lost] = self._backward(px[lost], py[lost], region[lost])
+        v0, v1 = self.vp[region], self.vm[region]
+        return (
+            acc[:, 0] + acc[:, 1],
+            v0 * acc[:, 0] + v1 * acc[:, 1],
+            v0 * v0 * acc[:, 0] + v1 * v1 * acc[:, 1],
+        )
 
     def base_table(self):
         """Exact piecewise-linear base stress, as in :meth:`StripIntegrator.base_table`."""
@@ -474,8 +694,12 @@ class RayEngine:
             start = s1 - slope * (w / 3.0)
             check = start + slope * (0.5 * w)
             scale = max(float(np.max(np.abs(sm), initial=0.0)), 1e-300)
-            if np.max(np.abs(check - sm), initial=0.0) > 1e-9 * scale:
-                k = int(np.argmax(np.max(np.abs(check - sm), axis=0)))
+            # exact up to a shift of x by SNAP_RTOL of the size: a piece beside a face
+            # within rounding of parallel to a ray has a slope of 1/rounding, and its
+            # values are as uncertain as the geometry (its force is not: checked)
+            err = np.abs(check - sm) - SNAP_RTOL * np.abs(slope)
+            if np.max(err, initial=0.0) > 1e-9 * scale:
+                k = int(np.argmax(np.max(err, axis=0)))
                 raise WeightBalanceError(
                     "internal check failed: the base stress is not linear between "
                     f"x = {lo[k] * self.scale + self.xc:.9g} and "

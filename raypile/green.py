@@ -1,10 +1,13 @@
 """The Green function of a point weight: light rays with amplitudes (Sec. 2.9, Fig. 5a).
 
-A unit weight at ``(x0, y0)`` on side ``s`` of the centreline sends ``A1`` down its
-outward ray and ``A2`` down its inward ray. Where the inward ray meets the centreline it
-splits into a reflected ray (``A2 R``, same side) and a transmitted ray (``A2 T``, other
-side). Each ray is a line delta of ``szz`` with integral equal to its amplitude; it also
-carries ``sxz = v szz`` and ``sxx = v**2 szz`` (``v = dx/dz``, z down).
+A unit weight at ``(x0, y0)`` sends the amplitudes ``A+`` and ``A-`` of its medium down the
+two characteristics through it (for the right side of a normal pile, ``A1`` down the
+outward ray and ``A2`` down the inward one). Where a ray meets an interface it splits into
+the two outgoing characteristics there (:mod:`raypile.interface`; at the centreline of a
+normal pile, a reflected ray ``A2 R`` on the same side and a transmitted ray ``A2 T`` on
+the other). Each ray is a line delta of ``szz`` with integral equal to its amplitude; it
+also carries ``sxz = v szz`` and ``sxx = v**2 szz`` (``v = dx/dz``, z down). The trees are
+traced by :meth:`raypile.engine.RayEngine.green`.
 """
 
 from __future__ import annotations
@@ -13,9 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .history import History
-
-__all__ = ["Rays", "trace_point"]
+__all__ = ["Rays"]
 
 
 @dataclass(frozen=True)
@@ -31,8 +32,9 @@ class Rays:
     amplitude : ndarray
         Weight carried (integral of ``szz`` across the ray), per unit source weight.
     kind : ndarray of str
-        ``'outward'``, ``'inward'``, ``'reflected'`` or ``'transmitted'`` (or ``'plus'``,
-        ``'minus'`` in a history without interface).
+        ``'plus'`` or ``'minus'`` for the source's own rays (families ``v_plus``,
+        ``v_minus`` of its medium), ``'reflected'`` for a ray leaving a split on the side
+        it arrived from, ``'transmitted'`` for one leaving on the other side.
     reaches_base : ndarray of bool
         ``False`` for an incident ray that ends on the interface.
     """
@@ -57,53 +59,3 @@ class Rays:
 
     def __len__(self):
         return int(self.slope.size)
-
-
-def trace_point(history: History, x0: float, y0: float) -> Rays:
-    """Rays of a unit point weight at ``(x0, y0)``, followed down to ``y = 0``."""
-    segs = []
-
-    def add(xs, ys, v, amp, kind, to_base=True, y_stop=0.0):
-        xe = xs + v * (ys - y_stop)
-        segs.append((xs, ys, xe, y_stop, v, amp, kind, to_base))
-
-    iface = history.interface
-    if iface is None:
-        m = history.media[0]
-        add(x0, y0, m.v_plus, m.a_plus, "plus")
-        add(x0, y0, m.v_minus, m.a_minus, "minus")
-    else:
-        xc = iface.x
-        side = "right" if x0 >= xc else "left"
-        near = iface.right if side == "right" else iface.left
-        other = iface.left if side == "right" else iface.right
-        v_out, v_in = (
-            (near.v_plus, near.v_minus) if side == "right" else (near.v_minus, near.v_plus)
-        )
-        a_out, a_in = (
-            (near.a_plus, near.a_minus) if side == "right" else (near.a_minus, near.a_plus)
-        )
-        add(x0, y0, v_out, a_out, "outward")
-        depth_to_iface = (x0 - xc) / -v_in  # >= 0: inward ray moves towards xc
-        # a ray that meets the interface on the base (to rounding) does not split: its
-        # reflected and transmitted parts would have no length and land where it does
-        if depth_to_iface < y0 - 1e-12 * (abs(y0) + abs(x0 - xc)):
-            yq = y0 - depth_to_iface
-            add(x0, y0, v_in, a_in, "inward", to_base=False, y_stop=yq)
-            r, t = iface.coefficients(side)
-            v_tr = other.v_minus if side == "right" else other.v_plus
-            add(xc, yq, v_out, a_in * r, "reflected")
-            add(xc, yq, v_tr, a_in * t, "transmitted")
-        else:
-            add(x0, y0, v_in, a_in, "inward")
-    cols = list(zip(*segs))
-    return Rays(
-        x_start=np.array(cols[0], dtype=float),
-        y_start=np.array(cols[1], dtype=float),
-        x_end=np.array(cols[2], dtype=float),
-        y_end=np.array(cols[3], dtype=float),
-        slope=np.array(cols[4], dtype=float),
-        amplitude=np.array(cols[5], dtype=float),
-        kind=np.array(cols[6], dtype=object),
-        reaches_base=np.array(cols[7], dtype=bool),
-    )

@@ -1,16 +1,19 @@
 """External loads on a pile, carried to the base by the light-ray Green function (Sec. 2.9).
 
 The stress equations are linear in the weight, so a load superposes on the self-weight.
-A point load sends its weight down the rays of :func:`~raypile.green.trace_point` (delta
-functions on the base). A uniform load on a straight piece of free surface maps, ray family
-by ray family, onto base intervals: the response is piecewise constant, exactly. A load
-spread over a region (extra density) is strip-integrated like the self-weight.
+A point load sends its weight down its Green function (:meth:`Pile.green`: delta functions
+on the base). A uniform load ``q`` on the top surface is carried by the same ray engine as
+the self-weight (:mod:`raypile.engine`): a backward ray that leaves the material through a
+loaded face of slope ``m = dy/dx`` picks up ``A q / |1 + m v|`` (the vertical extent of a
+thin loaded layer on that face), so the response is exact and piecewise constant on the
+base. A load spread over a region (extra density) is summed like the self-weight.
 
 Loads are vertical forces per unit thickness, in the same units as ``rho_g * area``.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,9 +21,8 @@ import shapely
 from shapely.geometry import LineString
 
 from ._validate import polygon, real_array, real_scalar
-from .errors import HistoryError, InputTypeError, InvalidInputError, OutsideMaterialError
-from .fabric import FabricMap
-from .green import trace_point
+from .errors import InputTypeError, InvalidInputError, OutsideMaterialError
+from .interface import PARALLEL_TOL
 from .stress import Stress
 
 __all__ = ["PointLoad", "SurfaceLoad", "AreaLoad", "LoadResponse", "load_response"]
@@ -104,15 +106,15 @@ class AreaLoad:
 
 @dataclass(frozen=True)
 class LoadResponse:
-    """Base response to loads (not including the self-weight).
+    """Response of a pile to loads (not including its self-weight).
 
     Attributes
     ----------
     delta_x, delta_force, delta_slope : ndarray
-        Point forces on the base (from point loads): position, vertical force and the slope
-        ``dx/dz`` of the arriving ray (``sxz = slope szz``, ``sxx = slope**2 szz``).
-    seg_lo, seg_hi, seg_szz, seg_slope : ndarray
-        Uniform stresses ``szz`` on base intervals (from surface loads).
+        Point forces on the base: position, vertical force and the slope ``dx/dz`` of the
+        arriving ray (``sxz = slope szz``, ``sxx = slope**2 szz``). Point loads give them,
+        and so does a surface load on a face parallel to a ray family (all its rays run
+        along one line).
     weight : float
         Total applied load.
     """
@@ -120,41 +122,55 @@ class LoadResponse:
     delta_x: np.ndarray
     delta_force: np.ndarray
     delta_slope: np.ndarray
-    seg_lo: np.ndarray
-    seg_hi: np.ndarray
-    seg_szz: np.ndarray
-    seg_slope: np.ndarray
     weight: float
-    _areas: tuple = field(default=(), repr=False)
+    _engines: tuple = field(default=(), repr=False)
 
     def base_stress(self, x) -> Stress:
         """Distributed part of the response at base points ``x`` (point forces excluded:
         they are delta functions; see ``delta_*`` and :meth:`force`)."""
         x = real_array(x, "x")
-        inside = (x[..., None] >= self.seg_lo) & (x[..., None] < self.seg_hi)
-        szz = np.sum(inside * self.seg_szz, axis=-1)
-        sxz = np.sum(inside * self.seg_szz * self.seg_slope, axis=-1)
-        sxx = np.sum(inside * self.seg_szz * self.seg_slope**2, axis=-1)
-        for eng, dens in self._areas:
+        szz, sxz, sxx = np.zeros(x.shape), np.zeros(x.shape), np.zeros(x.shape)
+        for eng, dens in self._engines:
             a, b, c = eng.evaluate_base(x)
             szz, sxz, sxx = szz + dens * a, sxz + dens * b, sxx + dens * c
         return Stress(szz, sxz, sxx)
 
+    def stress(self, x, y) -> Stress:
+        """Distributed part of the response at points ``(x, y)`` inside the pile (the line
+        deltas of point loads excluded); the caller checks that the points are inside."""
+        szz = sxz = sxx = 0.0
+        for eng, dens in self._engines:
+            a, b, c = eng.evaluate(x, y)
+            szz, sxz, sxx = szz + dens * a, sxz + dens * b, sxx + dens * c
+        shape = np.broadcast_shapes(np.shape(x), np.shape(y))
+        return Stress(
+            *(np.broadcast_to(np.asarray(s, dtype=float), shape) for s in (szz, sxz, sxx))
+        )
+
     def force(self, x0=-np.inf, x1=np.inf):
         """Exact vertical force on the base between ``x0`` and ``x1``, deltas included."""
+        return self._forces(x0, x1)[0]
+
+    def net_force(self):
+        """``(Fz, Fx)``: the whole vertical force and shear the loads put on the base."""
+        return self._forces(-np.inf, np.inf)
+
+    def _forces(self, x0, x1):
         x0 = -np.inf if x0 == -np.inf else real_scalar(x0, "x0")
         x1 = np.inf if x1 == np.inf else real_scalar(x1, "x1")
         if x1 < x0:
             raise InvalidInputError(f"force(x0, x1) needs x0 <= x1, got {x0:g} and {x1:g}.")
-        f = float(np.sum(self.delta_force[(self.delta_x >= x0) & (self.delta_x < x1)]))
-        lo, hi = np.maximum(self.seg_lo, x0), np.minimum(self.seg_hi, x1)
-        f += float(np.sum(np.clip(hi - lo, 0.0, None) * self.seg_szz))
-        for eng, dens in self._areas:
+        sel = (self.delta_x >= x0) & (self.delta_x < x1)
+        fz = float(np.sum(self.delta_force[sel]))
+        fx = float(np.sum((self.delta_force * self.delta_slope)[sel]))
+        for eng, dens in self._engines:
             b = eng.base_breakpoints()
             b = np.unique(np.clip(b, x0, x1)) if np.isfinite(x0) or np.isfinite(x1) else b
             mid = 0.5 * (b[1:] + b[:-1])
-            f += dens * float(np.sum(np.diff(b) * eng.evaluate(mid)[0]))
-        return f
+            s = eng.evaluate_base(mid)
+            fz += dens * float(np.sum(np.diff(b) * s[0]))
+            fx += dens * float(np.sum(np.diff(b) * s[1]))
+        return fz, fx
 
 
 def _top_surface(polygon, x0, x1, tol):
@@ -184,65 +200,39 @@ def _top_surface(polygon, x0, x1, tol):
     return pieces
 
 
-def _split_points(history, p, q):
-    """Parameters in (0, 1) where a source on segment p-q changes ray topology."""
-    ts = []
-    iface = history.interface
-    if iface is None:
-        return ts
-    xc = iface.x
-    (xa, ya), (xb, yb) = p, q
-    if (xa - xc) * (xb - xc) < 0:
-        ts.append((xc - xa) / (xb - xa))
-    for v_in in (iface.right.v_minus, iface.left.v_plus):
-        # the inward ray meets the interface exactly at the base: (x - xc)/(-v_in) == y;
-        # the condition is linear along the segment
-        g0 = (xa - xc) / -v_in - ya
-        g1 = (xb - xc) / -v_in - yb
-        if g0 * g1 < 0:
-            ts.append(g0 / (g0 - g1))
-    return sorted(t for t in ts if 0 < t < 1)
-
-
-def _push_segment(history, p, q, weight):
-    """Base intervals of a uniform load on the straight segment p-q: (lo, hi, szz, slope)."""
+def _parallel_pieces(pile, load):
+    """Pieces of the loaded top surface parallel to a ray family of the region under them:
+    every ray from such a piece runs along one line, so the family's share of its load
+    (``A q dx``) is a point force from the piece's lower end. Returns the point forces as
+    ``(x, y, family, force)`` tuples."""
+    fabric = pile.fabric
+    p, q, n, region, other = fabric.boundary_pieces(pile._tol)
+    top = (other < 0) & (n[:, 1] > 0)
     out = []
-    ts = [0.0, *_split_points(history, p, q), 1.0]
-    for t0, t1 in zip(ts[:-1], ts[1:]):
-        w = weight * (t1 - t0)
-        if w == 0:
+    for (xa, ya), (xb, yb), r in zip(p[top], q[top], region[top]):
+        if xa > xb:
+            (xa, ya), (xb, yb) = (xb, yb), (xa, ya)
+        lo, hi = max(xa, load.x0), min(xb, load.x1)
+        if not hi > lo:
             continue
-        e = 1e-9 * (t1 - t0)
-        ends = []
-        for t in (t0 + e, t1 - e):
-            x = p[0] + t * (q[0] - p[0])
-            y = p[1] + t * (q[1] - p[1])
-            ends.append(trace_point(history, x, y))
-        ra, rb = ends
-        if len(ra) != len(rb):  # pragma: no cover - _split_points separates topologies
-            raise InvalidInputError(
-                f"the surface load piece from {p} to {q} changes ray topology inside; "
-                "please report this shape."
-            )
-        for k in range(len(ra)):
-            if not ra.reaches_base[k]:
-                continue
-            amp = ra.amplitude[k]
-            # extrapolate the nudged ends back to t0, t1 (the map is linear in t)
-            xa, xb = ra.x_end[k], rb.x_end[k]
-            span = (xb - xa) / (1 - 2e-9)
-            lo_x = xa - span * 1e-9
-            hi_x = lo_x + span
-            lo, hi = min(lo_x, hi_x), max(lo_x, hi_x)
-            out.append((lo, hi, w * amp, ra.slope[k]))
+        d = np.array([xb - xa, yb - ya]) / math.hypot(xb - xa, yb - ya)
+        medium = fabric.regions[r][1]
+        for k, (v, amp) in enumerate(
+            ((medium.v_plus, medium.a_plus), (medium.v_minus, medium.a_minus))
+        ):
+            ray = np.array([v, -1.0]) / math.hypot(v, 1.0)
+            if abs(ray[0] * d[1] - ray[1] * d[0]) <= PARALLEL_TOL:
+                s = (lo - xa) / (xb - xa), (hi - xa) / (xb - xa)
+                ys = [ya + t * (yb - ya) for t in s]
+                low = (lo, ys[0]) if ys[0] < ys[1] else (hi, ys[1])
+                out.append((low[0], low[1], k, amp * load.q * (hi - lo)))
     return out
 
 
 def load_response(pile, loads) -> LoadResponse:
-    """Base response of ``pile`` to a sequence of loads (see :meth:`Pile.load_response`)."""
+    """Response of ``pile`` to a sequence of loads (see :meth:`Pile.load_response`)."""
     dx, df, ds = [], [], []
-    seg = []
-    areas = []
+    engines = []
     total = 0.0
     tol = pile._tol
     for load in as_loads(loads):
@@ -257,14 +247,15 @@ def load_response(pile, loads) -> LoadResponse:
             ds.append(rays.slope[rays.reaches_base])
             total += load.weight
         elif isinstance(load, SurfaceLoad):
-            if isinstance(pile.history, FabricMap):
-                raise HistoryError(
-                    "surface loads are carried exactly on band histories (normal, carved, bin "
-                    "and tilted piles); on a general fabric map give the load as point loads "
-                    "(or an AreaLoad of a thin strip) instead."
-                )
-            for p, q in _top_surface(pile.polygon, load.x0, load.x1, tol):
-                seg += _push_segment(pile.history, p, q, load.q * (q[0] - p[0]))
+            _top_surface(pile.polygon, load.x0, load.x1, tol)  # material under all of it
+            lines = _parallel_pieces(pile, load)
+            for x, y, k, force in lines:
+                rays = pile._engine.green(x, y, family=k)
+                dx.append(rays.x_base)
+                df.append(rays.base_amplitude * force)
+                ds.append(rays.slope[rays.reaches_base])
+            eng = pile._balanced_load(load, lines)
+            engines.append((eng, 1.0))
             total += load.weight
         elif isinstance(load, AreaLoad):
             region = load.region
@@ -275,34 +266,11 @@ def load_response(pile, loads) -> LoadResponse:
                     "on material (intersect the region with pile.polygon)."
                 )
             region = region.intersection(pile.polygon)
-            areas.append((pile._balanced(region, "the area load"), load.density))
+            engines.append((pile._balanced(region, "the area load"), load.density))
             total += load.density * region.area
         else:
             raise InputTypeError(
                 f"loads must be PointLoad, SurfaceLoad or AreaLoad, got {type(load).__name__}."
             )
-    lo, hi, szz, slope = (
-        (np.array(c, dtype=float) for c in zip(*seg))
-        if seg
-        else (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
-    )
-    width = hi - lo
-    thin = width <= 1e-12 * max(pile.height, 1e-300)
-    # a surface piece parallel to a ray family lands on one point: keep it as a delta
-    if np.any(thin):
-        dx.append(0.5 * (lo[thin] + hi[thin]))
-        df.append(szz[thin])
-        ds.append(slope[thin])
-    keep = ~thin
     cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0)  # noqa: E731
-    return LoadResponse(
-        cat(dx),
-        cat(df),
-        cat(ds),
-        lo[keep],
-        hi[keep],
-        szz[keep] / width[keep],
-        slope[keep],
-        float(total),
-        tuple(areas),
-    )
+    return LoadResponse(cat(dx), cat(df), cat(ds), float(total), tuple(engines))

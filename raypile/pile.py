@@ -17,6 +17,7 @@ from . import shapes
 from ._validate import angle_deg, extent, length, positive_scalar, real_array, real_scalar
 from ._validate import polygon as _check_geometry
 from .closure import BCC, FPA, OSL, Closure
+from .engine import RayEngine
 from .engine import balanced as balanced_rays
 from .errors import (
     CoulombBoundsError,
@@ -26,15 +27,16 @@ from .errors import (
     InvalidInputError,
     OutsideMaterialError,
     SupportedRangeError,
+    WeightBalanceError,
 )
 from .fabric import AREA_RTOL, FabricMap, as_polygon, fill_pinholes, polygon_parts
-from .green import Rays, trace_point
+from .green import Rays
 from .history import History
 from .loads import PointLoad, as_loads, load_response
 from .material import Material
 from .medium import Medium
 from .stress import Stress, psi, upsilon
-from .strips import balanced_engine, one_side, rings_of
+from .strips import WEIGHT_RTOL, rings_of
 
 __all__ = ["Pile"]
 
@@ -112,15 +114,6 @@ class Pile:
         #: ``(apex_x, height, c)`` of the normal pile this one was carved from, if any
         self.parent = parent
         size = extent(self.polygon.bounds, "the pile's polygon")
-        if (
-            isinstance(history, History)
-            and one_side(self.polygon, history) is None
-            and history.interfaces
-        ):
-            # the engine works relative to the centreline where rays meet it
-            minx, miny, maxx, maxy = self.polygon.bounds
-            xc = history.interfaces[0]
-            extent((min(minx, xc), miny, max(maxx, xc), maxy), "the pile with its centreline")
         if not 0.0 < self.rho_g * self.polygon.area < math.inf:
             raise SupportedRangeError(
                 f"rho_g = {self.rho_g:g} times the area {self.polygon.area:.3g} is not a finite "
@@ -142,10 +135,26 @@ class Pile:
 
     def _balanced(self, geom, what):
         """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
-        if isinstance(self.history, FabricMap):
-            sources = None if geom is self.polygon else geom
-            return balanced_rays(self.history, what, sources)
-        return balanced_engine(geom, self.history, what)
+        sources = None if geom is self.polygon else geom
+        return balanced_rays(self.fabric, what, sources)
+
+    def _balanced_load(self, load, lines):
+        """The exact engine of a surface load (checked: with the point forces ``lines`` of
+        faces parallel to a ray family, ``(x, y, family, force)``, the base carries it)."""
+        eng = RayEngine(self.fabric, surface=[(load.x0, load.x1, load.q)])
+        fz, fx = eng.force()
+        for x, y, k, f in lines:  # each runs down one ray, with its shear v f
+            rays = self._engine.green(x, y, family=k)
+            fz += f * float(np.sum(rays.base_amplitude))
+            fx += f * float(np.sum(rays.base_amplitude * rays.slope[rays.reaches_base]))
+        w = load.weight
+        if not (abs(fz - w) <= WEIGHT_RTOL * w and abs(fx) <= WEIGHT_RTOL * w):
+            raise WeightBalanceError(
+                f"internal check failed for the surface load {load!r}: the base would carry "
+                f"{fz / w:.12g} of it with a net shear of {fx / w:.3g} of it; raypile refuses "
+                "to return this result. Please report this pile and load."
+            )
+        return eng
 
     def _check_inside(self, outer, what):
         outside = self.polygon.difference(outer)
@@ -565,10 +574,26 @@ class Pile:
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
-    def stress(self, x, y) -> Stress:
-        """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material."""
+    def stress(self, x, y, *, loads=()) -> Stress:
+        """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material.
+
+        A point on the boundary between two regions gets the limit from below.
+
+        Parameters
+        ----------
+        x, y : array_like
+        loads : sequence of SurfaceLoad or AreaLoad, optional
+            External loads superposed on the self-weight. A point load's rays are line
+            deltas of stress, which have no value at a point: use :meth:`green` for them.
+        """
         x = real_array(x, "x")
         y = real_array(y, "y")
+        loads = () if loads is None else as_loads(loads)
+        if any(isinstance(ld, PointLoad) for ld in loads):
+            raise InvalidInputError(
+                "a point load's rays are line deltas of stress inside the pile, which have no "
+                "value at a point; see pile.green(x0, y0) for where they run."
+            )
         try:
             x, y = np.broadcast_arrays(x, y)
         except ValueError:
@@ -576,7 +601,11 @@ class Pile:
                 f"x and y must broadcast to one shape; got shapes {x.shape} and {y.shape}."
             ) from None
         inside = shapely.intersects_xy(self.polygon, x, y)
-        st = self._stress(np.where(inside, x, 0.0), np.where(inside, y, 0.0))
+        xi, yi = np.where(inside, x, 0.0), np.where(inside, y, 0.0)
+        st = self._stress(xi, yi)
+        if loads:
+            extra = self.load_response(*loads).stress(xi, yi)
+            st = Stress(st.szz + extra.szz, st.sxz + extra.sxz, st.sxx + extra.sxx)
         nan = lambda a: np.where(inside, a, np.nan)  # noqa: E731
         return Stress(nan(st.szz), nan(st.sxz), nan(st.sxx))
 
@@ -624,6 +653,4 @@ class Pile:
             raise OutsideMaterialError(
                 f"the point ({x0:g}, {y0:g}) is not inside the pile's material."
             )
-        if isinstance(self.history, FabricMap):
-            return self._engine.green(x0, y0)
-        return trace_point(self.history, x0, y0)
+        return self._engine.green(x0, y0)

@@ -12,11 +12,19 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-__all__ = ["base_szz_by_intersections"]
+__all__ = ["base_szz_by_intersections", "szz_by_intersections"]
 
 
 def base_szz_by_intersections(part, x):
     """szz on the base from shapely intersections of every backward ray (ERRATA item 2)."""
+    x = np.asarray(x, dtype=float)
+    return szz_by_intersections(part, x, np.zeros_like(x))
+
+
+def szz_by_intersections(part, x, y):
+    """szz at points ``(x, y)`` inside a pile with a band history (one vertical interface),
+    from shapely intersections of every backward ray."""
+    x, y = (np.asarray(a, dtype=float) for a in np.broadcast_arrays(x, y))
     hist = part.history
     iface = hist.interface
     xc = iface.x
@@ -49,17 +57,16 @@ def base_szz_by_intersections(part, x):
         sel = (x >= xc) if side > 0 else (x < xc)
         if not sel.any():
             continue
-        xs = x[sel]
+        xs, y0 = x[sel], y[sel]
         v_out, v_in = (near.v_plus, near.v_minus) if side > 0 else (near.v_minus, near.v_plus)
         a_out, a_in = (near.a_plus, near.a_minus) if side > 0 else (near.a_minus, near.a_plus)
         far_in = far.v_plus if side > 0 else far.v_minus
         far_a = far.a_plus if side > 0 else far.a_minus
         r, _ = iface.coefficients(key)
         t_far = iface.coefficients("left" if side > 0 else "right")[1]
-        y = np.zeros_like(xs)
-        yq = np.abs(xs - xc) / abs(v_out)
-        h1 = extent(xs, y, v_out, np.minimum(yq, top), side)
-        h2 = extent(xs, y, v_in, np.full_like(xs, top), side)
+        yq = y0 + np.abs(xs - xc) / abs(v_out)
+        h1 = extent(xs, y0, v_out, np.minimum(yq, top), side)
+        h2 = extent(xs, y0, v_in, np.full_like(xs, top), side)
         qx = np.full_like(xs, xc)
         h3s = extent(qx + side * nudge, yq, v_in, np.maximum(yq, top), side)
         h3o = extent(qx - side * nudge, yq, far_in, np.maximum(yq, top), -side)

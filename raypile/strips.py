@@ -16,15 +16,10 @@ offsets, so it is tabulated once per family (:class:`Chord`) and the stress anyw
 from __future__ import annotations
 
 import numpy as np
-import shapely
-from shapely.geometry import MultiPolygon, Polygon, box
+from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
-from .errors import WeightBalanceError
-from .history import History
-from .medium import Medium
-
-__all__ = ["Chord", "StripIntegrator", "balanced_engine", "one_side", "rings_of"]
+__all__ = ["Chord", "ExitTable", "rings_of"]
 
 #: the base must carry the weight (and no net shear) to this fraction of the weight
 WEIGHT_RTOL = 1e-9
@@ -150,248 +145,71 @@ class Chord:
         return np.where(inside, h, 0.0)
 
 
-class _Side:
-    """Rays reaching points on one side of the interface, in local coordinates.
+class ExitTable:
+    """Where the lines ``x = u - v y`` leave a region upwards, tabulated by offset ``u``.
 
-    Local coordinates put the interface at ``x = 0`` and this side at ``x >= 0`` (the left
-    side of a pile is handled by mirroring). ``far`` is the medium across the interface, or
-    ``None`` for a history without interface (then ``x`` is just shifted).
+    The companion of :class:`Chord` for the ray engine: for a point inside the region, the
+    first boundary crossing above it along the family ``v`` is the nearest *exit* edge
+    (``du < 0`` with the material on the left) above it on its line. Between the sorted
+    offsets of the exit edges' ends the set of exit edges a line crosses is fixed, so each
+    piece keeps the list of them; a query is one ``searchsorted`` and a minimum over a
+    few candidates.
+
+    Parameters
+    ----------
+    a, b : (m, 2) arrays
+        Edge ends, material on the left of every edge.
+    v : float
+        Slope ``dx/dz`` of the family.
     """
 
-    def __init__(self, near: Medium, far: Medium | None, rings_near, rings_far, r, t_far):
-        self.near, self.far = near, far
-        self.h_plus = Chord(rings_near, near.v_plus)
-        self.h_minus = Chord(rings_near, near.v_minus)
-        self.h_far = Chord(rings_far, far.v_plus) if far is not None else None
-        a1, a2 = near.v_plus, near.v_minus
-        if far is not None:
-            # per unit vertical extent of source material: the reflected / transmitted
-            # strips are wider than the incident one by |v_in| / v_out (ERRATA item 2)
-            self.k_same = near.a_minus * r * (-a2) / a1
-            self.k_other = far.a_plus * t_far * far.v_plus / a1
-
-    def evaluate(self, x, y=None):
-        """``(szz, sxz, sxx)`` at local ``(x >= 0, y)``; ``y=None`` means on the base."""
-        near = self.near
-        a1, a2 = near.v_plus, near.v_minus
-        if y is None:  # on the base nothing lies below the point
-            h1 = self.h_plus(x)
-            h2 = self.h_minus(x)
-            yq = x / a1
-        else:
-            h1 = self.h_plus(x + a1 * y) - y
-            if self.far is None:
-                h2 = self.h_minus(x + a2 * y) - y
-            else:
-                h2 = self.h_minus(x + a2 * y) - np.minimum(y, x / (-a2))
-            yq = y + x / a1
-        f1 = near.a_plus * np.maximum(h1, 0.0)
-        if self.far is not None:
-            f1 += self.k_same * self.h_minus(a2 * yq)
-            f1 += self.k_other * self.h_far(self.far.v_plus * yq)
-        f2 = near.a_minus * np.maximum(h2, 0.0)
-        return f1 + f2, a1 * f1 + a2 * f2, a1 * a1 * f1 + a2 * a2 * f2
-
-    def breakpoints_base(self):
-        """Local base positions where the base stress may kink or jump."""
-        a1, a2 = self.near.v_plus, self.near.v_minus
-        pts = [self.h_plus.breaks, self.h_minus.breaks]
-        if self.far is not None:
-            pts.append(self.h_minus.breaks * a1 / a2)
-            pts.append(self.h_far.breaks * a1 / self.far.v_plus)
-        out = np.concatenate(pts)
-        return out[out >= 0] if self.far is not None else out
-
-
-def one_side(geom, history: History):
-    """Index of the medium if every ray of ``geom`` stays on one side of the interface.
-
-    A source on the right of the interface meets it only through its inward ray, which lands
-    on the base at ``x + v_minus y``; if that is right of the interface for every vertex (the
-    condition is linear, so vertices suffice) the interface plays no part. Returns ``None``
-    when the interface matters (or there is none).
-    """
-    iface = history.interface
-    if iface is None:
-        return None
-    xy = shapely.get_coordinates(geom)
-    x, y = xy[:, 0] - iface.x, xy[:, 1]
-    if np.all(x >= 0) and np.all(x + iface.right.v_minus * y >= 0):
-        return 1
-    if np.all(x <= 0) and np.all(x + iface.left.v_plus * y <= 0):
-        return 0
-    return None
-
-
-class StripIntegrator:
-    """Exact stress of the self-weight of ``geom`` under ``history`` (rho g = 1).
-
-    The geometry is split at the interface; each side is tabulated once. Left-side points
-    are evaluated in a mirror image so that one kernel serves both sides.
-
-    All tables live in local, scaled coordinates: the interface (or the middle of the
-    footprint) at ``x = 0`` and the pile's size ``L`` as the unit of length. Stress scales
-    with ``L``, so the same relative accuracy holds for piles of any size and at any
-    position (within the ranges of :mod:`raypile._validate`).
-    """
-
-    def __init__(self, geom, history: History):
-        self.history = history
-        iface = history.interface
-        side = one_side(geom, history)
-        if side is not None:  # no ray meets the interface: one medium is all there is
-            history = History.uniform(history.media[side], history.material)
-            iface = None
-        minx, miny, maxx, maxy = geom.bounds
-        self.scale = L = max(maxx - minx, maxy - miny, 1e-300)
-        to_local = lambda g, x0: shapely.affinity.scale(  # noqa: E731
-            shapely.affinity.translate(g, -x0, 0.0), 1.0 / L, 1.0 / L, origin=(0.0, 0.0)
+    def __init__(self, a, b, v: float):
+        self.v = v = float(v)
+        self.a, self.b = a, b
+        self.ua = ua = a[:, 0] + v * a[:, 1]
+        self.ub = ub = b[:, 0] + v * b[:, 1]
+        # exits, not parallel to the family (the ray engine's cast uses the same test)
+        ln = np.maximum(np.hypot(*(b - a).T), 1e-300)
+        self.exits = ex = np.flatnonzero((ua - ub) / (ln * np.hypot(v, 1.0)) > 1e-14)
+        lo, hi = ub[ex], ua[ex]
+        br = np.unique(np.concatenate([lo, hi]))
+        i0 = np.searchsorted(br, lo)
+        i1 = np.searchsorted(br, hi)
+        counts = i1 - i0
+        piece = np.repeat(i0, counts) + (
+            np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
         )
-        if iface is None:
-            self.xc = 0.5 * (minx + maxx)
-            local = to_local(geom, self.xc)
-            self.sides = {"all": _Side(history.media[0], None, rings_of(local), None, 0, 0)}
-            return
-        self.xc = xc = iface.x
-        # the interface at exactly x = 0, so that the clipping box and vertices on the
-        # interface agree to the last bit
-        local = to_local(geom, xc)
-        minx, miny, maxx, maxy = local.bounds
-        pad = 1.0 + (maxx - minx) + (maxy - miny)
-        right = shapely.intersection(local, box(0.0, miny - pad, max(maxx, 0.0) + pad, maxy + pad))
-        left = shapely.intersection(local, box(min(minx, 0.0) - pad, miny - pad, 0.0, maxy + pad))
-        flip = lambda g: shapely.affinity.scale(g, -1.0, 1.0, origin=(0.0, 0.0))  # noqa: E731
-        r_right, _ = iface.coefficients("right")
-        r_left, t_left_to_right = iface.coefficients("left")
-        t_right_to_left = 1.0 - r_right
-        self.sides = {
-            "right": _Side(
-                iface.right,
-                iface.left,
-                rings_of(right),
-                rings_of(left),
-                r_right,
-                t_left_to_right,
-            ),
-            "left": _Side(
-                iface.left.mirrored(),
-                iface.right.mirrored(),
-                rings_of(flip(left)),
-                rings_of(flip(right)),
-                r_left,
-                t_right_to_left,
-            ),
-        }
+        edge = np.repeat(ex, counts)
+        n = max(br.size - 1, 0)
+        per = np.bincount(piece, minlength=n)[:n] if n else np.zeros(0, int)
+        width = int(per.max(initial=0))
+        order = np.argsort(piece, kind="stable")
+        piece, edge = piece[order], edge[order]
+        slot = np.arange(piece.size) - np.repeat(np.cumsum(per) - per, per)
+        self.table = np.full((n, max(width, 1)), -1, dtype=int)
+        self.table[piece, slot] = edge
+        self.breaks = br
 
-    def evaluate(self, x, y=None):
-        """``(szz, sxz, sxx)`` at points inside the material (per unit ``rho g``).
-
-        ``y=None`` evaluates on the base ``y = 0``.
-        """
-        L = self.scale
-        x = (np.asarray(x, dtype=float) - self.xc) / L
-        if y is not None:
-            x, y = np.broadcast_arrays(x, np.asarray(y, dtype=float) / L)
-        return tuple(L * s for s in self._evaluate_local(x, y))
-
-    def _evaluate_local(self, x, y=None):
-        """Stress per unit ``rho g L`` at local, scaled coordinates."""
-        if "all" in self.sides:
-            return self.sides["all"].evaluate(x, y)
-        szz = np.empty(x.shape)
-        sxz = np.empty(x.shape)
-        sxx = np.empty(x.shape)
-        right = x >= 0.0
-        for name, mask, sign in (("right", right, 1.0), ("left", ~right, -1.0)):
-            if not mask.any():
-                continue
-            xs = sign * x[mask]
-            a, b, c = self.sides[name].evaluate(xs, None if y is None else y[mask])
-            szz[mask], sxz[mask], sxx[mask] = a, sign * b, c
-        return szz, sxz, sxx
-
-    def base_table(self):
-        """Exact piecewise-linear table of the base stress: ``(breaks, start, slope)``.
-
-        On piece ``k`` (from ``breaks[k-1]`` to ``breaks[k]``) every component is
-        ``start[:, k] + slope[:, k] * (x - breaks[k-1])`` (three rows: szz, sxz, sxx; index
-        0 and the last index are the zero stress off the pile). The coefficients come from
-        exact evaluations at two interior points of each piece, and are kept relative to the
-        piece's start so that no precision is lost to the pile's offset.
-        """
-        if getattr(self, "_table", None) is None:
-            b = self.base_breakpoints()
-            lo, hi = b[:-1], b[1:]
-            w = hi - lo
-            x1, x2 = lo + w / 3.0, lo + 2.0 * w / 3.0
-            s1 = np.array(self.evaluate(x1))
-            s2 = np.array(self.evaluate(x2))
-            dx = x2 - x1
-            wide = dx > 0  # a piece narrower than rounding is taken as constant
-            slope = np.where(wide, (s2 - s1) / np.where(wide, dx, 1.0), 0.0)
-            start = s1 - slope * (x1 - lo)
-            pad = np.zeros((3, 1))
-            self._table = (b, np.hstack([pad, start, pad]), np.hstack([pad, slope, pad]))
-        return self._table
-
-    def evaluate_base(self, x):
-        """Base stress from :meth:`base_table`: one search for all three components."""
-        b, start, slope = self.base_table()
-        if getattr(self, "_x0", None) is None:
-            self._x0 = np.concatenate([[0.0], b])
-        k = np.searchsorted(b, x, side="right")
-        d = x - self._x0[k]
-        return tuple(start[i].take(k) + slope[i].take(k) * d for i in range(3))
-
-    def base_breakpoints(self):
-        """Sorted x positions on ``y = 0`` between which the base stress is linear.
-
-        Breakpoints closer than ``SNAP_RTOL`` of the pile's size are one: the same kink seen
-        through two ray families, rounded differently. A piece narrower than rounding would
-        otherwise get a slope from two nearly equal points, i.e. noise.
-        """
-        return self.scale * self._local_breakpoints() + self.xc
-
-    def _local_breakpoints(self):
-        if getattr(self, "_local_b", None) is None:
-            if "all" in self.sides:
-                local = self.sides["all"].breakpoints_base()
-            else:
-                local = np.concatenate(
-                    [self.sides["right"].breakpoints_base(), -self.sides["left"].breakpoints_base()]
-                )
-            b = np.unique(local)
-            if b.size:
-                b = b[np.concatenate([[True], np.diff(b) > SNAP_RTOL * max(b[-1] - b[0], 1.0)])]
-            if "all" not in self.sides:  # the interface itself, exactly: szz may jump there
-                b = np.union1d(b[np.abs(b) > SNAP_RTOL], [0.0])
-            self._local_b = b
-        return self._local_b
-
-    def force(self):
-        """``(int szz dx, int sxz dx)`` over the base, exactly (midpoint rule on each linear
-        piece, by direct evaluation rather than from the table), in local coordinates so
-        that the pile's offset costs no precision."""
-        b = self._local_breakpoints()
-        szz, sxz, _ = self._evaluate_local(0.5 * (b[1:] + b[:-1]))
-        w = np.diff(b) * self.scale**2
-        return float(np.sum(w * szz)), float(np.sum(w * sxz))
-
-
-def balanced_engine(geom, history, what):
-    """The strip integrator of ``geom``, checked: its base carries exactly its weight.
-
-    Force balance is an invariant of the ray construction, so a violation means the geometry
-    defeated the engine; the result is refused rather than returned (no silent weight loss).
-    """
-    engine = StripIntegrator(geom, history)
-    fz, fx = engine.force()
-    area = float(geom.area)
-    if not (abs(fz - area) <= WEIGHT_RTOL * area and abs(fx) <= WEIGHT_RTOL * area):
-        raise WeightBalanceError(
-            f"internal check failed for {what}: the base would carry {fz / area:.12g} of "
-            f"the weight with a net shear of {fx / area:.3g} of it (tolerance "
-            f"{WEIGHT_RTOL:g}). raypile refuses to return this result; please report it "
-            f"with the polygon: {shapely.to_wkt(geom, rounding_precision=17)[:2000]}"
-        )
-    return engine
+    def query(self, x, y, tol=1e-12):
+        """``(t, edge, s)``: vertical distance up to the exit (``inf`` if none), the edge
+        index and the position ``s`` in ``[0, 1]`` along it from ``a`` to ``b``. A point
+        within ``tol`` below (or on) an exit edge leaves through it at ``t = 0``."""
+        u = x + self.v * y
+        br, n = self.breaks, self.table.shape[0]
+        i = np.searchsorted(br, u, side="right") - 1
+        if n:
+            i = np.where((i == n) & (u <= br[-1]), n - 1, i)
+        ok = (i >= 0) & (i < n)
+        cand = self.table[np.clip(i, 0, max(n - 1, 0))] if n else np.full((u.size, 1), -1)
+        valid = ok[:, None] & (cand >= 0)
+        ce = np.maximum(cand, 0)
+        ua, ub = self.ua[ce], self.ub[ce]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.clip((ua - u[:, None]) / (ua - ub), 0.0, 1.0)
+        ya, yb = self.a[ce, 1], self.b[ce, 1]
+        t = ya + s * (yb - ya) - y[:, None]
+        valid &= t >= -tol
+        t = np.where(valid, t, np.inf)
+        k = np.argmin(t, axis=1)
+        rows = np.arange(u.size)
+        return np.maximum(t[rows, k], 0.0), ce[rows, k], s[rows, k]

@@ -12,6 +12,7 @@ from strategies import carved_piles, closures, mirror
 
 import raypile as rp
 from raypile.interface import outgoing, split, width_ratio
+from raypile.reference import base_szz_by_intersections, szz_by_intersections
 
 SAND = rp.Material(30)
 FPA = rp.FPA(SAND)
@@ -83,28 +84,24 @@ def test_ill_posed_interface_is_refused():
 # ------------------------------------------------------------------ the new engine vs the old
 @settings(max_examples=40)
 @given(carved_piles())
-def test_fabric_engine_matches_the_band_engine(piles):
+def test_engine_matches_shapely_ray_intersections_inside_and_on_the_base(piles):
+    """The tabulated engine against the obvious per-point, per-ray shapely sum (no code
+    shared), on the base and inside, and the band history against the same pile given as
+    its fabric map."""
     parent, part = piles
-    # the fabric engine casts rays against edges; it refuses (WeightBalanceError) slivers
-    # thinner than about 1e-12 of the pile that the band engine's chords carry exactly
-    assume(shapely.minimum_clearance(part.polygon) > 1e-6 * parent.height)
-    try:
-        fab = rp.Pile.from_regions(part.regions, material=part.material)
-    except rp.RaypileError as exc:
-        raise AssertionError(f"{part.polygon.wkt} {[p.wkt for p, _ in part.regions]}") from exc
+    fab = rp.Pile.from_regions(part.regions, material=part.material)
     x = np.linspace(*part.polygon.bounds[::2], 301)
-    a, b = part.base_stress(x), fab.base_stress(x)
-    # the fabric map snaps its coordinates to 1e-13 of its size (stresses scale as rho g H)
-    scale = max(np.max(np.abs(a.szz)), parent.height)
-    for f in ("szz", "sxz", "sxx"):
-        assert_allclose(getattr(b, f), getattr(a, f), atol=1e-12 * scale)
+    ref = base_szz_by_intersections(part, x)
+    scale = max(np.max(np.abs(ref)), parent.height)
+    assert_allclose(part.base_stress(x).szz, ref, atol=1e-9 * scale)
+    assert_allclose(fab.base_stress(x).szz, ref, atol=1e-9 * scale)
     rng = np.random.default_rng(0)
     minx, _, maxx, maxy = part.polygon.bounds
     pts = rng.uniform((minx, 0), (maxx, maxy), (200, 2))
-    ai, bi = part.stress(pts[:, 0], pts[:, 1]), fab.stress(pts[:, 0], pts[:, 1])
-    ok = np.isfinite(ai.szz)
-    assert_allclose(bi.szz[ok], ai.szz[ok], atol=1e-12 * scale)
-    assert_allclose(bi.sxz[ok], ai.sxz[ok], atol=1e-12 * scale)
+    pts = pts[shapely.contains_xy(part.polygon, pts[:, 0], pts[:, 1])]
+    ref = szz_by_intersections(part, pts[:, 0], pts[:, 1])
+    assert_allclose(part.stress(pts[:, 0], pts[:, 1]).szz, ref, atol=1e-9 * scale)
+    assert_allclose(fab.stress(pts[:, 0], pts[:, 1]).szz, ref, atol=1e-9 * scale)
 
 
 @settings(max_examples=25)
@@ -211,8 +208,98 @@ def test_point_loads_reach_the_base_through_the_fabric():
     pile = windrow()
     r = pile.load_response(rp.PointLoad(0.2, 1.0, 2.0))
     assert r.force() == pytest.approx(2.0, rel=1e-12)
-    with pytest.raises(rp.HistoryError, match="surface loads"):
-        pile.load_response(rp.SurfaceLoad(-0.1, 0.1, 1.0))
+    fz, fx = r.net_force()
+    assert fz == pytest.approx(2.0, rel=1e-12) and abs(fx) < 1e-12
+
+
+def _thin_layer(pile, x0, x1, depth):
+    """The material within ``depth`` below the top surface over ``[x0, x1]``."""
+    minx, _, maxx, maxy = pile.polygon.bounds
+    below = shapely.affinity.translate(pile.polygon, 0.0, -depth)
+    return pile.polygon.difference(below).intersection(box(x0, -1, x1, maxy + 1))
+
+
+@pytest.mark.parametrize(
+    "make", [windrow, leaning, lambda: rp.Pile.normal(FPA, 1.0).crater(0.3, 20)]
+)
+def test_surface_load_is_the_limit_of_a_thin_loaded_layer(make):
+    """A uniform load q on the top surface against extra density q/d in the layer of
+    vertical thickness d under it (a different code path: source extents along rays). The
+    difference is O(d) and shrinks with it, inside and on the base."""
+    pile = make()
+    minx, _, maxx, maxy = pile.polygon.bounds
+    x0, x1 = minx + 0.3 * (maxx - minx), minx + 0.62 * (maxx - minx)
+    load = rp.SurfaceLoad(x0, x1, 2.0)
+    r = pile.load_response(load)
+    fz, fx = r.net_force()
+    assert fz == pytest.approx(load.weight, rel=1e-9) and abs(fx) < 1e-9 * load.weight
+    b = r.base_stress(np.linspace(minx, maxx, 2001))
+    pts = np.random.default_rng(1).uniform((minx, 0.0), (maxx, 0.6 * maxy), (400, 2))
+    pts = pts[shapely.contains_xy(pile.polygon, pts[:, 0], pts[:, 1])]
+    inside = pile.stress(pts[:, 0], pts[:, 1], loads=load).szz - pile.stress(*pts.T).szz
+    errs = []
+    for d in (0.02, 0.005):
+        layer = _thin_layer(pile, x0, x1, d)
+        thin = rp.AreaLoad(layer, load.weight / layer.area)
+        rl = pile.load_response(thin)
+        # compare forces over base intervals (the layer's jumps are smeared over O(d))
+        edges = np.linspace(minx, maxx, 41)
+        f = np.array([r.force(a, c) - rl.force(a, c) for a, c in zip(edges[:-1], edges[1:])])
+        inner = pile.stress(pts[:, 0], pts[:, 1], loads=thin).szz - pile.stress(*pts.T).szz
+        errs.append((np.max(np.abs(f)), np.median(np.abs(inner - inside))))
+    assert errs[1][0] < 0.5 * errs[0][0] and errs[1][0] < 0.02 * load.weight
+    assert errs[1][1] < 0.5 * errs[0][1] + 1e-12 and errs[1][1] < 0.02 * load.q
+    assert np.all(np.isfinite(b.szz))
+
+
+def test_surface_load_on_a_fabric_map_is_the_sum_of_point_loads():
+    pile = windrow()
+    r = pile.load_response(rp.SurfaceLoad(-0.9, 0.7, 1.0))
+    xs = np.linspace(-0.9, 0.7, 2001)
+    xm = 0.5 * (xs[1:] + xs[:-1])
+    top = [pile.polygon.intersection(shapely.LineString([(a, -1), (a, 3)])).bounds[3] for a in xm]
+    pts = pile.load_response(
+        *[rp.PointLoad(a, b - 1e-12, w) for a, b, w in zip(xm, top, np.diff(xs))]
+    )
+    edges = np.linspace(-3, 3, 25)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        assert abs(r.force(lo, hi) - pts.force(lo, hi)) < 3e-3
+
+
+def test_loads_reach_the_interior_and_superpose():
+    pile = windrow()
+    pts = np.array([[0.0, 0.5], [-0.8, 0.3], [1.2, 0.2], [0.4, 0.9]])
+    area = rp.AreaLoad(pile.polygon, 0.5)
+    both = pile.stress(*pts.T, loads=[area])
+    assert_allclose(both.szz, 1.5 * pile.stress(*pts.T).szz, rtol=1e-12)
+    a, b = rp.SurfaceLoad(-0.5, 0.1, 1.0), rp.SurfaceLoad(0.1, 0.6, 3.0)
+    s_ab = pile.stress(*pts.T, loads=[a, b]).szz
+    s_a = pile.stress(*pts.T, loads=a).szz
+    s_b = pile.stress(*pts.T, loads=b).szz
+    assert_allclose(s_ab + pile.stress(*pts.T).szz, s_a + s_b, rtol=1e-12)
+    with pytest.raises(rp.InvalidInputError, match="line deltas"):
+        pile.stress(*pts.T, loads=rp.PointLoad(0.0, 0.5, 1.0))
+
+
+def test_a_point_on_an_interface_gets_the_limit_from_below():
+    pile = rp.Pile.normal(FPA, 1.0)
+    shell = pile.add(rp.Pile.normal(FPA, 1.2).polygon, BCC.right_medium)
+    x = 0.8
+    y = (C - x) / C  # on the old surface, now an interface
+    s = [shell.stress([x], [y + d]).szz[0] for d in (-1e-10, 0.0, 1e-10)]
+    assert s[1] == pytest.approx(s[0], abs=1e-8) and s[1] > 0.1
+    assert s[2] == pytest.approx(s[0], abs=1e-8)  # szz is continuous across it
+
+
+def test_a_load_on_a_face_parallel_to_a_ray_runs_down_that_ray():
+    """The face of a one-sided pile at psi is parallel to the inward ray: that ray family's
+    share of the load is one point force, which arrives on the base as a delta."""
+    part = rp.Pile.normal(FPA, 1.0).one_sided(30.0)
+    load = rp.SurfaceLoad(-0.5, -0.1, 1.0)
+    r = part.load_response(load)
+    assert r.delta_force.size >= 1
+    fz, fx = r.net_force()
+    assert fz == pytest.approx(load.weight, rel=1e-9) and abs(fx) < 1e-9 * load.weight
 
 
 # ------------------------------------------------------------------ the independent march

@@ -190,11 +190,7 @@ def test_loads_on_random_carved_piles_are_carried_exactly(piles, f0, f1, q, fp):
     assert_allclose(r.weight, expected, rtol=1e-9)
     # vertical loads put no net shear on the base (rays conserve int sxz dx)
     point_and_surface = part.load_response(*[ld for ld in loads if not isinstance(ld, rp.AreaLoad)])
-    shear = np.sum(point_and_surface.delta_force * point_and_surface.delta_slope) + np.sum(
-        (point_and_surface.seg_hi - point_and_surface.seg_lo)
-        * point_and_surface.seg_szz
-        * point_and_surface.seg_slope
-    )
+    fz, shear = point_and_surface.net_force()
     assert abs(shear) <= 1e-9 * expected
 
 

@@ -8,8 +8,7 @@ from shapely.geometry import Polygon
 from strategies import carved_piles
 
 import raypile as rp
-from raypile.medium import Interface
-from raypile.strips import StripIntegrator
+from raypile import engine
 
 SAND = rp.Material(30)
 
@@ -48,11 +47,11 @@ def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
     pile = _fig11(rp.FPA(SAND))
     res = rp.march(pile, nx=800)
     good = _l1(res, pile)[0]
-    original = Interface.coefficients
-    monkeypatch.setattr(Interface, "coefficients", lambda self, side: original(self, side)[::-1])
+    original = engine.split
+    monkeypatch.setattr(engine, "split", lambda *a: original(*a)[::-1])
     with pytest.raises(rp.WeightBalanceError, match="net shear"):
         pile.carve(pile.polygon)  # rebuilt with the patched coefficients
-    szz = StripIntegrator(pile.polygon, pile.history).evaluate(res.x)[0]
+    szz = engine.RayEngine(pile.fabric).evaluate(res.x)[0]
     exact = pile.base_stress(res.x).szz
     bad = np.sum(np.abs(res.szz - szz)) / np.sum(np.abs(exact))
     assert good < 1e-3 and bad > 0.05

@@ -168,7 +168,7 @@ def test_green_fpa_amplitudes_with_reflection():
     rays = pile.green(0.2, 0.6)
     amp = dict(zip(rays.kind, rays.amplitude))
     assert_allclose(
-        [amp["outward"], amp["inward"], amp["reflected"], amp["transmitted"]],
+        [amp["plus"], amp["minus"], amp["reflected"], amp["transmitted"]],  # out, in
         [0.75, 0.25, -0.25, 0.5],
         rtol=1e-12,
     )

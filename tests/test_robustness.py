@@ -67,18 +67,28 @@ def test_faces_parallel_to_a_characteristic_carry_the_weight(make):
     assert np.all(st_.szz >= -1e-12)
 
 
-def test_the_force_balance_check_has_teeth():
-    """A pile whose engine loses weight cannot be built: break the chord table on purpose."""
-    from raypile import strips
+def test_the_force_balance_check_has_teeth(monkeypatch):
+    """A pile whose engine loses weight cannot be built: break the ray amplitudes on purpose."""
+    from raypile.engine import RayEngine
 
     pile = rp.Pile.normal(FPA30, 1.0).crater(0.3, 30)
-    original = strips.Chord.__call__
-    try:
-        strips.Chord.__call__ = lambda self, u: 0.999 * original(self, u)
-        with pytest.raises(rp.WeightBalanceError, match="0.999"):
-            pile.carve(pile.polygon)
-    finally:
-        strips.Chord.__call__ = original
+    original = RayEngine._amplitude
+    monkeypatch.setattr(RayEngine, "_amplitude", lambda self, r, k: 0.999 * original(self, r, k))
+    with pytest.raises(rp.WeightBalanceError, match="0.999"):
+        pile.carve(pile.polygon)
+
+
+def test_the_interior_tables_check_themselves():
+    """A missed breakpoint along an interface is caught, not interpolated across."""
+    from raypile.engine import RayEngine
+
+    pile = rp.Pile.normal(FPA30, 1.0).pour(0.9, 0.8)
+    engine = RayEngine(pile.fabric)
+    engine._local_breakpoints()
+    # drop the points where the vertices' forward trees meet the interfaces
+    engine._tree_points = np.unique(np.concatenate([a for a, _ in engine.edges]), axis=0)
+    with pytest.raises(rp.WeightBalanceError, match="not linear along the boundary"):
+        engine._interior_tables()
 
 
 # ------------------------------------------------------------------ hypothesis properties
