@@ -22,10 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validate import choice, positive_scalar, real_scalar, two_columns
-from .closure import OSL, Closure
+from ._validate import choice, positive_scalar, two_columns
+from .closure import Closure
 from .errors import ConvergenceError, InputTypeError, InvalidInputError
-from .profile import _check, _derived, _evaluate, _ode_solution
+from .march import march_cone
+from .profile import check_args, derived_fields, evaluate_pieces, ode_solution
+from .secondary import D1, D2, D3, Secondary, as_secondary
 
 __all__ = [
     "Secondary",
@@ -42,103 +44,6 @@ __all__ = [
 
 class CoulombWarning(UserWarning):
     """A closure pair that puts part of the pile beyond the Coulomb threshold."""
-
-
-class Secondary:
-    """Secondary closure ``s_cc / s_zz = D(U)`` for a cone."""
-
-    name = "D"
-
-    def D(self, U, primary):
-        raise NotImplementedError
-
-    def dD(self, U, primary):
-        h = 1e-7
-        return (self.D(U + h, primary) - self.D(U - h, primary)) / (2 * h)
-
-    def __repr__(self):
-        return self.name
-
-
-class D1(Secondary):
-    """``s_cc = s_rr``: ``D(U) = C(U)`` (eq. (Closure1))."""
-
-    name = "D1"
-
-    def D(self, U, primary):
-        return primary.C(U)
-
-    def dD(self, U, primary):
-        return primary.dC(U)
-
-
-class D2(Secondary):
-    """Haar-von Karman: ``s_cc = P - R``, the minor principal stress of the r-z plane
-    (eq. (Closure2))."""
-
-    name = "D2"
-
-    def D(self, U, primary):
-        C = primary.C(U)
-        return (1.0 + C) / 2.0 - np.sqrt((1.0 - C) ** 2 / 4.0 + U * U)
-
-    def dD(self, U, primary):
-        # where the r-z stress is isotropic (FPA on the axis) D2 has a corner; U >= 0 in
-        # the right half, so take the limit from above there
-        U = np.asarray(U, dtype=float)
-        C = primary.C(U)
-        corner = np.sqrt((1.0 - C) ** 2 / 4.0 + U * U) == 0
-        U = np.where(corner, 1e-9, U)
-        C, Cp = primary.C(U), primary.dC(U)
-        root = np.sqrt((1.0 - C) ** 2 / 4.0 + U * U)
-        return Cp / 2.0 - (-(1.0 - C) * Cp / 2.0 + 2.0 * U) / (2.0 * root)
-
-
-class D3(Secondary):
-    """Linear: ``D(U) = eta + mu~ U`` with ``eta = C(0)`` (eq. (Closure3)).
-
-    Parameters
-    ----------
-    mu_tilde : float
-    """
-
-    name = "D3"
-
-    def __init__(self, mu_tilde: float):
-        self.mu_tilde = real_scalar(mu_tilde, "mu_tilde")
-
-    def D(self, U, primary):
-        return float(primary.C(0.0)) + self.mu_tilde * np.asarray(U, dtype=float)
-
-    def dD(self, U, primary):
-        return self.mu_tilde
-
-    def __repr__(self):
-        return f"D3(mu_tilde={self.mu_tilde:.12g})"
-
-
-def _secondary(secondary, primary, mu_tilde):
-    if type(secondary) is Secondary:
-        raise InputTypeError(
-            "Secondary is the abstract base of the secondary closures; use 'D1', 'D2', 'D3' "
-            "(or rp.D1(), rp.D2(), rp.D3(mu_tilde)), or subclass it and define D(U, primary)."
-        )
-    if mu_tilde is not None and not (secondary == "D3" and isinstance(secondary, str)):
-        raise InvalidInputError(
-            f"mu_tilde = {mu_tilde!r} only applies to secondary='D3', not {secondary!r}; "
-            "leave it out (or pass rp.D3(mu_tilde) as the secondary)."
-        )
-    if isinstance(secondary, Secondary):
-        return secondary
-    if secondary == "D1":
-        return D1()
-    if secondary == "D2":
-        return D2()
-    if secondary == "D3":
-        if mu_tilde is None:
-            mu_tilde = primary.mu if isinstance(primary, OSL) else 0.0
-        return D3(mu_tilde)
-    raise InvalidInputError(f"secondary must be 'D1', 'D2' or 'D3', got {secondary!r}.")
 
 
 @dataclass(frozen=True)
@@ -254,8 +159,8 @@ def cone_profile(
     """
     if S is None:
         raise InvalidInputError("cone_profile needs the points S (e.g. np.linspace(0, 1, 201)).")
-    S = _check(primary, S)
-    sec = _secondary(secondary, primary, mu_tilde)
+    S = check_args(primary, S)
+    sec = as_secondary(secondary, primary, mu_tilde)
     c0, d0 = float(primary.C(0.0)), float(sec.D(0.0, primary))
     if abs(c0 - d0) > 1e-9 * max(1.0, abs(c0)):
         raise InvalidInputError(
@@ -266,8 +171,8 @@ def cone_profile(
     choice(method, "method", {"auto", "rsf", "march"})
     if method != "march":
         try:
-            pieces, S0, b0 = _ode_solution(primary, 1.0, sec)
-            szz, szr = _evaluate(pieces, S)
+            pieces, S0, b0 = ode_solution(primary, 1.0, sec)
+            szz, szr = evaluate_pieces(pieces, S)
         except ConvergenceError as exc:
             if method == "rsf":
                 raise
@@ -279,8 +184,6 @@ def cone_profile(
             )
             method = "march"
     if method == "march":
-        from .march import march_cone
-
         res = march_cone(primary, sec, nr=nr)
         rs = res.r / primary.material.c
         # the march gives cell averages; extend to the axis and to the surface (s = 0)
@@ -299,7 +202,7 @@ def cone_profile(
     m = primary.material
     # marched stresses near the surface are small and their ratios noise; there every
     # closure obeys the IFS asymptotics (Sec. 2.4), so report those
-    U, szz, szr, srr, ups, ang = _derived(
+    U, szz, szr, srr, ups, ang = derived_fields(
         primary, S, szz, szr, surface_from=0.95 if method == "march" else None
     )
     scc = szz * sec.D(U, primary)

@@ -1,8 +1,8 @@
-"""The ray engine on fabric maps: forward Green trees and exact backward sums.
+"""The ray engine: forward Green trees, exact backward sums and the tables built from them.
 
 Works on any :class:`~raypile.fabric.FabricMap` (many media, interfaces of any
-orientation), next to :mod:`raypile.strips`, which handles band histories with tabulated
-chords; on the histories both can describe they agree to rounding (tests).
+orientation); a band history is a fabric map of one or two regions, so every pile runs on
+this engine.
 
 Backward sum (the stress at a point ``P``, ERRATA item 2 generalised). Follow each of the
 two characteristics of ``P``'s medium upwards. Every element of weight on that line, in
@@ -11,7 +11,9 @@ vertical extent up to where it leaves the region. If it leaves through an interf
 ``J``, the ray below ``J`` is an outgoing ray of the split there (:mod:`raypile.interface`):
 it is fed by the incoming characteristics at ``J`` (of either side), each with the split
 amplitude times the ratio of bundle widths; follow those upwards in turn. A line that
-leaves through a free surface ends (no weight above it). Each branch climbs, so the tree is
+leaves through a free surface ends (no weight above it), unless a surface load ``q`` (per
+unit horizontal length) lies there: a face of slope ``m = dy/dx`` then adds ``A q / |1 + m
+v|``, the vertical extent of a thin loaded layer on it. Each branch climbs, so the tree is
 finite; ``szz`` is the sum over all branches, and ``sxz``, ``sxx`` add ``v`` and ``v^2`` of
 the two first rays.
 
@@ -21,8 +23,12 @@ source's medium go down, splitting at every interface, to the base.
 Exactness: the base stress is piecewise linear between the base points that the forward
 trees of all vertices reach (where a backward path passes a vertex). It is tabulated from
 two exact evaluations per piece and checked at a third; the base must carry the weight.
-All geometry runs in coordinates relative to the middle of the footprint, scaled by the
-pile's size.
+Inside, the stress at ``P`` is, per family, ``A t + W(J)``: ``t`` is the vertical distance
+up to where the ray leaves ``P``'s region at ``J`` (an
+:class:`~raypile.strips.ExitTable`), and ``W`` is what the rays above that edge send down
+it, piecewise linear along the edge between the points where the vertices' forward trees
+meet it (tabulated and checked the same way). All geometry runs in coordinates relative to
+the middle of the footprint, scaled by the pile's size.
 """
 
 from __future__ import annotations
@@ -366,9 +372,47 @@ class RayEngine:
         return q
 
     def _source_extent(self, x0, y0, x1, y1, v):
-        """Vertical extent of the source region on the segments ``(x0, y0)-(x1, y1)``."""
-        lines = shapely.linestrings(np.stack([np.stack([x0, y0], -1), np.stack([x1, y1], -1)], 1))
-        return shapely.length(shapely.intersection(lines, self.sources)) / np.hypot(v, 1.0)
+        """Vertical extent of the source region on the segments ``(x0, y0)-(x1, y1)``.
+
+        The segments are cut where they cross the sources' boundary and each piece is
+        tested at its middle, a generic point (an intersection of the segment with the
+        polygon as a whole is ambiguous where a segment meets a vertex or a boundary that
+        two parts of the sources share)."""
+        if not hasattr(self, "_src_edges"):
+            rings = rings_of(self.sources)
+            self._src_edges = (
+                np.concatenate([r[:-1] for r in rings]),
+                np.concatenate([r[1:] for r in rings]),
+            )
+        a, b = self._src_edges
+        e = b - a
+        out = np.zeros(x0.size)
+        chunk = max(1, 2_000_000 // max(len(a), 1))
+        for lo in range(0, x0.size, chunk):
+            sl = slice(lo, lo + chunk)
+            dx, dy = (x1 - x0)[sl, None], (y1 - y0)[sl, None]
+            wx = a[None, :, 0] - x0[sl, None]
+            wy = a[None, :, 1] - y0[sl, None]
+            den = dx * e[None, :, 1] - dy * e[None, :, 0]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (wx * e[None, :, 1] - wy * e[None, :, 0]) / den
+                s = (wx * dy - wy * dx) / den
+            ok = (np.abs(den) > 1e-300) & (s >= 0.0) & (s <= 1.0) & (t > 0.0) & (t < 1.0)
+            m = x0[sl].size
+            ts = np.sort(
+                np.concatenate([np.zeros((m, 1)), np.where(ok, t, 1.0), np.ones((m, 1))], 1), 1
+            )
+            mid = 0.5 * (ts[:, 1:] + ts[:, :-1])
+            w = np.diff(ts, axis=1)
+            keep = w > 0
+            r, c = np.nonzero(keep)
+            px = x0[sl][r] + mid[r, c] * dx[r, 0]
+            py = y0[sl][r] + mid[r, c] * dy[r, 0]
+            inside = shapely.contains_xy(self.sources, px, py)
+            frac = np.zeros(m)
+            np.add.at(frac, r, np.where(inside, w[r, c], 0.0))
+            out[sl] = frac * np.abs(dy[:, 0])
+        return out
 
     def _stress_local(self, px, py, region):
         acc = self._backward(px, py, region)
@@ -549,9 +593,7 @@ class RayEngine:
         p = np.concatenate([s[0] for s in starts])
         region = np.concatenate([s[1] for s in starts])
         k = np.concatenate([s[2] for s in starts])
-        x0, y0, x1, y1, v, a, base, _ = self._forward(
-            p[:, 0], p[:, 1], region, k, np.ones(len(p))
-        )
+        x0, y0, x1, y1, v, a, base, _ = self._forward(p[:, 0], p[:, 1], region, k, np.ones(len(p)))
         #: every point where a vertex's forward tree meets a boundary: where tables break
         self._tree_points = np.concatenate([pts, np.stack([x1[~base], y1[~base]], -1)])
         feet = pts[np.abs(pts[:, 1]) <= 1e-12, 0]

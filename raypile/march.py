@@ -23,6 +23,7 @@ from ._validate import integer, real_scalar
 from .closure import Closure
 from .errors import InputTypeError, InvalidInputError
 from .fabric import FabricMap
+from .secondary import as_secondary
 from .strips import rings_of
 
 __all__ = ["MarchResult", "march", "ConeMarchResult", "march_cone"]
@@ -249,15 +250,13 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
     needs nothing but the closures; depth: SSP-RK2. It is first-order at kinks, so compare
     with a tolerance of a few 1e-3.
     """
-    from .cone import _secondary
-
     if not isinstance(primary, Closure):
         raise InputTypeError(
             f"primary must be a raypile closure (IFE, BCC, FPA, OSL), got {type(primary).__name__}."
         )
     nr = integer(nr, "nr (cells across the base)", 8, 100_000)
     cfl = _courant(cfl, 0.5, "the MUSCL-Rusanov scheme with SSP-RK2", 0.4)
-    sec = _secondary(secondary, primary, mu_tilde)
+    sec = as_secondary(secondary, primary, mu_tilde)
     c = primary.material.c
     R = c * (1.0 + 0.04)
     dr = R / nr

@@ -4,21 +4,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from .strips import _polygons
+from .strips import polygons_of
 
 __all__ = ["draw_pile", "draw_rays", "plot_base_stress", "draw_centreline"]
 
 
 def draw_pile(ax, pile, *, facecolor="#e8d9a8", edgecolor="#7a6a3a", outline=True, **kw):
     """Fill the pile's material; dash the parent outline it was carved from."""
-    for poly in _polygons(pile.polygon):
+    for poly in polygons_of(pile.polygon):
         x, y = poly.exterior.xy
         ax.fill(x, y, facecolor=facecolor, edgecolor=edgecolor, lw=1.2, zorder=1, **kw)
         for hole in poly.interiors:
             hx, hy = hole.xy
             ax.fill(hx, hy, facecolor="white", edgecolor=edgecolor, lw=1.0, zorder=1)
     if outline and pile.outline is not pile.polygon:
-        for poly in _polygons(pile.outline):
+        for poly in polygons_of(pile.outline):
             x, y = poly.exterior.xy
             ax.plot(x, y, ls=":", color="0.5", lw=1.0, zorder=0)
     ax.axhline(0.0, color="k", lw=1.5, zorder=2)

@@ -68,7 +68,7 @@ class Profile:
     b0: float
 
 
-def _check(closure, S):
+def check_args(closure, S):
     if not isinstance(closure, Closure):
         raise InputTypeError(
             f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got {type(closure).__name__}."
@@ -87,7 +87,7 @@ def _surface(m):
     return 1.0 / (1.0 + t2), (1.0 + 2.0 * t2) / (1.0 + t2), m.tan_phi / (1.0 + t2)
 
 
-def _derived(closure, S, szz, szr, surface_from=None):
+def derived_fields(closure, S, szz, szr, surface_from=None):
     """``(U, szz, szr, srr, upsilon, psi)`` from ``s_zz`` and ``s_zr`` along ``S``.
 
     Stresses are zero and ratios NaN outside the pile (``S > 1``). On the surface the
@@ -110,7 +110,7 @@ def _derived(closure, S, szz, szr, surface_from=None):
 
 
 def _finish(closure, S, szz, szr, S0, b0):
-    _, szz, szr, srr, ups, ang = _derived(closure, S, szz, szr)
+    _, szz, szr, srr, ups, ang = derived_fields(closure, S, szz, szr)
     return Profile(S, szz, szr, srr, ups, ang, S0, b0)
 
 
@@ -121,7 +121,7 @@ def closed_form(closure: OSL, S) -> Profile:
     Inner region: ``szz = s* (c - c1)(c1 - mu S)/c1``, ``szr = s* eta (c - c1) S/c1``, with
     ``s* = c/(c^2 - mu c - eta)`` and ``S0 = c1/c``.
     """
-    S = _check(closure, S)
+    S = check_args(closure, S)
     if not isinstance(closure, OSL):
         raise InputTypeError(
             f"closed_form needs an OSL closure (OSL, BCC, FPA), not {closure.name}."
@@ -307,7 +307,7 @@ def _event(fun):
 _CACHE: dict = {}
 
 
-def _ode_solution(closure, kappa=0.0, secondary=None):
+def ode_solution(closure, kappa=0.0, secondary=None):
     key = (type(closure), repr(closure), kappa, repr(secondary))
     if key not in _CACHE:
         if len(_CACHE) > 64:
@@ -484,16 +484,16 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
     >>> [round(float(v), 9) for v in prof.szz]
     [0.5, 0.833333333]
     """
-    S = _check(closure, S)
+    S = check_args(closure, S)
     choice(method, "method", {"ode", "closed"})
     if method == "closed":
         return closed_form(closure, S)
-    pieces, S0, b0 = _ode_solution(closure)
-    szz, szr = _evaluate(pieces, S)
+    pieces, S0, b0 = ode_solution(closure)
+    szz, szr = evaluate_pieces(pieces, S)
     return _finish(closure, S, szz, szr, S0, b0)
 
 
-def _evaluate(pieces, S):
+def evaluate_pieces(pieces, S):
     """``(s_zz, s_zr)`` of a piecewise dense solution at ``S`` (zero for ``S >= 1``)."""
     flat = np.clip(S.ravel(), 0.0, 1.0)
     szz = np.zeros(flat.shape)

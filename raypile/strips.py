@@ -1,16 +1,16 @@
-"""Exact strip integration of the light-ray Green function over a polygon (Sec. 2.9, Fig. 5b).
+"""Tables over a family of parallel rays (Sec. 2.9, Fig. 5b).
 
 Every element of weight sends rays down the characteristics of its medium (see
-:mod:`raypile.green`). The vertical stress at a point is ``rho g`` times the sum, over the
-backward rays through that point, of ray amplitude times the *vertical extent* of the
-material on the backward ray (ERRATA item 2)::
+:mod:`raypile.green`), and the stress at a point is ``rho g`` times the sum, over the
+backward rays through it, of ray amplitude times the *vertical extent* of material on the
+ray (ERRATA item 2). For a family of parallel lines ``x = u - v y`` (slope ``v = dx/dz``,
+``y`` up) two functions of the offset ``u`` are piecewise linear (or piecewise constant in
+their choice of edge) between the vertices' offsets, so they are tabulated once per family:
 
-    szz(P) = A+ h1 + A- h2 + A- R (|v-|/v+) h3_same + A'+ T' (v'+/v+) h3_other
-
-For a family of parallel lines ``x = u - v y`` (slope ``v = dx/dz``, ``y`` up) the vertical
-extent ``h(u)`` of a polygon is piecewise linear in ``u`` with breakpoints at the vertices'
-offsets, so it is tabulated once per family (:class:`Chord`) and the stress anywhere is a few
-``searchsorted`` look-ups: exact, not sampled.
+- :class:`Chord`: the vertical extent ``h(u)`` of a polygon on each line (the comparison
+  models of :mod:`raypile.comparison` use it);
+- :class:`ExitTable`: where the line through a point leaves a region upwards (the ray
+  engine of :mod:`raypile.engine` uses it for the stress inside).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ __all__ = ["Chord", "ExitTable", "rings_of"]
 WEIGHT_RTOL = 1e-9
 
 
-def _polygons(geom):
+def polygons_of(geom):
     if geom.is_empty:
         return []
     if isinstance(geom, Polygon):
@@ -38,7 +38,7 @@ def _polygons(geom):
 def rings_of(geom):
     """Rings as ``(n, 2)`` arrays oriented so that the material is on the left of each edge."""
     rings = []
-    for poly in _polygons(geom):
+    for poly in polygons_of(geom):
         poly = orient(poly, sign=1.0)
         rings.append(np.asarray(poly.exterior.coords, dtype=float))
         rings.extend(np.asarray(r.coords, dtype=float) for r in poly.interiors)

@@ -106,14 +106,14 @@ def test_secondary_limits_coincide():
 def test_weak_geometry_reduces_to_the_plane_pile(phi):
     """The same solver with the geometric terms switched off is normal_profile."""
     from raypile.cone import D1
-    from raypile.profile import _evaluate, _ode_solution
+    from raypile.profile import evaluate_pieces, ode_solution
 
     cl = rp.FPA(rp.Material(phi))
     plane = rp.normal_profile(cl, S)
-    pieces, S0, _ = _ode_solution(cl, 0.0, D1())
-    assert_allclose(_evaluate(pieces, S)[0], plane.szz, atol=1e-9)
+    pieces, S0, _ = ode_solution(cl, 0.0, D1())
+    assert_allclose(evaluate_pieces(pieces, S)[0], plane.szz, atol=1e-9)
     # and the cone solution moves away from it continuously with the geometric terms
-    weak = _evaluate(_ode_solution(cl, 1e-3, D1())[0], S)[0]
+    weak = evaluate_pieces(ode_solution(cl, 1e-3, D1())[0], S)[0]
     assert 0 < np.max(np.abs(weak - plane.szz)) < 1e-2
 
 
