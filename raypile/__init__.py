@@ -42,7 +42,8 @@ from .material import Material
 from .medium import Interface, Medium
 from .pile import Pile
 from .profile import Profile, closed_form, normal_profile
-from .stability import Stability, beta_max, stability, tilted_repose
+from .repose import beta_max, tilted_repose
+from .stability import Stability, stability
 from .stress import Stress, psi, upsilon
 
 __version__ = "0.1.0"

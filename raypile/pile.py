@@ -35,6 +35,7 @@ from .history import History
 from .loads import PointLoad, as_loads, load_response
 from .material import Material
 from .medium import Medium
+from .stability import stability
 from .stress import Stress, psi, upsilon
 from .strips import WEIGHT_RTOL, rings_of
 
@@ -419,8 +420,6 @@ class Pile:
 
     def stability(self, n: int = 150):
         """Yield function over the pile and a verdict (:class:`~raypile.stability.Stability`)."""
-        from .stability import stability
-
         return stability(self, n)
 
     def _check_admissible(self):
