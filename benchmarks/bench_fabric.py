@@ -7,7 +7,7 @@ Run by hand::
 The six-pour windrow pile of ``gallery/plot_fabric_windrow.py`` (FPA, phi = 30 deg, 12
 regions): time to build it (pours, admissibility, the interface check, the base table with
 its linearity and force-balance checks), ``base_stress`` on 1e5 points after tabulation,
-and ``stress`` on a 200 x 200 interior grid (direct backward sums).
+and ``stress`` on a 200 x 200 interior grid (from the interior tables).
 """
 
 from __future__ import annotations

@@ -436,15 +436,8 @@ class RayEngine:
             out = self._stress_local(lx, ly, region)
         else:
             ly = np.broadcast_to(np.asarray(y, dtype=float) / L, shape).ravel()
-            region = self.region_at(lx, ly)
             # a point on a boundary between regions: the limit from below (or below right)
-            for dx, dy in ((0.0, -_PROBE), (_PROBE, -_PROBE), (_PROBE, 0.0)):
-                on = np.flatnonzero(region < 0)
-                if on.size:
-                    region[on] = self.region_at(lx[on] + dx, ly[on] + dy)
-            on = np.flatnonzero(region < 0)
-            if on.size:
-                region[on] = self.region_at(lx[on], ly[on], boundary=True)
+            region = self._region_of_points(lx, ly)
             inside = region >= 0
             out = [np.zeros(lx.size) for _ in range(3)]
             if self.sources is None and inside.any():
@@ -465,6 +458,7 @@ class RayEngine:
         segs = []
         skip = np.full(px.size, -1)
         kind = k.copy()
+        src = np.arange(px.size)
         for _ in range(10_000):
             if px.size == 0:
                 break
@@ -475,13 +469,13 @@ class RayEngine:
             t = np.clip(t, 0.0, py)  # the base is y = 0
             jx, jy = px + v * t, py - t
             base = jy <= 1e-12
-            segs.append((px, py, jx, np.where(base, 0.0, jy), v, amp, base, kind))
+            segs.append((px, py, jx, np.where(base, 0.0, jy), v, amp, base, kind, src))
             inner = ~base
             if not inner.any():
                 break
             px, py, v, region, amp = px[inner], py[inner], v[inner], region[inner], amp[inner]
             jx, jy, tx, ty, k = jx[inner], jy[inner], tx[inner], ty[inner], k[inner]
-            edge, kind = edge[inner], kind[inner]
+            edge, kind, src = edge[inner], kind[inner], src[inner]
             ux, uy = v / np.hypot(v, 1.0), -1.0 / np.hypot(v, 1.0)
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(
                 jx, jy, ux, uy, region, tx, ty
@@ -503,6 +497,7 @@ class RayEngine:
                         amp[sel],
                         self._edge_at(jx[sel], jy[sel], rb[sel]),
                         kind[sel],
+                        src[sel],
                     )
                 )
             for i, aa in ((0, a1), (1, a2)):
@@ -524,29 +519,62 @@ class RayEngine:
                         (amp * aa)[sel],
                         first,
                         np.where(side_b, 3, 2),
+                        src[sel],
                     )
                 )
-            px, py, region, k, amp, skip, kind = (np.concatenate(c) for c in zip(*nxt))
+            px, py, region, k, amp, skip, kind, src = (np.concatenate(c) for c in zip(*nxt))
         if not segs:
             z = np.zeros(0)
-            return [z, z, z, z, z, z, np.zeros(0, dtype=bool), np.zeros(0, dtype=int)]
+            zi = np.zeros(0, dtype=int)
+            return [z, z, z, z, z, z, np.zeros(0, dtype=bool), zi, zi]
         return [np.concatenate(c) for c in zip(*segs)]
+
+    def landings(self, x0, y0):
+        """Where the ray trees of unit point weights at ``(x0, y0)`` (global arrays) reach
+        the base: ``(source index, x, amplitude, slope)`` arrays, all sources at once."""
+        L = self.scale
+        lx = (np.asarray(x0, dtype=float).ravel() - self.xc) / L
+        ly = np.asarray(y0, dtype=float).ravel() / L
+        r = self._region_of_points(lx, ly)
+        n = lx.size
+        k = np.concatenate([np.zeros(n, int), np.ones(n, int)])
+        region = np.concatenate([r, r])
+        amp = self._amplitude(region, k).astype(float)
+        _, _, x1, _, v, a, base, _, src = self._forward(
+            np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, start=True
+        )
+        return src[base] % n, x1[base] * L + self.xc, a[base], v[base]
+
+    def _region_of_points(self, lx, ly):
+        """Region of local points; on a boundary the one below (then below right, right,
+        below left; on the base, above)."""
+        region = self.region_at(lx, ly)
+        probes = (
+            (0.0, -_PROBE),
+            (_PROBE, -_PROBE),
+            (_PROBE, 0.0),
+            (-_PROBE, -_PROBE),
+            (0.0, _PROBE),
+        )
+        for dx, dy in probes:
+            on = np.flatnonzero(region < 0)
+            if on.size:
+                region[on] = self.region_at(lx[on] + dx, ly[on] + dy)
+        on = np.flatnonzero(region < 0)
+        if on.size:
+            region[on] = self.region_at(lx[on], ly[on], boundary=True)
+        return region
 
     def green(self, x0, y0, family=None):
         """Rays of a unit point weight at ``(x0, y0)`` (global coordinates); with
         ``family`` (0 or 1), a unit force sent down that ray family only."""
         L = self.scale
         lx, ly = np.array([(x0 - self.xc) / L]), np.array([y0 / L])
-        r = self.region_at(lx, ly)
-        for dx, dy in ((0.0, -_PROBE), (_PROBE, -_PROBE), (-_PROBE, -_PROBE)):
-            if r[0] < 0:
-                r = self.region_at(lx + dx, ly + dy)
-        if r[0] < 0:
-            r = self.region_at(lx, ly, boundary=True)
+        r = self._region_of_points(lx, ly)
         k = np.array([0, 1]) if family is None else np.array([family])
         region = np.full(k.size, r[0])
         amp = self._amplitude(region, k).astype(float) if family is None else np.ones(1)
-        x0s, y0s, x1s, y1s, v, a, base, code = self._forward(
+        x0s, y0s, x1s, y1s, v, a, base, code, _ = self._forward(
             np.repeat(lx, k.size), np.repeat(ly, k.size), region, k, amp, start=True
         )
         kind = np.array(["plus", "minus", "reflected", "transmitted"], dtype=object)[code]
@@ -593,7 +621,9 @@ class RayEngine:
         p = np.concatenate([s[0] for s in starts])
         region = np.concatenate([s[1] for s in starts])
         k = np.concatenate([s[2] for s in starts])
-        x0, y0, x1, y1, v, a, base, _ = self._forward(p[:, 0], p[:, 1], region, k, np.ones(len(p)))
+        x0, y0, x1, y1, v, a, base, _, _ = self._forward(
+            p[:, 0], p[:, 1], region, k, np.ones(len(p))
+        )
         #: every point where a vertex's forward tree meets a boundary: where tables break
         self._tree_points = np.concatenate([pts, np.stack([x1[~base], y1[~base]], -1)])
         feet = pts[np.abs(pts[:, 1]) <= 1e-12, 0]

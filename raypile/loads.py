@@ -235,17 +235,24 @@ def load_response(pile, loads) -> LoadResponse:
     engines = []
     total = 0.0
     tol = pile._tol
-    for load in as_loads(loads):
+    loads = as_loads(loads)
+    points = [ld for ld in loads if isinstance(ld, PointLoad)]
+    if points:  # all point loads at once, down their ray trees
+        px, py, pw = (np.array([getattr(ld, a) for ld in points]) for a in ("x", "y", "weight"))
+        off = ~shapely.intersects_xy(pile.polygon, px, py)
+        if off.any():
+            i = int(np.flatnonzero(off)[0])
+            raise OutsideMaterialError(
+                f"the point load at ({px[i]:g}, {py[i]:g}) is not on or in the pile."
+            )
+        src, xb, amp, slope = pile._engine.landings(px, py)
+        dx.append(xb)
+        df.append(amp * pw[src])
+        ds.append(slope)
+        total += float(np.sum(pw))
+    for load in loads:
         if isinstance(load, PointLoad):
-            if not shapely.intersects_xy(pile.polygon, load.x, load.y):
-                raise OutsideMaterialError(
-                    f"the point load at ({load.x:g}, {load.y:g}) is not on or in the pile."
-                )
-            rays = pile.green(load.x, load.y)
-            dx.append(rays.x_base)
-            df.append(rays.base_amplitude * load.weight)
-            ds.append(rays.slope[rays.reaches_base])
-            total += load.weight
+            continue
         elif isinstance(load, SurfaceLoad):
             _top_surface(pile.polygon, load.x0, load.x1, tol)  # material under all of it
             lines = _parallel_pieces(pile, load)

@@ -99,6 +99,7 @@ class Pile:
                 f"{type(history).__name__}."
             )
         self.polygon = _check_geometry(polygon)
+        shapely.prepare(self.polygon)
         if isinstance(history, FabricMap):
             self._check_inside(history.polygon, "the fabric map's material")
             if abs(history.polygon.area - self.polygon.area) > 1e-9 * self.polygon.area:
@@ -600,13 +601,18 @@ class Pile:
                 f"x and y must broadcast to one shape; got shapes {x.shape} and {y.shape}."
             ) from None
         inside = shapely.intersects_xy(self.polygon, x, y)
-        xi, yi = np.where(inside, x, 0.0), np.where(inside, y, 0.0)
+        xi, yi = x[inside], y[inside]  # only the points in the material are evaluated
         st = self._stress(xi, yi)
         if loads:
             extra = self.load_response(*loads).stress(xi, yi)
             st = Stress(st.szz + extra.szz, st.sxz + extra.sxz, st.sxx + extra.sxx)
-        nan = lambda a: np.where(inside, a, np.nan)  # noqa: E731
-        return Stress(nan(st.szz), nan(st.sxz), nan(st.sxx))
+
+        def full(a):
+            out = np.full(x.shape, np.nan)
+            out[inside] = a
+            return out
+
+        return Stress(full(st.szz), full(st.sxz), full(st.sxx))
 
     def upsilon(self, x, y):
         """Coulomb yield function ``R/(P sin phi)`` at ``(x, y)``; ``> 1`` means slip."""

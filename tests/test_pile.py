@@ -184,10 +184,12 @@ def test_strip_integral_equals_sum_of_point_green_functions():
     dA = (gx[0, 1] - gx[0, 0]) * (gy[1, 0] - gy[0, 0])
     keep = shapely.contains_xy(part.polygon, gx, gy)
     edges = np.linspace(minx, maxx, 15)
-    force = np.zeros(edges.size - 1)
-    for x0, y0 in zip(gx[keep], gy[keep]):
-        r = part.green(x0, y0)
-        force += np.histogram(r.x_base, edges, weights=r.base_amplitude * dA)[0]
+    r = part.load_response(*[rp.PointLoad(x0, y0, dA) for x0, y0 in zip(gx[keep], gy[keep])])
+    force = np.histogram(r.delta_x, edges, weights=r.delta_force)[0]
+    for x0, y0 in zip(gx[keep][::997], gy[keep][::997]):  # the same trees one by one
+        rays = part.green(x0, y0)
+        one = part.load_response(rp.PointLoad(x0, y0, 1.0))
+        assert_allclose(np.sort(rays.x_base), np.sort(one.delta_x), atol=1e-14)
     exact = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         xx = np.linspace(lo, hi, 401)
