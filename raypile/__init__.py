@@ -45,6 +45,7 @@ from .profile import Profile, closed_form, normal_profile
 from .repose import beta_max, tilted_repose
 from .stability import Stability, stability
 from .stress import Stress, psi, upsilon
+from .supports import Support, Traction
 
 __version__ = "0.1.0"
 
@@ -57,6 +58,8 @@ __all__ = [
     "FPA",
     "Medium",
     "Interface",
+    "Support",
+    "Traction",
     "History",
     "Pile",
     "normal_profile",

@@ -61,7 +61,7 @@ class RayEngine:
         The pile: its regions and their media.
     """
 
-    def __init__(self, fabric: FabricMap, sources=None, surface=()):
+    def __init__(self, fabric: FabricMap, sources=None, surface=(), supports=()):
         fabric = fabric.merged()
         self.fabric = fabric
         geom = fabric.polygon
@@ -110,6 +110,10 @@ class RayEngine:
         self.surface_local = tuple(
             ((a - self.xc) / L, (b - self.xc) / L, q / L) for a, b, q in self.surface
         )
+        #: rigid supports (polygons): rays that enter one end there (:mod:`raypile.supports`)
+        self.supports = [self._to_local(g) for g in supports]
+        for g in self.supports:
+            shapely.prepare(g)
 
     # ------------------------------------------------------------------ geometry kernels
     def _slopes(self, region, k):
@@ -296,6 +300,10 @@ class RayEngine:
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(jx, jy, ux, uy, br, tx, ty)
             if self.surface:
                 load = ~lost & (rb < 0)
+                if self.supports and load.any():  # a support's contact carries no load
+                    ii = np.flatnonzero(load)
+                    at = self.support_at(jx[ii] + _PROBE * ux[ii], jy[ii] + _PROBE * uy[ii])
+                    load[ii[at >= 0]] = False
                 if load.any():
                     q = self._surface_density(jx[load])
                     c = np.abs(tx[load]) / np.abs(tx[load] + v[load] * ty[load])
@@ -352,6 +360,85 @@ class RayEngine:
 
     def _to_global(self, p):
         return (p[0] * self.scale + self.xc, p[1] * self.scale)
+
+    def support_at(self, lx, ly):
+        """Index of the support holding each local point (``-1``: none)."""
+        out = np.full(np.shape(lx), -1, dtype=int)
+        for i, g in enumerate(self.supports):
+            hit = (out < 0) & shapely.intersects_xy(g, lx, ly)
+            out[hit] = i
+        return out
+
+    def contacts(self):
+        """Boundary pieces of the material against each support, in local coordinates:
+        ``(p, q, n, region, support)`` with ``n`` the unit normal into the support."""
+        if getattr(self, "_contacts", None) is None:
+            p, q, n, region, other = self.fabric.boundary_pieces()
+            L = self.scale
+            p = np.stack([(p[:, 0] - self.xc) / L, p[:, 1] / L], -1)
+            q = np.stack([(q[:, 0] - self.xc) / L, q[:, 1] / L], -1)
+            ln = np.hypot(*(q - p).T)
+            mid = 0.5 * (p + q) + np.minimum(_PROBE, 0.25 * ln)[:, None] * n
+            sup = self.support_at(mid[:, 0], mid[:, 1]) if self.supports else np.full(ln.size, -1)
+            sel = (other < 0) & (sup >= 0) & (ln > 1e-12)
+            self._contacts = (p[sel], q[sel], n[sel], region[sel], sup[sel])
+        return self._contacts
+
+    def _contact_table(self, i):
+        """Exact pieces of the contact with support ``i``: ``(p, q, n, start, slope)``
+        with the stress ``(szz, sxz, sxx)`` linear in the position ``s`` (0..1) along each
+        piece between the points where the vertices' forward trees meet it."""
+        cache = getattr(self, "_contact_tables", None)
+        if cache is None:
+            cache = self._contact_tables = {}
+        if i in cache:
+            return cache[i]
+        self._local_breakpoints()
+        p, q, n, region, sup = (c[self.contacts()[4] == i] for c in self.contacts())
+        pts = self._tree_points
+        lo_p, hi_p, pn, pr = [], [], [], []
+        for a, b, nn, r in zip(p, q, n, region):
+            d = b - a
+            dd = float(d @ d)
+            w = pts - a
+            s = (w @ d) / dd
+            off = np.abs(w[:, 0] * d[1] - w[:, 1] * d[0]) / np.sqrt(dd)
+            ss = np.unique(np.concatenate([[0.0, 1.0], s[(off <= 1e-12) & (s > 0) & (s < 1)]]))
+            ss = ss[np.concatenate([[True], np.diff(ss) > 1e-12])]
+            lo_p.append(a + ss[:-1, None] * d)
+            hi_p.append(a + ss[1:, None] * d)
+            pn.append(np.tile(nn, (ss.size - 1, 1)))
+            pr.append(np.full(ss.size - 1, r))
+        cat = lambda c, k=2: np.concatenate(c) if c else np.zeros((0, k))  # noqa: E731
+        lo, hi, nrm = cat(lo_p), cat(hi_p), cat(pn)
+        reg = np.concatenate(pr).astype(int) if pr else np.zeros(0, int)
+        pos = [lo + f * (hi - lo) for f in (1.0 / 3.0, 2.0 / 3.0, 0.5)]
+        xs = np.concatenate([c[:, 0] for c in pos])
+        ys = np.concatenate([c[:, 1] for c in pos])
+        vals = np.array(self._stress_local(xs, ys, np.tile(reg, 3))).reshape(3, 3, -1)
+        s1, s2, sm = vals[:, 0], vals[:, 1], vals[:, 2]
+        slope = 3.0 * (s2 - s1)  # per unit of the piece's parameter
+        start = s1 - slope / 3.0
+        err = np.abs(start + 0.5 * slope - sm) - SNAP_RTOL * np.abs(slope)
+        scale = max(float(np.max(np.abs(sm), initial=0.0)), 1e-300)
+        if np.max(err, initial=0.0) > 1e-9 * scale:
+            raise WeightBalanceError(
+                f"internal check failed: the stress on the contact with support {i} is not "
+                "linear between the breakpoints (a breakpoint was missed); raypile refuses "
+                "the result. Please report this pile."
+            )
+        cache[i] = (lo, hi, nrm, start, slope, sm)
+        return cache[i]
+
+    def support_force(self, i):
+        """``(Fx, Fz)`` on support ``i`` (global units, ``Fz > 0`` down), exactly."""
+        from .supports import traction_of
+
+        lo, hi, nrm, start, slope, sm = self._contact_table(i)
+        length = np.hypot(*(hi - lo).T)
+        fx, fz, _, _ = traction_of(sm[0], sm[1], sm[2], nrm[:, 0], nrm[:, 1])
+        L2 = self.scale**2
+        return float(np.sum(fx * length) * L2), float(np.sum(fz * length) * L2)
 
     def _edge_direction(self, region, edge):
         """Unit direction of edge ``edge`` of each point's region."""
@@ -449,12 +536,14 @@ class RayEngine:
         return tuple(L * o.reshape(shape) for o in out)
 
     # ------------------------------------------------------------------ forward trees
-    def _forward(self, px, py, region, k, amp, start=False):
+    def _forward(self, px, py, region, k, amp, start=False, absorbed=None):
         """Forward trees from local points: all segments ``(x0, y0, x1, y1, slope,
         amplitude, reaches_base, kind)`` with ``kind`` 0/1 for the sources' own rays of
         family 0/1, 2 for a ray reflected at a split (same side) and 3 for a transmitted
         one. With ``start``, a source on its region's boundary meets it at once (a weight
-        on an interface is the limit from the side of its region)."""
+        on an interface is the limit from the side of its region). With ``absorbed`` (a
+        list), the rays that end in a support are appended to it as ``(source, support,
+        x, y, amplitude, slope)`` arrays."""
         segs = []
         skip = np.full(px.size, -1)
         kind = k.copy()
@@ -485,6 +574,11 @@ class RayEngine:
             same = (rb >= 0) & self._same_medium(region, rb)
             ok = (rb >= 0) & two & ~same
             a1, a2 = split(v, v1, v2)
+            if absorbed is not None and self.supports and np.any(rb < 0):
+                ii = np.flatnonzero(rb < 0)
+                at = self.support_at(jx[ii] + _PROBE * ux[ii], jy[ii] + _PROBE * uy[ii])
+                ii, at = ii[at >= 0], at[at >= 0]
+                absorbed.append((src[ii], at, jx[ii], jy[ii], amp[ii], v[ii]))
             nxt = []
             if same.any():
                 sel = np.flatnonzero(same)
@@ -529,9 +623,11 @@ class RayEngine:
             return [z, z, z, z, z, z, np.zeros(0, dtype=bool), zi, zi]
         return [np.concatenate(c) for c in zip(*segs)]
 
-    def landings(self, x0, y0):
+    def landings(self, x0, y0, absorbed=None):
         """Where the ray trees of unit point weights at ``(x0, y0)`` (global arrays) reach
-        the base: ``(source index, x, amplitude, slope)`` arrays, all sources at once."""
+        the base: ``(source index, x, amplitude, slope)`` arrays, all sources at once.
+        With ``absorbed`` (a list), the rays that end in supports are appended to it
+        (:meth:`_forward`; local coordinates)."""
         L = self.scale
         lx = (np.asarray(x0, dtype=float).ravel() - self.xc) / L
         ly = np.asarray(y0, dtype=float).ravel() / L
@@ -540,9 +636,12 @@ class RayEngine:
         k = np.concatenate([np.zeros(n, int), np.ones(n, int)])
         region = np.concatenate([r, r])
         amp = self._amplitude(region, k).astype(float)
+        got = [] if absorbed is not None else None
         _, _, x1, _, v, a, base, _, src = self._forward(
-            np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, start=True
+            np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, True, got
         )
+        if absorbed is not None:
+            absorbed.extend((s % n, i, x, y, am, sl) for s, i, x, y, am, sl in got)
         return src[base] % n, x1[base] * L + self.xc, a[base], v[base]
 
     def _region_of_points(self, lx, ly):
@@ -626,6 +725,7 @@ class RayEngine:
         )
         #: every point where a vertex's forward tree meets a boundary: where tables break
         self._tree_points = np.concatenate([pts, np.stack([x1[~base], y1[~base]], -1)])
+        self._tree_segments = (x0, y0, x1, y1)
         feet = pts[np.abs(pts[:, 1]) <= 1e-12, 0]
         # vertices too close to the base for a probe step (slivers along it): their rays
         # land within rounding of x + v y
@@ -819,15 +919,19 @@ def _outgoing_pair(out_a, out_b, sa, sb):
     return slope, cols, v[:, 0], v[:, 1], mask.sum(-1) == 2
 
 
-def balanced(fabric, what="the pile", sources=None):
-    """A :class:`RayEngine` whose base carries exactly the weight (of ``sources``, if given)
-    of the fabric map (else refuse)."""
-    eng = RayEngine(fabric, sources)
+def balanced(fabric, what="the pile", sources=None, supports=()):
+    """A :class:`RayEngine` whose base and supports carry exactly the weight (of
+    ``sources``, if given) of the fabric map, with no net horizontal force (else refuse)."""
+    eng = RayEngine(fabric, sources, supports=supports)
     fz, fx = eng.force()
+    for i in range(len(eng.supports)):
+        sx, sz = eng.support_force(i)
+        fz, fx = fz + sz, fx + sx
     area = float((fabric.polygon if sources is None else sources).area)
     if not (abs(fz - area) <= WEIGHT_RTOL * area and abs(fx) <= WEIGHT_RTOL * area):
         raise WeightBalanceError(
-            f"internal check failed for {what}: the base would carry {fz / area:.12g} of the "
+            f"internal check failed for {what}: the base (and supports) would carry "
+            f"{fz / area:.12g} of the "
             f"weight with a net shear of {fx / area:.3g} of it (tolerance {WEIGHT_RTOL:g}); "
             "raypile refuses to return this result. Please report this fabric map."
         )

@@ -117,6 +117,9 @@ class LoadResponse:
         along one line).
     weight : float
         Total applied load.
+    support_forces : tuple
+        ``(Fx, Fz)`` of the loads on each support of the pile (in order), exactly; with
+        the base force they balance the loads.
     """
 
     delta_x: np.ndarray
@@ -124,6 +127,7 @@ class LoadResponse:
     delta_slope: np.ndarray
     weight: float
     _engines: tuple = field(default=(), repr=False)
+    support_forces: tuple = ()
 
     def base_stress(self, x) -> Stress:
         """Distributed part of the response at base points ``x`` (point forces excluded:
@@ -236,6 +240,7 @@ def load_response(pile, loads) -> LoadResponse:
     total = 0.0
     tol = pile._tol
     loads = as_loads(loads)
+    sup = np.zeros((len(getattr(pile, "supports", ())), 2))
     points = [ld for ld in loads if isinstance(ld, PointLoad)]
     if points:  # all point loads at once, down their ray trees
         px, py, pw = (np.array([getattr(ld, a) for ld in points]) for a in ("x", "y", "weight"))
@@ -245,11 +250,14 @@ def load_response(pile, loads) -> LoadResponse:
             raise OutsideMaterialError(
                 f"the point load at ({px[i]:g}, {py[i]:g}) is not on or in the pile."
             )
-        src, xb, amp, slope = pile._engine.landings(px, py)
+        got = []
+        src, xb, amp, slope = pile._engine.landings(px, py, absorbed=got)
         dx.append(xb)
         df.append(amp * pw[src])
         ds.append(slope)
         total += float(np.sum(pw))
+        for s, i, _, _, a, v in got:  # rays that end in a support carry (v, 1) a w
+            np.add.at(sup, i, np.stack([a * v * pw[s], a * pw[s]], -1))
     for load in loads:
         if isinstance(load, PointLoad):
             continue
@@ -279,5 +287,9 @@ def load_response(pile, loads) -> LoadResponse:
             raise InputTypeError(
                 f"loads must be PointLoad, SurfaceLoad or AreaLoad, got {type(load).__name__}."
             )
+    for eng, dens in engines:
+        for i in range(sup.shape[0]):
+            sup[i] += dens * np.asarray(eng.support_force(i))
     cat = lambda parts: np.concatenate(parts) if parts else np.zeros(0)  # noqa: E731
-    return LoadResponse(cat(dx), cat(df), cat(ds), float(total), tuple(engines))
+    forces = tuple((float(a), float(b)) for a, b in sup)
+    return LoadResponse(cat(dx), cat(df), cat(ds), float(total), tuple(engines), forces)

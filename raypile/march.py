@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 from ._validate import integer, real_scalar
 from .closure import Closure
@@ -43,6 +44,9 @@ class MarchResult:
         Cell-averaged base stresses (``sxx`` from the medium of each cell).
     nz : int
         Number of steps in z.
+    support_forces : tuple
+        ``(Fx, Fz)`` absorbed by each support of the pile (in order): what flowed into
+        its cells (``Fz > 0`` down).
     """
 
     x: np.ndarray
@@ -51,6 +55,7 @@ class MarchResult:
     sxz: np.ndarray
     sxx: np.ndarray
     nz: int
+    support_forces: tuple = ()
 
 
 def _column_material(rings, xs, levels):
@@ -168,6 +173,14 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
 
     szz = np.zeros(nx)
     sxz = np.zeros(nx)
+    # rigid supports absorb what flows into their cells (nothing comes back out)
+    bodies = [s.geometry for s in getattr(pile, "supports", ())]
+    absorbed = np.zeros((len(bodies), 2))
+    if bodies:
+        ylev = ymax - dz * (np.arange(nz) + 1.0)
+        inside = [
+            shapely.intersects_xy(g, *np.meshgrid(xm, ylev)) for g in bodies
+        ]  # (nz, nx) after each step
 
     def limiter(theta):
         return np.maximum(
@@ -214,7 +227,14 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         szz += dq_zz
         sxz += dq_xz
         szz += 0.5 * source[n] * pile.rho_g
-    return MarchResult(xm, edges, szz, sxz, eta * szz + mu * sxz, nz)
+        for i, cells in enumerate(inside if bodies else ()):
+            hit = cells[n]
+            if hit.any():
+                absorbed[i] += (np.sum(sxz[hit]) * dx, np.sum(szz[hit]) * dx)
+                szz[hit] = 0.0
+                sxz[hit] = 0.0
+    forces = tuple((float(a), float(b)) for a, b in absorbed)
+    return MarchResult(xm, edges, szz, sxz, eta * szz + mu * sxz, nz, forces)
 
 
 @dataclass(frozen=True)

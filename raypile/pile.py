@@ -14,7 +14,15 @@ import numpy as np
 import shapely
 
 from . import shapes
-from ._validate import angle_deg, extent, length, positive_scalar, real_array, real_scalar
+from ._validate import (
+    angle_deg,
+    extent,
+    integer,
+    length,
+    positive_scalar,
+    real_array,
+    real_scalar,
+)
 from ._validate import polygon as _check_geometry
 from .closure import BCC, FPA, OSL, Closure
 from .engine import RayEngine
@@ -38,6 +46,7 @@ from .medium import Medium
 from .stability import stability
 from .stress import Stress, psi, upsilon
 from .strips import WEIGHT_RTOL, rings_of
+from .supports import Support, Traction, traction_of
 
 __all__ = ["Pile"]
 
@@ -92,13 +101,40 @@ class Pile:
         If a characteristic ray of the material would leave it through a free surface.
     """
 
-    def __init__(self, polygon, history: History, *, rho_g: float = 1.0, outline=None, parent=None):
+    def __init__(
+        self,
+        polygon,
+        history: History,
+        *,
+        rho_g: float = 1.0,
+        outline=None,
+        parent=None,
+        supports=(),
+    ):
         if not isinstance(history, (History, FabricMap)):
             raise InputTypeError(
                 "history must be a raypile.History or a raypile.FabricMap, got "
                 f"{type(history).__name__}."
             )
-        self.polygon = _check_geometry(polygon)
+        polygon = _check_geometry(polygon)
+        supports = tuple(supports)
+        for i, sup in enumerate(supports):
+            if not isinstance(sup, Support):
+                raise InputTypeError(
+                    f"supports[{i}] must be a raypile.Support, got {type(sup).__name__}."
+                )
+            sup.check_available()
+        #: rigid bodies the material rests on or against (besides the base), in order
+        self.supports = supports
+        if supports:  # the material inside a support is removed
+            bodies = shapely.union_all([s.geometry for s in supports])
+            if polygon.intersection(bodies).area > 0:
+                rest = polygon.difference(bodies)
+                keep = [g for g in polygon_parts(rest) if g.area > AREA_RTOL * polygon.area]
+                if not keep:
+                    raise InvalidInputError("the supports leave no material: they cover the pile.")
+                polygon = as_polygon(shapely.union_all(keep))
+        self.polygon = polygon
         shapely.prepare(self.polygon)
         if isinstance(history, FabricMap):
             self._check_inside(history.polygon, "the fabric map's material")
@@ -127,7 +163,7 @@ class Pile:
             raise OutsideMaterialError(
                 f"the polygon reaches y = {miny:g}, below the base y = 0; piles rest on y = 0."
             )
-        if miny > self._tol:
+        if miny > self._tol and not supports:
             raise InadmissibleShapeError(
                 f"the polygon does not rest on the base (its lowest point is at y = {miny:g}); "
                 "its weight would have nowhere to go. Extend it down to y = 0."
@@ -138,13 +174,18 @@ class Pile:
     def _balanced(self, geom, what):
         """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
         sources = None if geom is self.polygon else geom
-        return balanced_rays(self.fabric, what, sources)
+        bodies = [s.geometry for s in self.supports]
+        return balanced_rays(self.fabric, what, sources, supports=bodies)
 
     def _balanced_load(self, load, lines):
         """The exact engine of a surface load (checked: with the point forces ``lines`` of
         faces parallel to a ray family, ``(x, y, family, force)``, the base carries it)."""
-        eng = RayEngine(self.fabric, surface=[(load.x0, load.x1, load.q)])
+        bodies = [s.geometry for s in self.supports]
+        eng = RayEngine(self.fabric, surface=[(load.x0, load.x1, load.q)], supports=bodies)
         fz, fx = eng.force()
+        for i in range(len(bodies)):
+            sx, sz = eng.support_force(i)
+            fz, fx = fz + sz, fx + sx
         for x, y, k, f in lines:  # each runs down one ray, with its shear v f
             rays = self._engine.green(x, y, family=k)
             fz += f * float(np.sum(rays.base_amplitude))
@@ -265,7 +306,12 @@ class Pile:
         fab = FabricMap(tuple(regions), fabric.material, desc)
         outline = as_polygon(shapely.union(self.outline, new))
         return Pile(
-            as_polygon(fab.polygon), fab, rho_g=self.rho_g, outline=outline, parent=self.parent
+            as_polygon(fab.polygon),
+            fab,
+            rho_g=self.rho_g,
+            outline=outline,
+            parent=self.parent,
+            supports=self.supports,
         )
 
     def pour(self, x: float, height: float, closure: Closure | None = None) -> Pile:
@@ -331,7 +377,14 @@ class Pile:
         fab = self.fabric.with_region(
             part, medium, f"{self.fabric.description}; then refabricked to {medium!r}"
         )
-        out = Pile(self.polygon, fab, rho_g=self.rho_g, outline=self.outline, parent=self.parent)
+        out = Pile(
+            self.polygon,
+            fab,
+            rho_g=self.rho_g,
+            outline=self.outline,
+            parent=self.parent,
+            supports=self.supports,
+        )
         out._closure = getattr(self, "_closure", None)
         return out
 
@@ -359,10 +412,186 @@ class Pile:
                 "exists. Intersect it with pile.polygon first if that is what you mean."
             )
         out = Pile(
-            polygon, self.history, rho_g=self.rho_g, outline=self.outline, parent=self.parent
+            polygon,
+            self.history,
+            rho_g=self.rho_g,
+            outline=self.outline,
+            parent=self.parent,
+            supports=self.supports,
         )
         out._closure = getattr(self, "_closure", None)
         return out
+
+    # ---------------------------------------------------------------- supports
+    def with_supports(self, *supports) -> Pile:
+        """This pile resting on (or against) rigid bodies besides the base.
+
+        The material inside every support is removed and every contact with a support is
+        supported instead of free: a characteristic ends at the first support it meets
+        (:mod:`raypile.supports`), so material hidden from a point by a support does not
+        load it. The fabric of the remaining grains is unchanged.
+
+        Parameters
+        ----------
+        *supports : Support
+            In the order :meth:`support_force` and :meth:`support_traction` number them
+            (after any supports the pile already has).
+        """
+        if len(supports) == 1 and isinstance(supports[0], (list, tuple)):
+            supports = tuple(supports[0])
+        if not supports:
+            raise InvalidInputError("with_supports needs at least one raypile.Support.")
+        for i, sup in enumerate(supports):
+            if not isinstance(sup, Support):
+                raise InputTypeError(
+                    f"supports[{i}] must be a raypile.Support, got {type(sup).__name__}."
+                )
+            if sup.geometry.distance(self.polygon) > self._tol:
+                raise InvalidInputError(
+                    f"support {i} ({sup.geometry.wkt[:60]}...) neither overlaps nor touches "
+                    "the pile: it would support nothing. Move it into contact with the pile."
+                )
+        out = Pile(
+            self.polygon,
+            self.history,
+            rho_g=self.rho_g,
+            outline=self.outline,
+            parent=self.parent,
+            supports=self.supports + tuple(supports),
+        )
+        out._closure = getattr(self, "_closure", None)
+        return out
+
+    def _support_index(self, i):
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+            raise InputTypeError(f"the support index must be an integer, got {i!r:.40}.")
+        if not 0 <= i < len(self.supports):
+            raise InvalidInputError(
+                f"support index {i} is out of range: this pile has {len(self.supports)} "
+                "support(s) besides the base (number them in the order given)."
+            )
+        return int(i)
+
+    def support_force(self, i):
+        """``(Fx, Fz)``: the force of the material on support ``i`` (``Fz > 0`` pushes it
+        down), integrated exactly over its contact. With the base force, the supports
+        carry the weight: ``sum Fz = weight``, ``sum Fx = 0`` (checked to 1e-9)."""
+        fx, fz = self._engine.support_force(self._support_index(i))
+        return self.rho_g * fx, self.rho_g * fz
+
+    def support_traction(self, i, n: int = 200) -> Traction:
+        """Traction of the material on support ``i`` at ``n`` points along its contact
+        (:class:`~raypile.supports.Traction`; the resultant is exact)."""
+        i = self._support_index(i)
+        n = integer(n, "n (points along the contact)", 2, 10_000_000)
+        eng = self._engine
+        lo, hi, nrm, start, slope, _ = eng._contact_table(i)
+        if lo.shape[0] == 0:
+            raise InvalidInputError(f"support {i} has no contact with the material.")
+        ln = np.hypot(*(hi - lo).T)
+        cum = np.concatenate([[0.0], np.cumsum(ln)])
+        s = np.linspace(0.0, cum[-1], n)
+        k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, ln.size - 1)
+        t = np.clip((s - cum[k]) / np.where(ln[k] > 0, ln[k], 1.0), 0.0, 1.0)
+        st = start[:, k] + slope[:, k] * t
+        fx, fz, normal, shear = traction_of(st[0], st[1], st[2], nrm[k, 0], nrm[k, 1])
+        pts = lo[k] + t[:, None] * (hi[k] - lo[k])
+        L, g = eng.scale, self.rho_g
+        return Traction(
+            s=s * L,
+            x=pts[:, 0] * L + eng.xc,
+            y=pts[:, 1] * L,
+            fx=g * L * fx,
+            fz=g * L * fz,
+            normal=g * L * normal,
+            shear=g * L * shear,
+            nx=nrm[k, 0],
+            ny=nrm[k, 1],
+            resultant=self.support_force(i),
+        )
+
+    def traction(self, line, n: int = 200) -> Traction:
+        """Traction across a cut: the force per unit length that the material on the left
+        of ``line`` (walking from its start) exerts on the material on its right, at ``n``
+        points, and the exact resultant. For a horizontal line drawn left to right that is
+        the load of the material above on what is below: ``fz = szz``, ``fx = sxz``.
+
+        Parameters
+        ----------
+        line : shapely LineString
+            Inside the pile (its ends may lie on the boundary).
+        """
+        if not isinstance(line, shapely.LineString) or line.is_empty or line.length == 0:
+            raise InputTypeError(
+                f"line must be a non-empty shapely LineString, got {type(line).__name__}."
+            )
+        n = integer(n, "n (points along the line)", 2, 10_000_000)
+        coords = np.asarray(line.coords, dtype=float)[:, :2]
+        if not np.all(np.isfinite(coords)):
+            raise InvalidInputError("the line has non-finite coordinates.")
+        outside = line.difference(self.polygon.buffer(self._tol)).length
+        if outside > 1e-9 * line.length:
+            raise OutsideMaterialError(
+                f"the cut runs {outside:.3g} outside the material; a traction needs material "
+                "on both sides (clip the line to pile.polygon)."
+            )
+        eng = self._engine
+        L = eng.scale
+        # exact pieces: the stress is linear between the line's vertices and where it
+        # crosses the vertices' forward trees and the regions' boundaries
+        eng._local_breakpoints()
+        x0, y0, x1, y1 = eng._tree_segments
+        trees = shapely.linestrings(
+            np.stack(
+                [np.stack([x0 * L + eng.xc, y0 * L], -1), np.stack([x1 * L + eng.xc, y1 * L], -1)],
+                1,
+            )
+        )
+        cuts = [shapely.intersection(line, shapely.union_all(trees))]
+        cuts += [shapely.intersection(line, p.boundary) for p, _ in self.regions]
+        cut_pts = np.concatenate([shapely.get_coordinates(c) for c in cuts] + [coords])
+        ss = np.unique(
+            np.concatenate(
+                [[0.0, line.length], shapely.line_locate_point(line, shapely.points(cut_pts))]
+            )
+        )
+        ss = ss[np.concatenate([[True], np.diff(ss) > 1e-12 * line.length])]
+        lo, hi = ss[:-1], ss[1:]
+        w = hi - lo
+        fx_tot = fz_tot = 0.0
+        samples = []
+        for f in (1.0 / 3.0, 2.0 / 3.0, 0.5):
+            p = shapely.get_coordinates(shapely.line_interpolate_point(line, lo + f * w))
+            samples.append(p)
+        # the unit normal of each piece: to the right of the walking direction
+        a = shapely.get_coordinates(shapely.line_interpolate_point(line, lo))
+        b = shapely.get_coordinates(shapely.line_interpolate_point(line, hi))
+        d = (b - a) / np.maximum(w, 1e-300)[:, None]
+        nx_, ny_ = d[:, 1], -d[:, 0]
+        vals = [self._traction_at(p, nx_, ny_) for p in samples]
+        (fx1, fz1), (fx2, fz2), (fxm, fzm) = ((v[0], v[1]) for v in vals)
+        for v1, v2, vm in ((fx1, fx2, fxm), (fz1, fz2, fzm)):
+            err = np.abs(0.5 * (v1 + v2) - vm)
+            if np.max(err, initial=0.0) > 1e-8 * max(float(np.max(np.abs(vm), initial=0)), 1e-300):
+                raise WeightBalanceError(
+                    "internal check failed: the traction along the cut is not linear between "
+                    "its breakpoints; raypile refuses the result. Please report this cut."
+                )
+        fx_tot, fz_tot = float(np.sum(w * fxm)), float(np.sum(w * fzm))
+        s = np.linspace(0.0, line.length, n)
+        pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
+        k = np.clip(np.searchsorted(ss, s, side="right") - 1, 0, lo.size - 1)
+        fx, fz, normal, shear = self._traction_at(pts, nx_[k], ny_[k])
+        return Traction(
+            s, pts[:, 0], pts[:, 1], fx, fz, normal, shear, nx_[k], ny_[k], (fx_tot, fz_tot)
+        )
+
+    def _traction_at(self, pts, nx, ny):
+        inside = shapely.intersects_xy(self.polygon.buffer(self._tol), pts[:, 0], pts[:, 1])
+        st = self._stress(pts[:, 0], pts[:, 1])
+        fx, fz, normal, shear = traction_of(st.szz, st.sxz, st.sxx, nx, ny)
+        z = lambda a: np.where(inside, a, 0.0)  # noqa: E731
+        return z(fx), z(fz), z(normal), z(shear)
 
     # ---------------------------------------------------------------- carving helpers
     def _parent_geometry(self, what):
@@ -424,7 +653,14 @@ class Pile:
         return stability(self, n)
 
     def _check_admissible(self):
-        holes = sum(len(p.interiors) for p in shapely.get_parts(self.polygon))
+        holes = 0
+        bodies = shapely.union_all([s.geometry for s in self.supports]) if self.supports else None
+        for part in shapely.get_parts(self.polygon):
+            for ring in part.interiors:
+                hole = shapely.Polygon(ring)
+                # a hole filled by a support (a buried tunnel) is all contact, not free
+                if bodies is None or hole.difference(bodies).area > AREA_RTOL * hole.area:
+                    holes += 1
         if holes:
             raise InadmissibleShapeError(
                 f"the polygon has {holes} hole(s): the roof of a hole is a free surface "
@@ -463,12 +699,23 @@ class Pile:
                 # were split at the interface, so their midpoints tell the side
                 on_iface = (np.abs(p[:, 0] - xc) <= self._tol) & (np.abs(q[:, 0] - xc) <= self._tol)
                 mx = np.where(on_iface, xc + np.where(n[:, 0] < 0, 1.0, -1.0) * self._tol, mx)
-            return p, q, n, hist.band(mx), hist.media
+            band = hist.band(mx)
+            free = ~self._on_support(p, q, n)
+            return p[free], q[free], n[free], band[free], hist.media
         p, q, n, region, other = hist.boundary_pieces(self._tol)
         ln = np.hypot(*(q - p).T)
         on_base = (np.abs(p[:, 1]) <= self._tol) & (np.abs(q[:, 1]) <= self._tol) & (n[:, 1] < 0)
-        free = (other < 0) & ~on_base & (ln > 10.0 * self._tol)
+        free = (other < 0) & ~on_base & (ln > 10.0 * self._tol) & ~self._on_support(p, q, n)
         return p[free], q[free], n[free], region[free], hist.media
+
+    def _on_support(self, p, q, n):
+        """Which boundary pieces are contacts with a support (not free surfaces)."""
+        if not self.supports:
+            return np.zeros(len(p), dtype=bool)
+        ln = np.hypot(*(q - p).T)
+        probe = 0.5 * (p + q) + np.minimum(1e-7 * self._tol / GEOMETRY_RTOL, 0.25 * ln)[:, None] * n
+        bodies = shapely.union_all([s.geometry for s in self.supports])
+        return shapely.intersects_xy(bodies, probe[:, 0], probe[:, 1])
 
     def _refuse_face(self, p, q, v, band):
         if isinstance(self.history, FabricMap):

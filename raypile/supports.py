@@ -1,0 +1,110 @@
+"""Rigid supports: bodies the grains rest on or against (tunnels, culverts, plates, walls).
+
+A support is a rigid polygon. The material inside it is removed, and every contact between
+the material and a support is supported instead of free. A characteristic ends at the
+first support it meets: a rough support (``friction=None``) absorbs the rays that enter
+it and sends nothing back into the material, so material hidden from a point by a support
+(a tunnel roof, a plate) does not load that point. This casts a stress shadow beside and
+below buried structures. The base ``y <= 0`` is always a support of this kind.
+
+Tractions on a contact follow the paper's sign convention (compression positive). With
+``n`` the unit normal from the material into the support, ``t`` the unit tangent with the
+material on its left, and the stress ``S`` in ``(x, z)`` components (``z`` down), the
+force per unit length of contact on the support is ``f = S n``, written
+``(f_x, f_z)`` with ``f_z > 0`` pushing the support down; ``normal = f . n`` (> 0 presses
+on it) and ``shear = f . t``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import polygon as _check_geometry
+from ._validate import real_scalar
+from .errors import HistoryError, InvalidInputError
+
+__all__ = ["Support", "Traction"]
+
+
+@dataclass(frozen=True)
+class Support:
+    """A rigid body given as a shapely polygon.
+
+    Parameters
+    ----------
+    geometry : shapely Polygon or MultiPolygon
+        The body (same coordinates as the pile: ``x`` right, ``y`` up, base on ``y = 0``).
+    friction : float or None
+        ``None``: a perfectly rough, absorbing body (nothing is sent back into the
+        material). A wall friction coefficient ``mu_w >= 0`` asks for a frictional wall,
+        which is not available yet: :meth:`raypile.Pile.with_supports` refuses it.
+    """
+
+    geometry: object
+    friction: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "geometry", _check_geometry(self.geometry, "Support.geometry"))
+        if self.friction is not None:
+            mu = real_scalar(self.friction, "Support.friction")
+            if not (mu >= 0 and math.isfinite(mu)):
+                raise InvalidInputError(
+                    f"Support.friction = {mu:g} must be a finite wall friction coefficient "
+                    ">= 0 (or None for a perfectly rough, absorbing body)."
+                )
+            object.__setattr__(self, "friction", mu)
+
+    def check_available(self):
+        """Refuse what the engine cannot compute yet (frictional walls)."""
+        if self.friction is not None:
+            raise HistoryError(
+                f"a frictional wall (friction = {self.friction:g}) is not available yet: the "
+                "reflection law at a wall with mobilised friction is still to come. Use "
+                "friction=None (a perfectly rough, absorbing body) for now."
+            )
+
+
+@dataclass(frozen=True)
+class Traction:
+    """Traction along a contact or a cut, sampled at points.
+
+    Attributes
+    ----------
+    s : ndarray
+        Arc length along the contact (or cut) from its start.
+    x, y : ndarray
+        The sample points.
+    fx, fz : ndarray
+        Force per unit length on the support (or on the material beyond a cut), ``fz > 0``
+        pushing down.
+    normal, shear : ndarray
+        ``f . n`` (compression positive) and ``f . t`` (see :mod:`raypile.supports`).
+    nx, ny : ndarray
+        The unit normal ``n`` at each point (``x``, ``y`` components).
+    resultant : tuple
+        ``(Fx, Fz)``: the exact integral of ``(fx, fz)`` over the contact or cut.
+    """
+
+    s: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    fx: np.ndarray
+    fz: np.ndarray
+    normal: np.ndarray
+    shear: np.ndarray
+    nx: np.ndarray
+    ny: np.ndarray
+    resultant: tuple
+
+
+def traction_of(szz, sxz, sxx, nx, ny):
+    """``(fx, fz, normal, shear)`` of the stress on a contact of unit normal ``(nx, ny)``
+    (x, y components, from the material into the body)."""
+    nz = -ny  # z points down
+    fx = sxx * nx + sxz * nz
+    fz = sxz * nx + szz * nz
+    tx, tz = nz, -nx  # the tangent with the material on its left, in (x, z) components
+    return fx, fz, fx * nx + fz * nz, fx * tx + fz * tz

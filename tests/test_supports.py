@@ -1,0 +1,181 @@
+"""Rigid supports (issue 8): tunnels, plates and walls as absorbing bodies in the ray engine,
+checked by force balance, by the paper's inscribed-plane statement and by the direct march
+with absorbing cells."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from shapely.geometry import LineString, Polygon, box
+from strategies import carved_piles
+
+import raypile as rp
+
+SAND = rp.Material(30)
+FPA = rp.FPA(SAND)
+PILE = rp.Pile.normal(FPA, 1.0)
+TUNNEL = rp.Support(box(-0.25, 0.0, 0.25, 0.2))
+
+
+def _balance(p):
+    fz, fx = p.base_force()
+    for i in range(len(p.supports)):
+        sx, sz = p.support_force(i)
+        fz, fx = fz + sz, fx + sx
+    return fz, fx
+
+
+@pytest.mark.parametrize(
+    "body",
+    [
+        box(-0.25, 0.0, 0.25, 0.2),  # a culvert on the base
+        box(-0.25, 0.1, 0.25, 0.3),  # a buried tunnel (a hole filled by the support)
+        box(0.8, 0.0, 3.0, 2.0),  # a wall cutting the right flank
+        box(0.3, 0.2, 0.5, 0.35),  # a buried plate off the centreline
+    ],
+)
+def test_supports_carry_the_weight_and_the_march_agrees(body):
+    p = PILE.with_supports(rp.Support(body))
+    fz, fx = _balance(p)
+    assert fz == pytest.approx(p.weight, rel=1e-9) and abs(fx) <= 1e-9 * p.weight
+    coarse, fine = rp.march(p, nx=400), rp.march(p, nx=1600)
+    errs = []
+    for res, rel in ((coarse, 0.05), (fine, 0.01)):
+        exact = p.base_stress(res.x).szz
+        errs.append(np.sum(np.abs(res.szz - exact)) / np.sum(np.abs(exact)))
+        # the march absorbs what flows into the support's cells
+        assert res.support_forces[0][1] == pytest.approx(p.support_force(0)[1], rel=rel)
+    assert errs[1] < 4e-3 and errs[1] < 0.6 * errs[0]
+    assert (
+        abs(fine.support_forces[0][1] - p.support_force(0)[1])
+        < abs(coarse.support_forces[0][1] - p.support_force(0)[1]) + 1e-4
+    )
+
+
+def test_a_tunnel_on_the_base_casts_a_shadow():
+    p = PILE.with_supports(TUNNEL)
+    x = np.array([-0.2, 0.0, 0.2])
+    assert_allclose(p.base_stress(x).szz, 0.0)  # the tunnel covers the base there
+    # above the roof the stress is the normal pile's: only material above a point loads it
+    pts = np.array([[0.0, 0.5], [0.3, 0.4], [-0.6, 0.25]])
+    assert_allclose(p.stress(*pts.T).szz, PILE.stress(*pts.T).szz, rtol=1e-12)
+    # beside the tunnel, below its roof, the material above the roof is hidden
+    assert p.stress([0.3], [0.1]).szz[0] < PILE.stress([0.3], [0.1]).szz[0]
+
+
+def test_a_sloping_plate_feels_the_inscribed_plane_of_the_normal_pile():
+    """Sec. 4: a pile poured onto a sloping plate presses on it exactly as the stress on
+    the inclined plane inscribed through a normal pile."""
+    slope = math.tan(math.radians(10.0))
+    y0 = 0.2
+    plate = Polygon([(-3, -1), (3, -1), (3, y0 + 3 * slope), (-3, y0 - 3 * slope)])
+    p = PILE.with_supports(rp.Support(plate))
+    t = p.support_traction(0, n=400)
+    # the same plane through the pile without the plate, walked with the material above
+    # on its left, as the contact is
+    line = LineString([(-1.6, y0 - 1.6 * slope), (1.6, y0 + 1.6 * slope)])
+    line = line.intersection(PILE.polygon)
+    cut = PILE.traction(line, n=400)
+    assert_allclose(np.interp(cut.x, t.x, t.fz), cut.fz, atol=1e-9)
+    assert_allclose(np.interp(cut.x, t.x, t.fx), cut.fx, atol=1e-9)
+    assert_allclose(t.resultant, cut.resultant, rtol=1e-9, atol=1e-12)
+    fz, fx = _balance(p)
+    assert fz == pytest.approx(p.weight, rel=1e-9) and abs(fx) < 1e-9
+
+
+def test_a_body_no_ray_reaches_changes_nothing():
+    """A plate lying on the flank, outside the material, neither carries nor hides."""
+    c = SAND.c
+    on_flank = Polygon([(0.2 * c, 0.8), (0.6 * c, 0.4), (0.6 * c + 0.3, 0.7), (0.2 * c + 0.3, 1.1)])
+    p = PILE.with_supports(rp.Support(on_flank))
+    x = np.linspace(-1.7, 1.7, 301)
+    assert_allclose(p.base_stress(x).szz, PILE.base_stress(x).szz, atol=1e-14)
+    assert p.support_force(0) == pytest.approx((0.0, 0.0), abs=1e-14)
+
+
+@st.composite
+def supported_piles(draw):
+    parent, part = draw(carved_piles())
+    minx, _, maxx, maxy = part.polygon.bounds
+    bodies = []
+    for _ in range(draw(st.integers(1, 3))):
+        x0 = draw(st.floats(0.0, 0.9)) * (maxx - minx) + minx
+        w = draw(st.floats(0.02, 0.3)) * (maxx - minx)
+        y0 = draw(st.floats(0.0, 0.7)) * maxy
+        h = draw(st.floats(0.02, 0.3)) * maxy
+        bodies.append(box(x0, y0, x0 + w, y0 + h))
+    return part, bodies
+
+
+@settings(max_examples=40, deadline=None)
+@given(supported_piles())
+def test_random_supports_balance_the_weight_exactly(piles):
+    part, bodies = piles
+    sups = [rp.Support(b) for b in bodies if b.intersects(part.polygon)]
+    assume(sups)
+    try:
+        p = part.with_supports(*sups)
+    except rp.InadmissibleShapeError:
+        assume(False)  # a cut that leaves an overhang of free surface cannot stand
+    except rp.InvalidInputError as exc:
+        assert "no material" in str(exc)
+        assume(False)
+    fz, fx = _balance(p)
+    assert fz == pytest.approx(p.weight, rel=1e-9) and abs(fx) <= 1e-9 * p.weight
+
+
+@pytest.mark.parametrize("kind", ["surface", "point", "area"])
+def test_loads_on_a_supported_pile_are_carried_by_base_and_supports(kind):
+    p = PILE.with_supports(rp.Support(box(0.3, 0.0, 0.9, 0.25)))
+    load = {
+        "surface": rp.SurfaceLoad(0.1, 0.5, 2.0),
+        "point": rp.PointLoad(0.35, 0.6, 0.8),
+        "area": rp.AreaLoad(box(-0.2, 0.4, 0.4, 0.6).intersection(p.polygon), 1.5),
+    }[kind]
+    r = p.load_response(load)
+    fz, fx = r.net_force()
+    sx, sz = r.support_forces[0]
+    assert sz > 0.05 * r.weight  # part of the load lands on the culvert
+    assert fz + sz == pytest.approx(r.weight, rel=1e-9) and abs(fx + sx) < 1e-9 * r.weight
+
+
+@pytest.mark.parametrize(
+    "call, error, text",
+    [
+        (lambda: rp.Support(box(0, 0, 1, 1), friction=-0.1), rp.InvalidInputError, "friction"),
+        (
+            lambda: rp.Support(box(0, 0, 1, 1), friction=math.inf),
+            rp.InvalidInputError,
+            "friction",
+        ),
+        (lambda: rp.Support(box(0, 0, 1, 1), friction=math.nan), rp.InvalidInputError, "friction"),
+        (lambda: rp.Support("box"), rp.InputTypeError, "Support.geometry"),
+        (lambda: PILE.with_supports(box(0, 0, 1, 1)), rp.InputTypeError, "Support"),
+        (lambda: PILE.with_supports(), rp.InvalidInputError, "at least one"),
+        (lambda: PILE.with_supports(rp.Support(box(5, 0, 6, 1))), rp.InvalidInputError, "nothing"),
+        (
+            lambda: PILE.with_supports(rp.Support(box(0.8, 0, 3, 2), friction=0.3)),
+            rp.HistoryError,
+            "frictional wall",
+        ),
+        (
+            lambda: PILE.with_supports(rp.Support(box(-3, 0, 3, 2))),
+            rp.InvalidInputError,
+            "no material",
+        ),
+        (lambda: PILE.with_supports(TUNNEL).support_force(1), rp.InvalidInputError, "out of range"),
+        (lambda: PILE.with_supports(TUNNEL).support_force(True), rp.InputTypeError, "integer"),
+        (
+            lambda: PILE.traction(LineString([(-3, 0.3), (3, 0.3)])),
+            rp.OutsideMaterialError,
+            "outside",
+        ),
+        (lambda: PILE.traction("line"), rp.InputTypeError, "LineString"),
+    ],
+)
+def test_support_refusals(call, error, text):
+    with pytest.raises(error, match=text):
+        call()
