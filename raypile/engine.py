@@ -218,6 +218,21 @@ class RayEngine:
         Returns ``(rb, n_a, out_a, out_b, in_a, in_b)`` with ``rb = -1`` for the void.
         """
         rb = self.region_at(jx + _PROBE * ux, jy + _PROBE * uy)
+        void = np.flatnonzero((rb < 0) & (uy < 0))  # a ray going down never meets the void
+        if void.size:
+            # a ray that runs along a free face from a vertex (a weight at an apex): the
+            # region beside the face, just off the ray's line on either side
+            for sgn in (1.0, -1.0):
+                todo = void[rb[void] < 0]
+                if not todo.size:
+                    break
+                px = jx[todo] + _PROBE * (ux[todo] - sgn * uy[todo])
+                py = jy[todo] + _PROBE * (uy[todo] + sgn * ux[todo])
+                hold = self.supports_hold(
+                    jx[todo] + _PROBE * ux[todo], jy[todo] + _PROBE * uy[todo]
+                )
+                got = self.region_at(px, py)
+                rb[todo[~hold]] = got[~hold]
         # unit normal into side a (where the ray comes from): against u
         nx, ny = -ty, tx
         flip = nx * ux + ny * uy > 0
@@ -360,6 +375,10 @@ class RayEngine:
 
     def _to_global(self, p):
         return (p[0] * self.scale + self.xc, p[1] * self.scale)
+
+    def supports_hold(self, lx, ly):
+        """Whether each local point lies in a support."""
+        return self.support_at(lx, ly) >= 0 if self.supports else np.zeros(np.shape(lx), bool)
 
     def support_at(self, lx, ly):
         """Index of the support holding each local point (``-1``: none)."""
@@ -640,9 +659,26 @@ class RayEngine:
         _, _, x1, _, v, a, base, _, src = self._forward(
             np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, True, got
         )
+        tot = np.bincount(src[base] % n, weights=a[base], minlength=n)
+        for s, _, _, _, am, _ in got:
+            tot += np.bincount(s % n, weights=am, minlength=n)
+        self._check_trees(tot, lx, ly)
         if absorbed is not None:
             absorbed.extend((s % n, i, x, y, am, sl) for s, i, x, y, am, sl in got)
         return src[base] % n, x1[base] * L + self.xc, a[base], v[base]
+
+    def _check_trees(self, total, lx, ly):
+        """Every point weight's rays must deliver all of it to the base and supports."""
+        bad = np.abs(total - 1.0) > WEIGHT_RTOL
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            x, y = self._to_global((lx[i], ly[i]))
+            raise WeightBalanceError(
+                f"internal check failed: the rays of a point weight at ({x:.9g}, {y:.9g}) "
+                f"deliver {total[i]:.12g} of it to the base and supports; raypile refuses "
+                "to lose weight. A point exactly on a corner of the material is the likely "
+                "cause: move it inside by a rounding. Please report this pile."
+            )
 
     def _region_of_points(self, lx, ly):
         """Region of local points; on a boundary the one below (then below right, right,
@@ -658,7 +694,14 @@ class RayEngine:
         for dx, dy in probes:
             on = np.flatnonzero(region < 0)
             if on.size:
-                region[on] = self.region_at(lx[on] + dx, ly[on] + dy)
+                got = self.region_at(lx[on] + dx, ly[on] + dy)
+                for r in np.unique(got[got >= 0]):  # it must touch the point itself
+                    sel = np.flatnonzero(got == r)
+                    far = ~shapely.dwithin(
+                        self.polys[r], shapely.points(lx[on][sel], ly[on][sel]), 1e-14
+                    )
+                    got[sel[far]] = -1
+                region[on] = got
         on = np.flatnonzero(region < 0)
         if on.size:
             region[on] = self.region_at(lx[on], ly[on], boundary=True)
@@ -673,9 +716,12 @@ class RayEngine:
         k = np.array([0, 1]) if family is None else np.array([family])
         region = np.full(k.size, r[0])
         amp = self._amplitude(region, k).astype(float) if family is None else np.ones(1)
+        got = []
         x0s, y0s, x1s, y1s, v, a, base, code, _ = self._forward(
-            np.repeat(lx, k.size), np.repeat(ly, k.size), region, k, amp, start=True
+            np.repeat(lx, k.size), np.repeat(ly, k.size), region, k, amp, True, got
         )
+        total = float(np.sum(a[base])) + sum(float(np.sum(g[4])) for g in got)
+        self._check_trees(np.array([total]), lx, ly)
         kind = np.array(["plus", "minus", "reflected", "transmitted"], dtype=object)[code]
         return Rays(
             x_start=x0s * L + self.xc,

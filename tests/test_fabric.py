@@ -526,3 +526,20 @@ def test_a_second_fpa_pour_on_a_flank_is_well_posed_only_up_to_30_degrees(phi, w
     else:
         with pytest.raises(rp.IllPosedInterfaceError, match="3 outgoing"):
             pile.pour(x, 0.9)
+
+
+@pytest.mark.parametrize("closure", [FPA, rp.OSL(SAND, eta=1.5), BCC])
+def test_a_point_weight_at_the_apex_arrives_whole(closure):
+    """Rays from a corner of the material run along a free face: none may be lost."""
+    pile = rp.Pile.normal(closure, 1.0)
+    for x, y in ((0.0, 1.0), (0.0, 1.0 - 1e-9), (-0.5 * closure.material.c, 0.5)):
+        fz, fx = pile.load_response(rp.PointLoad(x, y, 1.0)).net_force()
+        assert fz == pytest.approx(1.0, abs=1e-12) and abs(fx) < 1e-12
+        assert pile.green(x, y).base_amplitude.sum() == pytest.approx(1.0, abs=1e-12)
+
+
+def test_a_point_just_above_a_region_corner_is_not_given_to_that_region():
+    tri = Polygon([(-0.5, 0.1), (0.5, 0.1), (0.0, 0.5)])
+    pile = rp.Pile.normal(FPA, 1.0).refabric(tri, BCC.right_medium)
+    for eps in (1e-8, 3e-9, 1e-10, 1e-13):
+        assert pile.stress([0.0], [0.5 + eps]).szz[0] == pytest.approx(0.25, abs=1e-7)
