@@ -6,8 +6,11 @@ end there, so the material it hides from a point does not load that point. Left:
 the pile poured from a point (FPA) around the tunnel, with the stress shadow beside and
 below the roof. Right: the vertical load on the tunnel against the depth of its roof below
 the apex, for the pile poured from a point (FPA), rained (BCC) and the OSL fabrics across
-the Coulomb range, against the naive overburden rho g (H - y_roof) x width. Every pile's
-base and tunnel carry exactly its weight (checked to 1e-9).
+the Coulomb range (``rp.tunnel_load``), against the naive overburden: the weight of the
+column of material above the roof. A shallow tunnel under the apex carries more than that
+column (the rays bring it weight from the flanks); a deep one carries far less, whatever
+the history (the load arches onto the material beside it). Every pile's base
+and tunnel carry exactly its weight (checked to 1e-9).
 """
 
 # %%
@@ -35,31 +38,20 @@ ax.legend(loc="upper right", fontsize=8)
 fig.colorbar(cs, ax=ax, shrink=0.8, label=r"$\sigma_{zz}$ ($\rho g H$)")
 
 roofs = np.linspace(0.05, 0.6, 12)
-m = sand
-fabrics = {"FPA (poured from a point)": fpa, "BCC (rained)": rp.BCC(m)}
-etas = np.linspace(m.eta_min * 1.001, m.eta_max * 0.999, 7)
-for name, cl in fabrics.items():
-    loads = []
-    for r in roofs:
-        p = rp.Pile.normal(cl, 1.0).with_supports(rp.Support(box(-0.5 * width, 0, 0.5 * width, r)))
-        loads.append(p.support_force(0)[1])
-    bx.plot(1.0 - roofs, loads, "o-", ms=3, label=name)
-env = []
-for eta in etas:
-    cl = rp.OSL(m, eta=eta)
-    env.append(
-        [
-            rp.Pile.normal(cl, 1.0)
-            .with_supports(rp.Support(box(-0.5 * width, 0, 0.5 * width, r)))
-            .support_force(0)[1]
-            for r in roofs
-        ]
-    )
-env = np.array(env)
+# one call per roof height: the load under every construction history (rp.tunnel_load)
+runs = [rp.tunnel_load(sand, box(-0.5 * width, 0, 0.5 * width, r), n_eta=7) for r in roofs]
+depth = 1.0 - roofs
+for name in ("FPA (poured from a point)", "BCC (rained)"):
+    bx.plot(depth, [run.by_history[name][1] for run in runs], "o-", ms=3, label=name)
 bx.fill_between(
-    1.0 - roofs, env.min(0), env.max(0), color="C2", alpha=0.25, label="OSL, Coulomb range of eta"
+    depth,
+    [run.vertical[0] for run in runs],
+    [run.vertical[1] for run in runs],
+    color="C2",
+    alpha=0.25,
+    label="envelope: FPA, BCC and OSL across the Coulomb range",
 )
-bx.plot(1.0 - roofs, (1.0 - roofs) * width, "k--", label=r"overburden $\rho g (H - y_{roof})\,w$")
+bx.plot(depth, [run.overburden for run in runs], "k--", label="overburden (column above the roof)")
 bx.set(
     xlabel="depth of the roof below the apex (H = 1)",
     ylabel="vertical load on the tunnel ($\\rho g H^2$)",

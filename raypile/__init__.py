@@ -46,6 +46,7 @@ from .repose import beta_max, tilted_repose
 from .stability import Stability, stability
 from .stress import Stress, psi, upsilon
 from .supports import Support, Traction
+from .tunnel import TunnelLoad, tunnel_load
 
 __version__ = "0.1.0"
 
@@ -60,6 +61,8 @@ __all__ = [
     "Interface",
     "Support",
     "Traction",
+    "TunnelLoad",
+    "tunnel_load",
     "History",
     "Pile",
     "normal_profile",

@@ -17,6 +17,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import shapely
 
 from . import __version__
 from .errors import InvalidInputError, RaypileError
@@ -175,6 +176,17 @@ def base_command(args) -> dict:
         raise InvalidInputError("give the pile's polygon, or its history with --ops FILE.json.")
     else:
         pile = _base_pile(args, read_polygon(args.polygon), sand)
+    if args.support:
+        from . import Support
+
+        bodies = []
+        for k, text in enumerate(args.support):
+            try:
+                geom = shapely.from_wkt(text)
+            except shapely.errors.GEOSException as exc:
+                raise InvalidInputError(f"--support {k + 1}: not a WKT polygon ({exc}).") from None
+            bodies.append(Support(geom))
+        pile = pile.with_supports(*bodies)
     return _base_output(args, pile, points)
 
 
@@ -371,8 +383,12 @@ def _base_output(args, pile, points):
         x = np.unique(np.concatenate([np.linspace(minx, maxx, points), pile.base_breakpoints()]))
     st = pile.base_stress(x)
     fz, fx = pile.base_force()
-    if not math.isclose(fz, pile.weight, rel_tol=1e-9, abs_tol=0.0):
-        raise InvalidInputError(f"internal check failed: base force {fz} != weight {pile.weight}.")
+    supports = [pile.support_force(i) for i in range(len(pile.supports))]
+    carried = fz + sum(f[1] for f in supports)
+    if not math.isclose(carried, pile.weight, rel_tol=1e-9, abs_tol=0.0):
+        raise InvalidInputError(
+            f"internal check failed: base and supports carry {carried} != weight {pile.weight}."
+        )
     table = {
         "x": x.tolist(),
         "szz": st.szz.tolist(),
@@ -382,6 +398,8 @@ def _base_output(args, pile, points):
         "base_force": fz,
         "history": pile.history.description,
     }
+    if supports:
+        table["support_forces"] = [{"Fx": a, "Fz": b} for a, b in supports]
     fmt = args.format or ("json" if args.out and args.out.endswith(".json") else "csv")
     if fmt == "json":
         text = json.dumps(table, indent=1)
@@ -390,6 +408,8 @@ def _base_output(args, pile, points):
         buf.write(
             f"# {pile.history.description}; weight {pile.weight:.10g}, base force {fz:.10g}\n"
         )
+        for i, (a, b) in enumerate(supports):
+            buf.write(f"# support {i}: Fx {a:.10g}, Fz {b:.10g}\n")
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(["x", "szz", "sxz", "sxx"])
         for row in zip(x, st.szz, st.sxz, st.sxx):
@@ -500,6 +520,13 @@ def main(argv=None) -> int:
         "--clip", action="store_true", help="intersect the polygon with the parent first"
     )
     b.add_argument("--rho-g", type=float, default=1.0, help="weight per unit volume")
+    b.add_argument(
+        "--support",
+        action="append",
+        default=None,
+        metavar="WKT",
+        help="a rigid, rough support (tunnel, plate, wall) as a WKT polygon; repeatable",
+    )
     b.add_argument("--points", type=int, default=201, help="evaluation points (plus breakpoints)")
     b.add_argument("--x", default=None, help="comma-separated x positions instead")
     b.add_argument("--out", default=None, help="output file (.csv or .json); default stdout")

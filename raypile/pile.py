@@ -814,7 +814,7 @@ class Pile:
         if sources is None:
             return self._stress(x, None)
         region = fill_pinholes(_check_geometry(sources, "sources").intersection(self.polygon))
-        if region.is_empty or region.area == 0.0:
+        if region.is_empty or region.area <= 1e-12 * self.area:  # below the 1e-9 promise
             z = np.zeros_like(x)
             return Stress(z, z.copy(), z.copy())
         szz, sxz, sxx = self._balanced(region, "sources").evaluate_base(x)

@@ -179,3 +179,48 @@ def test_loads_on_a_supported_pile_are_carried_by_base_and_supports(kind):
 def test_support_refusals(call, error, text):
     with pytest.raises(error, match=text):
         call()
+
+
+def test_tunnel_load_is_an_envelope_over_histories():
+    body = box(-0.25, 0.0, 0.25, 0.2)
+    r = rp.tunnel_load(SAND, body, n_eta=5)
+    fpa = r.by_history["FPA (poured from a point)"]
+    assert fpa == pytest.approx(PILE.with_supports(rp.Support(body)).support_force(0))
+    fz = [f[1] for f in r.by_history.values()]
+    assert r.vertical == (min(fz), max(fz)) and len(fz) == 7
+    assert max(abs(f[0]) for f in r.by_history.values()) < 1e-12  # symmetric: no side thrust
+    # the naive load: the weight of the column above the roof
+    assert r.overburden == pytest.approx(
+        PILE.polygon.intersection(box(-0.25, 0.2, 0.25, 2)).area, rel=1e-12
+    )
+    one = rp.tunnel_load(PILE, body)
+    assert list(one.by_history.values()) == [fpa]
+    with pytest.raises(rp.InputTypeError, match="Pile or a raypile.Material"):
+        rp.tunnel_load("sand", body)
+    with pytest.raises(rp.InvalidInputError, match="carries nothing"):
+        rp.tunnel_load(SAND, box(5, 0, 6, 1))
+
+
+def test_cli_base_with_a_support(tmp_path, capsys):
+    from raypile.cli import main
+
+    out = tmp_path / "base.json"
+    code = main(
+        [
+            "base",
+            "POLYGON ((-1.7 0, 1.7 0, 0 1, -1.7 0))",
+            "--support",
+            "POLYGON ((-0.25 0, 0.25 0, 0.25 0.2, -0.25 0.2, -0.25 0))",
+            "--out",
+            str(out),
+        ]
+    )
+    assert code == 0
+    import json
+
+    data = json.loads(out.read_text())
+    fz = data["base_force"] + sum(f["Fz"] for f in data["support_forces"])
+    assert fz == pytest.approx(data["weight"], rel=1e-9)
+    bad = main(["base", "POLYGON ((-1.7 0, 1.7 0, 0 1, -1.7 0))", "--support", "POLYGON ((0 0"])
+    assert bad == 2
+    assert "--support 1" in capsys.readouterr().err
