@@ -39,7 +39,7 @@ import shapely
 from .errors import WeightBalanceError
 from .fabric import FabricMap, as_polygon
 from .green import Rays
-from .interface import check_well_posed, outgoing, split, width_ratio
+from .interface import PARALLEL_TOL, check_well_posed, outgoing, split, width_ratio
 from .strips import SNAP_RTOL, WEIGHT_RTOL, ExitTable, rings_of
 
 __all__ = ["RayEngine"]
@@ -61,7 +61,7 @@ class RayEngine:
         The pile: its regions and their media.
     """
 
-    def __init__(self, fabric: FabricMap, sources=None, surface=(), supports=()):
+    def __init__(self, fabric: FabricMap, sources=None, surface=(), supports=(), friction=None):
         fabric = fabric.merged()
         self.fabric = fabric
         geom = fabric.polygon
@@ -110,7 +110,11 @@ class RayEngine:
         self.surface_local = tuple(
             ((a - self.xc) / L, (b - self.xc) / L, q / L) for a, b, q in self.surface
         )
-        #: rigid supports (polygons): rays that enter one end there (:mod:`raypile.supports`)
+        #: rigid supports (polygons): rays that enter one end there (:mod:`raypile.supports`);
+        #: ``friction`` holds each one's wall friction (NaN: perfectly rough, absorbing)
+        self.friction = np.array(
+            [np.nan if f is None else float(f) for f in (friction or [None] * len(supports))]
+        )
         self.supports = [self._to_local(g) for g in supports]
         for g in self.supports:
             shapely.prepare(g)
@@ -325,7 +329,28 @@ class RayEngine:
                     w = bw[load] * self._amplitude(br[load], bk[load]) * q * c
                     np.add.at(acc, (bp[load], bf[load]), w)
             go = (rb >= 0) & ~lost
-            if not go.any():
+            wall_new = []
+            if self.supports and np.isfinite(self.friction).any():
+                ii = np.flatnonzero((rb < 0) & ~lost)
+                if ii.size:
+                    # our branch leaves a frictional wall going down: the other family,
+                    # arriving at the wall, feeds it (reversed: the wall kernel at J)
+                    kin = 1 - bk[ii]
+                    vk = self._slopes(br[ii], kin)
+                    hyp = np.hypot(vk, 1.0)
+                    at, a_out, _, _ = self._wall(
+                        jx[ii], jy[ii], vk / hyp, -1.0 / hyp, br[ii], kin, n_a[ii]
+                    )
+                    feed = (at >= 0) & (np.abs(a_out) > 0)
+                    if feed.any():
+                        jj = ii[feed]
+                        vin = self._slopes(br[jj], kin[feed])
+                        t_vec = np.stack([tx[jj], ty[jj]], -1)
+                        w = bw[jj] * a_out[feed] * width_ratio(t_vec, v[jj], vin)
+                        wall_new.append(
+                            (jx[jj], jy[jj], br[jj], kin[feed], w, bp[jj], bf[jj], edge[jj])
+                        )
+            if not go.any() and not wall_new:
                 break
             # one medium on both sides (regions that merely touch): the ray passes on
             same = go & self._same_medium(br, rb)
@@ -334,7 +359,7 @@ class RayEngine:
             o_slope, cols, v1, v2, two = _outgoing_pair(out_a, out_b, sa, sb)
             go &= two
             first = (cols[:, 0] < 2) & (cols[:, 0] % 2 == bk)
-            new = []
+            new = list(wall_new)
             if same.any():
                 sel = np.flatnonzero(same)
                 new.append(
@@ -375,6 +400,43 @@ class RayEngine:
 
     def _to_global(self, p):
         return (p[0] * self.scale + self.xc, p[1] * self.scale)
+
+    def _wall(self, jx, jy, ux, uy, region, k, n_a):
+        """What a frictional wall does with the rays of family ``k`` (of ``region``) that
+        arrive at it at ``J`` going down (``u``; ``n_a`` is the unit normal into the
+        material).
+
+        With the other family leaving the wall into the material, the wall takes the force
+        ``F (n + mu t)`` (``t``: the contact's downward tangent; the sense that holds the
+        grains up) and the other family carries ``a_out`` away: force balance
+        ``a_out (v_out, 1) + F d = (v_in, 1)`` fixes both (a reflection law like R at the
+        centreline). Otherwise (a roof: both families enter the wall, or a rough support)
+        the wall absorbs everything. Returns ``(support, a_out, fx, fz)`` per ray (``a_out``
+        0 where it absorbs; ``(fx, fz)`` the wall's share per unit incoming amplitude)."""
+        sup = self.support_at(jx + _PROBE * ux, jy + _PROBE * uy)
+        v_in = self._slopes(region, k)
+        fx, fz = v_in.astype(float).copy(), np.ones(jx.size)
+        a_out = np.zeros(jx.size)
+        mu = np.where(sup >= 0, self.friction[np.maximum(sup, 0)], np.nan)
+        fric = np.isfinite(mu)
+        if fric.any():
+            nx, ny = -n_a[:, 0], -n_a[:, 1]  # into the wall
+            v_o = self._slopes(region, 1 - k)
+            out = (v_o * nx - ny) / np.hypot(v_o, 1.0) < -PARALLEL_TOL  # leaves the wall
+            nzz = -ny  # (x, z) components, z down
+            tx, tz = nzz, -nx
+            flip = tz < 0
+            tx, tz = np.where(flip, -tx, tx), np.where(flip, -tz, tz)
+            law = fric & out & (np.abs(tz) > 1e-12)
+            dfx, dfz = nx + mu * tx, nzz + mu * tz
+            det = v_o * dfz - dfx
+            with np.errstate(divide="ignore", invalid="ignore"):
+                a = (v_in * dfz - dfx) / det
+                f = (v_o - v_in) / det
+            a_out = np.where(law, a, 0.0)
+            fx = np.where(law, f * dfx, fx)
+            fz = np.where(law, f * dfz, fz)
+        return sup, a_out, fx, fz
 
     def supports_hold(self, lx, ly):
         """Whether each local point lies in a support."""
@@ -561,8 +623,8 @@ class RayEngine:
         family 0/1, 2 for a ray reflected at a split (same side) and 3 for a transmitted
         one. With ``start``, a source on its region's boundary meets it at once (a weight
         on an interface is the limit from the side of its region). With ``absorbed`` (a
-        list), the rays that end in a support are appended to it as ``(source, support,
-        x, y, amplitude, slope)`` arrays."""
+        list), the forces the rays put on supports are appended to it as ``(source,
+        support, x, y, fz, fx)`` arrays; frictional walls reflect (:meth:`_wall`)."""
         segs = []
         skip = np.full(px.size, -1)
         kind = k.copy()
@@ -593,12 +655,31 @@ class RayEngine:
             same = (rb >= 0) & self._same_medium(region, rb)
             ok = (rb >= 0) & two & ~same
             a1, a2 = split(v, v1, v2)
-            if absorbed is not None and self.supports and np.any(rb < 0):
-                ii = np.flatnonzero(rb < 0)
-                at = self.support_at(jx[ii] + _PROBE * ux[ii], jy[ii] + _PROBE * uy[ii])
-                ii, at = ii[at >= 0], at[at >= 0]
-                absorbed.append((src[ii], at, jx[ii], jy[ii], amp[ii], v[ii]))
             nxt = []
+            if self.supports and np.any(rb < 0):
+                ii = np.flatnonzero(rb < 0)
+                at, a_out, wfx, wfz = self._wall(
+                    jx[ii], jy[ii], ux[ii], uy[ii], region[ii], k[ii], n_a[ii]
+                )
+                hit = at >= 0
+                ii, at, a_out, wfx, wfz = ii[hit], at[hit], a_out[hit], wfx[hit], wfz[hit]
+                if absorbed is not None:
+                    absorbed.append((src[ii], at, jx[ii], jy[ii], amp[ii] * wfz, amp[ii] * wfx))
+                back = np.abs(amp[ii] * a_out) > PRUNE  # reflected off a frictional wall
+                if back.any():
+                    jj = ii[back]
+                    nxt.append(
+                        (
+                            jx[jj],
+                            jy[jj],
+                            region[jj],
+                            1 - k[jj],
+                            (amp[ii] * a_out)[back],
+                            edge[jj],
+                            np.full(jj.size, 2),
+                            src[jj],
+                        )
+                    )
             if same.any():
                 sel = np.flatnonzero(same)
                 nxt.append(
@@ -645,8 +726,8 @@ class RayEngine:
     def landings(self, x0, y0, absorbed=None):
         """Where the ray trees of unit point weights at ``(x0, y0)`` (global arrays) reach
         the base: ``(source index, x, amplitude, slope)`` arrays, all sources at once.
-        With ``absorbed`` (a list), the rays that end in supports are appended to it
-        (:meth:`_forward`; local coordinates)."""
+        With ``absorbed`` (a list), the forces the rays put on supports are appended to
+        it as ``(source, support, x, y, fz, fx)`` arrays (local coordinates)."""
         L = self.scale
         lx = (np.asarray(x0, dtype=float).ravel() - self.xc) / L
         ly = np.asarray(y0, dtype=float).ravel() / L
@@ -660,8 +741,8 @@ class RayEngine:
             np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, True, got
         )
         tot = np.bincount(src[base] % n, weights=a[base], minlength=n)
-        for s, _, _, _, am, _ in got:
-            tot += np.bincount(s % n, weights=am, minlength=n)
+        for s, _, _, _, fz, _ in got:
+            tot += np.bincount(s % n, weights=fz, minlength=n)
         self._check_trees(tot, lx, ly)
         if absorbed is not None:
             absorbed.extend((s % n, i, x, y, am, sl) for s, i, x, y, am, sl in got)
@@ -965,10 +1046,10 @@ def _outgoing_pair(out_a, out_b, sa, sb):
     return slope, cols, v[:, 0], v[:, 1], mask.sum(-1) == 2
 
 
-def balanced(fabric, what="the pile", sources=None, supports=()):
+def balanced(fabric, what="the pile", sources=None, supports=(), friction=None):
     """A :class:`RayEngine` whose base and supports carry exactly the weight (of
     ``sources``, if given) of the fabric map, with no net horizontal force (else refuse)."""
-    eng = RayEngine(fabric, sources, supports=supports)
+    eng = RayEngine(fabric, sources, supports=supports, friction=friction)
     fz, fx = eng.force()
     for i in range(len(eng.supports)):
         sx, sz = eng.support_force(i)

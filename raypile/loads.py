@@ -256,8 +256,8 @@ def load_response(pile, loads) -> LoadResponse:
         df.append(amp * pw[src])
         ds.append(slope)
         total += float(np.sum(pw))
-        for s, i, _, _, a, v in got:  # rays that end in a support carry (v, 1) a w
-            np.add.at(sup, i, np.stack([a * v * pw[s], a * pw[s]], -1))
+        for s, i, _, _, fz, fx in got:  # the forces the rays put on each support
+            np.add.at(sup, i, np.stack([fx * pw[s], fz * pw[s]], -1))
     for load in loads:
         if isinstance(load, PointLoad):
             continue

@@ -123,7 +123,6 @@ class Pile:
                 raise InputTypeError(
                     f"supports[{i}] must be a raypile.Support, got {type(sup).__name__}."
                 )
-            sup.check_available()
         #: rigid bodies the material rests on or against (besides the base), in order
         self.supports = supports
         if supports:  # the material inside a support is removed
@@ -175,13 +174,19 @@ class Pile:
         """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
         sources = None if geom is self.polygon else geom
         bodies = [s.geometry for s in self.supports]
-        return balanced_rays(self.fabric, what, sources, supports=bodies)
+        friction = [s.friction for s in self.supports]
+        return balanced_rays(self.fabric, what, sources, supports=bodies, friction=friction)
 
     def _balanced_load(self, load, lines):
         """The exact engine of a surface load (checked: with the point forces ``lines`` of
         faces parallel to a ray family, ``(x, y, family, force)``, the base carries it)."""
         bodies = [s.geometry for s in self.supports]
-        eng = RayEngine(self.fabric, surface=[(load.x0, load.x1, load.q)], supports=bodies)
+        eng = RayEngine(
+            self.fabric,
+            surface=[(load.x0, load.x1, load.q)],
+            supports=bodies,
+            friction=[s.friction for s in self.supports],
+        )
         fz, fx = eng.force()
         for i in range(len(bodies)):
             sx, sz = eng.support_force(i)
@@ -222,13 +227,21 @@ class Pile:
         return pile
 
     @classmethod
-    def bin(cls, material, polygon, *, eta=None, rho_g=1.0):
-        """A pile filled uniformly into a bin whose walls were then removed (Sec. 4, end).
+    def bin(cls, material, polygon, *, eta=None, rho_g=1.0, walls=False):
+        """A pile filled uniformly into a bin (Sec. 4, end): walls removed, or in place.
 
-        Filling a bin leaves the principal axes vertical and horizontal; if the pile does not
-        slip when the walls go, its closure is BCC-like everywhere (no centreline), with
-        ``eta = eta0`` (IFS at a free surface at repose) unless given. ``polygon`` is the
-        shape that remains.
+        Filling a bin leaves the principal axes vertical and horizontal; its closure is
+        BCC-like everywhere (no centreline), with ``eta = eta0`` (IFS at a free surface at
+        repose) unless given. ``polygon`` is the fill.
+
+        Parameters
+        ----------
+        walls : False, None or float
+            ``False`` (default): the walls were removed and the fill still stands (the
+            paper's case). ``None``: vertical, perfectly rough walls in place at the left
+            and right ends of the fill. A number ``mu_w >= 0``: walls with that friction
+            (:class:`~raypile.supports.Support`). With walls, ``support_force(0)`` and
+            ``(1)`` are the left and right wall.
         """
         if not isinstance(material, Material):
             raise InputTypeError(
@@ -247,8 +260,18 @@ class Pile:
                     "vanishes."
                 )
             medium = Medium(eta, 0.0)
-        hist = History.uniform(medium, material, f"filled into a bin, walls removed ({medium!r})")
-        return cls(polygon, hist, rho_g=rho_g)
+        if walls is False:
+            hist = History.uniform(
+                medium, material, f"filled into a bin, walls removed ({medium!r})"
+            )
+            return cls(polygon, hist, rho_g=rho_g)
+        fill = _check_geometry(polygon)
+        minx, _, maxx, maxy = fill.bounds
+        pad = maxx - minx + maxy
+        left = Support(shapely.box(minx - pad, 0.0, minx, maxy + pad), friction=walls)
+        right = Support(shapely.box(maxx, 0.0, maxx + pad, maxy + pad), friction=walls)
+        hist = History.uniform(medium, material, f"filled into a bin with walls ({medium!r})")
+        return cls(fill, hist, rho_g=rho_g, supports=(left, right))
 
     @classmethod
     def tilted(cls, closure, alpha_deg, t_deg, height=1.0, apex_x=0.0, *, rho_g=1.0):

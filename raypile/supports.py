@@ -3,7 +3,8 @@
 A support is a rigid polygon. The material inside it is removed, and every contact between
 the material and a support is supported instead of free. A characteristic ends at the
 first support it meets: a rough support (``friction=None``) absorbs the rays that enter
-it and sends nothing back into the material, so material hidden from a point by a support
+it and sends nothing back into the material (a frictional wall reflects the part its
+friction law fixes), so material hidden from a point by a support
 (a tunnel roof, a plate) does not load that point. This casts a stress shadow beside and
 below buried structures. The base ``y <= 0`` is always a support of this kind.
 
@@ -24,7 +25,7 @@ import numpy as np
 
 from ._validate import polygon as _check_geometry
 from ._validate import real_scalar
-from .errors import HistoryError, InvalidInputError
+from .errors import InvalidInputError
 
 __all__ = ["Support", "Traction"]
 
@@ -39,8 +40,12 @@ class Support:
         The body (same coordinates as the pile: ``x`` right, ``y`` up, base on ``y = 0``).
     friction : float or None
         ``None``: a perfectly rough, absorbing body (nothing is sent back into the
-        material). A wall friction coefficient ``mu_w >= 0`` asks for a frictional wall,
-        which is not available yet: :meth:`raypile.Pile.with_supports` refuses it.
+        material). ``mu_w >= 0``: a wall with fully mobilised friction: at the contact
+        ``|shear| = mu_w * normal``, in the sense that holds the grains up (the wall
+        carries part of the weight). Where a characteristic leaves the wall into the
+        material this fixes its amplitude (a reflection law, like R at the centreline);
+        where both enter the wall (a roof) it absorbs. ``mu_w = 0`` is a smooth wall; a
+        rough vertical contact is the law with ``mu_w = 1/|v_in|``.
     """
 
     geometry: object
@@ -56,15 +61,6 @@ class Support:
                     ">= 0 (or None for a perfectly rough, absorbing body)."
                 )
             object.__setattr__(self, "friction", mu)
-
-    def check_available(self):
-        """Refuse what the engine cannot compute yet (frictional walls)."""
-        if self.friction is not None:
-            raise HistoryError(
-                f"a frictional wall (friction = {self.friction:g}) is not available yet: the "
-                "reflection law at a wall with mobilised friction is still to come. Use "
-                "friction=None (a perfectly rough, absorbing body) for now."
-            )
 
 
 @dataclass(frozen=True)
@@ -98,6 +94,16 @@ class Traction:
     nx: np.ndarray
     ny: np.ndarray
     resultant: tuple
+
+    @property
+    def friction_needed(self) -> float:
+        """The largest ``|shear| / normal`` along the contact: the wall friction a rough
+        contact mobilises. A wall with less friction than this cannot hold the grains as a
+        rough one would (give it ``friction=mu_w`` to compute that case)."""
+        live = self.normal > 1e-12 * max(float(np.max(self.normal, initial=0.0)), 1e-300)
+        if not live.any():
+            return 0.0
+        return float(np.max(np.abs(self.shear[live]) / self.normal[live]))
 
 
 def traction_of(szz, sxz, sxx, nx, ny):

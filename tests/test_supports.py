@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
@@ -157,11 +158,6 @@ def test_loads_on_a_supported_pile_are_carried_by_base_and_supports(kind):
         (lambda: PILE.with_supports(), rp.InvalidInputError, "at least one"),
         (lambda: PILE.with_supports(rp.Support(box(5, 0, 6, 1))), rp.InvalidInputError, "nothing"),
         (
-            lambda: PILE.with_supports(rp.Support(box(0.8, 0, 3, 2), friction=0.3)),
-            rp.HistoryError,
-            "frictional wall",
-        ),
-        (
             lambda: PILE.with_supports(rp.Support(box(-3, 0, 3, 2))),
             rp.InvalidInputError,
             "no material",
@@ -224,3 +220,81 @@ def test_cli_base_with_a_support(tmp_path, capsys):
     bad = main(["base", "POLYGON ((-1.7 0, 1.7 0, 0 1, -1.7 0))", "--support", "POLYGON ((0 0"])
     assert bad == 2
     assert "--support 1" in capsys.readouterr().err
+
+
+WALL = box(0.8, 0.0, 3.0, 2.0)
+
+
+def test_a_rough_vertical_wall_is_the_friction_law_with_mu_equal_to_one_over_v():
+    v_in = FPA.right_medium.v_plus  # the ray that arrives at the wall
+    rough = PILE.with_supports(rp.Support(WALL))
+    law = PILE.with_supports(rp.Support(WALL, friction=1.0 / v_in))
+    x = np.linspace(-1.7, 0.8, 251)
+    assert_allclose(law.base_stress(x).szz, rough.base_stress(x).szz, atol=1e-12)
+    assert_allclose(law.support_force(0), rough.support_force(0), atol=1e-12)
+    assert rough.support_traction(0).friction_needed == pytest.approx(1.0 / v_in, rel=1e-9)
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.3, 1.0])
+def test_a_frictional_wall_mobilises_its_friction_and_balances(mu):
+    p = PILE.with_supports(rp.Support(WALL, friction=mu))
+    t = p.support_traction(0, n=50)
+    live = t.normal > 1e-9
+    assert_allclose(np.abs(t.shear[live]), mu * t.normal[live], rtol=1e-9, atol=1e-14)
+    fx, fz = p.support_force(0)
+    assert fz == pytest.approx(mu * fx, rel=1e-9, abs=1e-15)  # a smooth wall takes no weight
+    assert fx > 0  # the grains push the wall outwards
+    gz, gx = _balance(p)
+    assert gz == pytest.approx(p.weight, rel=1e-9) and abs(gx) < 1e-9
+
+
+def test_frictional_wall_forward_trees_agree_with_backward_sums():
+    """Point weights traced down (forward, reflecting off the wall) against the base
+    stress summed upwards (backward, fed at the wall): two codings of one law."""
+    p = PILE.with_supports(rp.Support(WALL, friction=0.4))
+    minx, _, maxx, maxy = p.polygon.bounds
+    n = 160
+    gx, gy = np.meshgrid(np.linspace(minx, maxx, n), np.linspace(0, maxy, n))
+    dA = (gx[0, 1] - gx[0, 0]) * (gy[1, 0] - gy[0, 0])
+    keep = shapely.contains_xy(p.polygon, gx, gy)
+    r = p.load_response(*[rp.PointLoad(a, b, dA) for a, b in zip(gx[keep], gy[keep])])
+    edges = np.linspace(minx, maxx, 11)
+    force = np.histogram(r.delta_x, edges, weights=r.delta_force)[0]
+    exact = [
+        p.load_response(rp.AreaLoad(p.polygon, 1.0)).force(a, b)
+        for a, b in zip(edges[:-1], edges[1:])
+    ]
+    assert_allclose(force, exact, atol=0.02 * max(exact))
+    fz_pts = r.support_forces[0][1]
+    assert fz_pts == pytest.approx(p.support_force(0)[1] * dA * keep.sum() / p.area, rel=0.03)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.floats(0.2, 1.5),
+    st.floats(0.0, 2.0),
+    st.sampled_from([FPA, rp.BCC(SAND), rp.OSL(SAND, eta=1.2)]),
+)
+def test_random_walls_balance_exactly(xw, mu, closure):
+    pile = rp.Pile.normal(closure, 1.0)
+    try:
+        p = pile.with_supports(rp.Support(box(xw, 0.0, 5.0, 3.0), friction=mu))
+    except rp.InvalidInputError:
+        assume(False)
+    gz, gx = _balance(p)
+    assert gz == pytest.approx(p.weight, rel=1e-9) and abs(gx) < 1e-9 * p.weight
+
+
+def test_a_bin_with_walls_follows_janssen_and_saturates():
+    mu, width = 0.3, 1.0
+    K = rp.BCC(SAND).right_medium.eta  # sxx = eta szz everywhere in the BCC fabric
+    for height in (0.5, 2.0, 8.0):
+        b = rp.Pile.bin(SAND, box(-0.5, 0, 0.5, height), walls=mu)
+        mean = b.base_force()[0] / width
+        janssen = width / (2 * K * mu) * (1 - np.exp(-2 * K * mu * height / width))
+        assert mean == pytest.approx(janssen, rel=0.03)
+        gz, gx = _balance(b)
+        assert gz == pytest.approx(b.weight, rel=1e-9) and abs(gx) < 1e-9 * b.weight
+        assert b.support_force(0)[1] == pytest.approx(b.support_force(1)[1], rel=1e-9)
+    with pytest.raises(rp.InadmissibleShapeError):  # without its walls the fill cannot stand
+        rp.Pile.bin(SAND, box(-0.5, 0, 0.5, 0.2))
