@@ -177,10 +177,17 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     bodies = [s.geometry for s in getattr(pile, "supports", ())]
     absorbed = np.zeros((len(bodies), 2))
     if bodies:
-        ylev = ymax - dz * (np.arange(nz) + 1.0)
+        ylev = ymax - dz * (np.arange(nz) + 0.5)
         inside = [
             shapely.intersects_xy(g, *np.meshgrid(xm, ylev)) for g in bodies
-        ]  # (nz, nx) after each step
+        ]  # (nz, nx) at each step
+    # frictional walls: the traction on a vertical cell face between material and the wall
+    # obeys |shear| = mu_w normal (the wave leaving the wall is fixed by it; first order)
+    walls = [
+        (i, float(s.friction))
+        for i, s in enumerate(getattr(pile, "supports", ()))
+        if s.friction is not None
+    ]
 
     def limiter(theta):
         return np.maximum(
@@ -200,6 +207,22 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         # dF = b1 (1, vl) + b2 (1, vr)
         b2 = (d2 - vl * d1) / (vr - vl)
         b1 = d1 - b2
+        wall_faces = np.zeros(nx - 1, dtype=bool)
+        for i, mu_w in walls:
+            cells = inside[i][n]
+            right = ~cells[:-1] & cells[1:]  # material | wall
+            left = cells[:-1] & ~cells[1:]  # wall | material
+            f = np.flatnonzero(right)
+            b1[f] = (mu_w * fx[f] - fz[f]) / (1.0 - mu_w * vl[f])
+            b2[f] = 0.0
+            absorbed[i] += dz * np.array([np.sum(fx[f] + b1[f] * vl[f]), np.sum(fz[f] + b1[f])])
+            f = np.flatnonzero(left)
+            b2[f] = (fz[f + 1] + mu_w * fx[f + 1]) / (1.0 + mu_w * vr[f])
+            b1[f] = 0.0
+            absorbed[i] -= dz * np.array(
+                [np.sum(fx[f + 1] - b2[f] * vr[f]), np.sum(fz[f + 1] - b2[f])]
+            )
+            wall_faces |= right | left
         # first-order fluctuations
         dq_zz = np.zeros(nx)
         dq_xz = np.zeros(nx)
@@ -216,6 +239,8 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         th1[-1] = th2[0] = 0.0
         z1 = limiter(th1) * b1
         z2 = limiter(th2) * b2
+        z1[wall_faces] = 0.0
+        z2[wall_faces] = 0.0
         c1 = 0.5 * (-1.0) * (1.0 - lam * np.abs(vl)) * z1
         c2 = 0.5 * (1.0) * (1.0 - lam * np.abs(vr)) * z2
         corr_zz = c1 + c2

@@ -298,3 +298,38 @@ def test_a_bin_with_walls_follows_janssen_and_saturates():
         assert b.support_force(0)[1] == pytest.approx(b.support_force(1)[1], rel=1e-9)
     with pytest.raises(rp.InadmissibleShapeError):  # without its walls the fill cannot stand
         rp.Pile.bin(SAND, box(-0.5, 0, 0.5, 0.2))
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: PILE.with_supports(rp.Support(WALL, friction=0.3)),
+        lambda: PILE.with_supports(rp.Support(WALL, friction=0.0)),
+        lambda: rp.Pile.bin(SAND, box(-0.5, 0, 0.5, 2.0), walls=0.3),
+    ],
+    ids=["push-wall-0.3", "smooth-wall", "bin-0.3"],
+)
+def test_frictional_walls_match_the_march_with_a_traction_condition(make):
+    """The march knows nothing of rays: at a wall face it imposes |shear| = mu_w normal."""
+    p = make()
+    errs, wall = [], []
+    for nx in (400, 1600):
+        res = rp.march(p, nx=nx)
+        exact = p.base_stress(res.x).szz
+        errs.append(np.sum(np.abs(res.szz - exact)) / np.sum(np.abs(exact)))
+        wall.append(
+            max(
+                abs(a - b)
+                for a, b in zip(res.support_forces[-1], p.support_force(len(p.supports) - 1))
+            )
+        )
+    assert errs[1] < 1e-3 and errs[1] < 0.5 * errs[0]
+    assert wall[1] < 2e-3 * p.weight and wall[1] <= wall[0] + 1e-6
+
+
+def test_stability_sees_the_single_ray_family_beside_a_rough_wall():
+    """Beside a perfectly rough vertical contact only one ray family survives: beyond
+    Coulomb. A wall with moderate friction reflects the other family and stands."""
+    rough = PILE.with_supports(rp.Support(WALL)).stability(60)
+    assert not rough.stable and rough.max_upsilon > 1.5 and rough.where[0] == pytest.approx(0.8)
+    assert PILE.with_supports(rp.Support(WALL, friction=0.3)).stability(60).stable
