@@ -185,8 +185,10 @@ def base_command(args) -> dict:
                 geom = shapely.from_wkt(text)
             except shapely.errors.GEOSException as exc:
                 raise InvalidInputError(f"--support {k + 1}: not a WKT polygon ({exc}).") from None
-            bodies.append(Support(geom))
+            bodies.append(Support(geom, friction=args.friction))
         pile = pile.with_supports(*bodies)
+    elif args.friction is not None:
+        raise InvalidInputError("--friction goes with --support (the wall it applies to).")
     return _base_output(args, pile, points)
 
 
@@ -525,7 +527,13 @@ def main(argv=None) -> int:
         action="append",
         default=None,
         metavar="WKT",
-        help="a rigid, rough support (tunnel, plate, wall) as a WKT polygon; repeatable",
+        help="a rigid support (tunnel, plate, wall) as a WKT polygon; repeatable",
+    )
+    b.add_argument(
+        "--friction",
+        type=float,
+        default=None,
+        help="wall friction mu_w of every --support (default: perfectly rough)",
     )
     b.add_argument("--points", type=int, default=201, help="evaluation points (plus breakpoints)")
     b.add_argument("--x", default=None, help="comma-separated x positions instead")

@@ -501,7 +501,9 @@ class RayEngine:
         slope = 3.0 * (s2 - s1)  # per unit of the piece's parameter
         start = s1 - slope / 3.0
         err = np.abs(start + 0.5 * slope - sm) - SNAP_RTOL * np.abs(slope)
-        scale = max(float(np.max(np.abs(sm), initial=0.0)), 1e-300)
+        scale = max(
+            float(np.max(np.abs(sm), initial=0.0)), 1e-3
+        )  # stresses are O(1) in local units (rho g L)
         if np.max(err, initial=0.0) > 1e-9 * scale:
             raise WeightBalanceError(
                 f"internal check failed: the stress on the contact with support {i} is not "
@@ -933,7 +935,9 @@ class RayEngine:
             slope = (w2 - w1) / np.where(w > 0, w / 3.0, 1.0)
             start = w1 - slope * (w / 3.0)
             err = np.abs(start + slope * (0.5 * w) - wm) - SNAP_RTOL * np.abs(slope)
-            scale = max(float(np.max(np.abs(wm), initial=0.0)), 1e-300)
+            scale = max(
+                float(np.max(np.abs(wm), initial=0.0)), 1e-3
+            )  # O(1) in local units: noise where W vanishes
             if np.max(err, initial=0.0) > 1e-9 * scale:
                 i = int(np.argmax(err))
                 e = int(lo[i] // 2)

@@ -220,6 +220,16 @@ def test_cli_base_with_a_support(tmp_path, capsys):
     bad = main(["base", "POLYGON ((-1.7 0, 1.7 0, 0 1, -1.7 0))", "--support", "POLYGON ((0 0"])
     assert bad == 2
     assert "--support 1" in capsys.readouterr().err
+    wall = "POLYGON ((0.8 0, 3 0, 3 2, 0.8 2, 0.8 0))"
+    tri = "POLYGON ((-1.7320508075688772 0, 1.7320508075688772 0, 0 1, -1.7320508075688772 0))"
+    code = main(["base", tri, "--support", wall, "--friction", "0.3", "--out", str(out)])
+    assert code == 0
+    f = json.loads(out.read_text())["support_forces"][0]
+    assert f["Fz"] == pytest.approx(0.3 * f["Fx"], rel=1e-9)
+    assert main(["base", tri, "--friction", "0.3"]) == 2
+    assert "--friction goes with --support" in capsys.readouterr().err
+    assert main(["base", tri, "--support", wall, "--friction", "-1"]) == 2
+    assert "friction" in capsys.readouterr().err
 
 
 WALL = box(0.8, 0.0, 3.0, 2.0)
@@ -333,3 +343,29 @@ def test_stability_sees_the_single_ray_family_beside_a_rough_wall():
     rough = PILE.with_supports(rp.Support(WALL)).stability(60)
     assert not rough.stable and rough.max_upsilon > 1.5 and rough.where[0] == pytest.approx(0.8)
     assert PILE.with_supports(rp.Support(WALL, friction=0.3)).stability(60).stable
+
+
+@settings(max_examples=30, deadline=None)
+@given(carved_piles(), st.floats(0.0, 1.0), st.floats(0.05, 1.0))
+def test_a_body_resting_on_a_top_face_changes_nothing(piles, f, h):
+    """A body on the free surface, above the material: no ray reaches it (rays go down)
+    and the material it would hide from a point lies above that face, where there is none."""
+    _, part = piles
+    p, q, n, _, other = part.fabric.boundary_pieces(part._tol)
+    ln = np.hypot(*(q - p).T)
+    top = np.flatnonzero((other < 0) & (n[:, 1] > 0.05) & (ln > 1e-3 * part.height))
+    assume(top.size)
+    k = top[int(f * (top.size - 1))]
+    a, b = p[k], q[k]
+    dh = h * part.height
+    body = Polygon([tuple(a), tuple(b), (b[0], b[1] + dh), (a[0], a[1] + dh)])
+    body = body.difference(part.polygon)
+    assume(body.area > 1e-6 and body.geom_type == "Polygon")
+    try:
+        sup = part.with_supports(rp.Support(body))
+    except rp.InvalidInputError:
+        assume(False)  # it touches the pile only within rounding
+    x = np.linspace(*part.polygon.bounds[::2], 201)
+    scale = max(np.max(np.abs(part.base_stress(x).szz)), part.height)
+    assert_allclose(sup.base_stress(x).szz, part.base_stress(x).szz, atol=1e-12 * scale)
+    assert np.hypot(*sup.support_force(0)) <= 1e-12 * part.weight
