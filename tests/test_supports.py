@@ -105,7 +105,9 @@ def supported_piles(draw):
     for _ in range(draw(st.integers(1, 3))):
         x0 = draw(st.floats(0.0, 0.9)) * (maxx - minx) + minx
         w = draw(st.floats(0.02, 0.3)) * (maxx - minx)
-        y0 = draw(st.floats(0.0, 0.7)) * maxy
+        # on the base, or clear of it: a gap of rounding size (1e-9) leaves a sliver of
+        # material thinner than the engine's probe steps, which it may refuse
+        y0 = draw(st.one_of(st.just(0.0), st.floats(0.02, 0.7))) * maxy
         h = draw(st.floats(0.02, 0.3)) * maxy
         bodies.append(box(x0, y0, x0 + w, y0 + h))
     return part, bodies
