@@ -790,9 +790,10 @@ class RayEngine:
             region[on] = self.region_at(lx[on], ly[on], boundary=True)
         return region
 
-    def green(self, x0, y0, family=None):
+    def green(self, x0, y0, family=None, absorbed=None):
         """Rays of a unit point weight at ``(x0, y0)`` (global coordinates); with
-        ``family`` (0 or 1), a unit force sent down that ray family only."""
+        ``family`` (0 or 1), a unit force sent down that ray family only. With
+        ``absorbed`` (a list), the forces on supports are appended (see :meth:`landings`)."""
         L = self.scale
         lx, ly = np.array([(x0 - self.xc) / L]), np.array([y0 / L])
         r = self._region_of_points(lx, ly)
@@ -805,6 +806,8 @@ class RayEngine:
         )
         total = float(np.sum(a[base])) + sum(float(np.sum(g[4])) for g in got)
         self._check_trees(np.array([total]), lx, ly)
+        if absorbed is not None:
+            absorbed.extend(got)
         kind = np.array(["plus", "minus", "reflected", "transmitted"], dtype=object)[code]
         return Rays(
             x_start=x0s * L + self.xc,

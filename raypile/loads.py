@@ -265,10 +265,13 @@ def load_response(pile, loads) -> LoadResponse:
             _top_surface(pile.polygon, load.x0, load.x1, tol)  # material under all of it
             lines = _parallel_pieces(pile, load)
             for x, y, k, force in lines:
-                rays = pile._engine.green(x, y, family=k)
+                got = []
+                rays = pile._engine.green(x, y, family=k, absorbed=got)
                 dx.append(rays.x_base)
                 df.append(rays.base_amplitude * force)
                 ds.append(rays.slope[rays.reaches_base])
+                for _, i, _, _, fz, fx in got:
+                    np.add.at(sup, i, np.stack([fx * force, fz * force], -1))
             eng = pile._balanced_load(load, lines)
             engines.append((eng, 1.0))
             total += load.weight

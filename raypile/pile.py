@@ -192,9 +192,12 @@ class Pile:
             sx, sz = eng.support_force(i)
             fz, fx = fz + sz, fx + sx
         for x, y, k, f in lines:  # each runs down one ray, with its shear v f
-            rays = self._engine.green(x, y, family=k)
+            got = []
+            rays = self._engine.green(x, y, family=k, absorbed=got)
             fz += f * float(np.sum(rays.base_amplitude))
             fx += f * float(np.sum(rays.base_amplitude * rays.slope[rays.reaches_base]))
+            fz += f * sum(float(np.sum(g[4])) for g in got)  # what reaches supports
+            fx += f * sum(float(np.sum(g[5])) for g in got)
         w = load.weight
         if not (abs(fz - w) <= WEIGHT_RTOL * w and abs(fx) <= WEIGHT_RTOL * w):
             raise WeightBalanceError(

@@ -371,3 +371,15 @@ def test_a_body_resting_on_a_top_face_changes_nothing(piles, f, h):
     scale = max(np.max(np.abs(part.base_stress(x).szz)), part.height)
     assert_allclose(sup.base_stress(x).szz, part.base_stress(x).szz, atol=1e-12 * scale)
     assert np.hypot(*sup.support_force(0)) <= 1e-12 * part.weight
+
+
+def test_a_load_on_a_face_parallel_to_a_ray_reaches_a_support_whole():
+    """The face of a one-sided pile at psi runs along a ray: that share of a load on it
+    travels down the face, here into a culvert at its foot."""
+    part = PILE.one_sided(30.0).with_supports(rp.Support(box(-0.3, 0, -0.02, 0.05)))
+    load = rp.SurfaceLoad(-0.5, -0.1, 1.0)
+    r = part.load_response(load)
+    fz, fx = r.net_force()
+    sx, sz = r.support_forces[0]
+    assert sz > 0.1 * load.weight
+    assert fz + sz == pytest.approx(load.weight, rel=1e-9) and abs(fx + sx) < 1e-9
