@@ -742,7 +742,7 @@ class RayEngine:
         _, _, x1, _, v, a, base, _, src = self._forward(
             np.concatenate([lx, lx]), np.concatenate([ly, ly]), region, k, amp, True, got
         )
-        tot = np.bincount(src[base] % n, weights=a[base], minlength=n)
+        tot = np.bincount(src[base] % n, weights=a[base], minlength=n).astype(float)
         for s, _, _, _, fz, _ in got:
             tot += np.bincount(s % n, weights=fz, minlength=n)
         self._check_trees(tot, lx, ly)

@@ -204,6 +204,23 @@ def _top_surface(polygon, x0, x1, tol):
     return pieces
 
 
+def _refuse_load_on_supports(pile, load, pieces):
+    """A surface load must rest on free surface, not where a support covers the top."""
+    supports = getattr(pile, "supports", ())
+    if not supports:
+        return
+    bodies = shapely.union_all([s.geometry for s in supports])
+    step = 1e-7 * max(pile.height, 1e-300)
+    for (xa, ya), (xb, yb) in pieces:
+        mx, my = 0.5 * (xa + xb), 0.5 * (ya + yb)
+        if shapely.intersects_xy(bodies, mx, my + step):
+            raise OutsideMaterialError(
+                f"the surface load between x = {load.x0:g} and {load.x1:g} lies on a support "
+                f"near x = {mx:g} (the top of the material is a contact there, not a free "
+                "surface); load the support itself, or only the free surface."
+            )
+
+
 def _parallel_pieces(pile, load):
     """Pieces of the loaded top surface parallel to a ray family of the region under them:
     every ray from such a piece runs along one line, so the family's share of its load
@@ -262,7 +279,8 @@ def load_response(pile, loads) -> LoadResponse:
         if isinstance(load, PointLoad):
             continue
         elif isinstance(load, SurfaceLoad):
-            _top_surface(pile.polygon, load.x0, load.x1, tol)  # material under all of it
+            pieces = _top_surface(pile.polygon, load.x0, load.x1, tol)  # material under it
+            _refuse_load_on_supports(pile, load, pieces)
             lines = _parallel_pieces(pile, load)
             for x, y, k, force in lines:
                 got = []

@@ -144,7 +144,8 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
         nx = int(np.ceil((hi - lo) / dx))
     edges = lo + dx * np.arange(nx + 1)
     xm = 0.5 * (edges[1:] + edges[:-1])
-    media = hist.media
+    supports = getattr(pile, "supports", ())
+    media = hist.media if not supports else pile.fabric.media
     vmax = max(max(abs(m.v_plus), abs(m.v_minus)) for m in media)
     steps = ymax / (cfl * dx / vmax)
     if steps * nx > 2e9:
@@ -157,12 +158,14 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4) -> MarchRe
     lam = dz / dx
     # the medium of every cell: per column for a band history, per cell (mid-step) for a
     # fabric map; cells in the void take the medium of their nearest material neighbour
-    if bands:
+    if bands and not supports:
         idx = np.broadcast_to(hist.band(xm), (nz, nx))
     else:
+        # cells of a support take the medium of the nearest material (in their row), so
+        # the waves at a face between material and a support are the material's
         ymid = ymax - dz * (np.arange(nz) + 0.5)
         X, Y = np.meshgrid(xm, ymid)
-        idx = _fill_void(hist.region_at(X, Y))
+        idx = _fill_void(pile.fabric.region_at(X, Y))
     table = np.array([(m.eta, m.mu, m.v_plus, m.v_minus) for m in media])
     eta_g, mu_g, vp_g, vm_g = (table[:, i][idx] for i in range(4))
 

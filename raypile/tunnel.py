@@ -95,7 +95,10 @@ def tunnel_load(pile_or_material, tunnel, *, height=1.0, apex_x=0.0, n_eta=7, rh
             "the tunnel does not reach into the pile: it carries nothing. Put it under the "
             "stockpile."
         )
-    forces = {name: p.with_supports(support).support_force(0) for name, p in piles.items()}
+    # the tunnel comes after any supports the pile already has
+    forces = {
+        name: p.with_supports(support).support_force(len(p.supports)) for name, p in piles.items()
+    }
     fz = [f[1] for f in forces.values()]
     fx = [f[0] for f in forces.values()]
     minx, _, maxx, top = tunnel.bounds

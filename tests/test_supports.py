@@ -383,3 +383,25 @@ def test_a_load_on_a_face_parallel_to_a_ray_reaches_a_support_whole():
     sx, sz = r.support_forces[0]
     assert sz > 0.1 * load.weight
     assert fz + sz == pytest.approx(load.weight, rel=1e-9) and abs(fx + sx) < 1e-9
+
+
+def test_hostile_pass_regressions():
+    tunnel = PILE.with_supports(TUNNEL)
+    # a point load whose rays all end on the tunnel roof
+    r = tunnel.load_response(rp.PointLoad(0.0, 0.5, 0.7))
+    assert r.net_force() == pytest.approx((0.0, 0.0), abs=1e-14)
+    assert r.support_forces[0] == pytest.approx((0.0, 0.7), abs=1e-12)
+    # tunnel_load on a pile that already has a support reports the new tunnel
+    other = PILE.with_supports(rp.Support(box(-1.0, 0, -0.6, 0.2)))
+    (force,) = rp.tunnel_load(other, box(-0.25, 0, 0.25, 0.2)).by_history.values()
+    assert force == pytest.approx(other.with_supports(TUNNEL).support_force(1))
+    # a surface load where a support covers the top is refused, not mis-balanced
+    capped = PILE.with_supports(rp.Support(box(-0.2, 0.9, 0.2, 1.5)))
+    with pytest.raises(rp.OutsideMaterialError, match="lies on a support"):
+        capped.load_response(rp.SurfaceLoad(-0.05, 0.05, 1.0))
+    # the march with a wall face on a band pile's centreline takes the material's waves
+    wall = PILE.with_supports(rp.Support(box(0.0, 0.0, 3.0, 2.0)))
+    res = rp.march(wall, nx=800)
+    exact = wall.base_stress(res.x).szz
+    assert np.sum(np.abs(res.szz - exact)) / np.sum(np.abs(exact)) < 1e-3
+    assert res.support_forces[0] == pytest.approx(wall.support_force(0), rel=1e-3)
