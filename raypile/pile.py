@@ -340,6 +340,20 @@ class Pile:
             supports=self.supports,
         )
 
+    def _like(self, polygon, history, supports=None) -> Pile:
+        """A pile of this one's kind (rho g, parent outline, supports, closure) holding
+        ``polygon`` with ``history``."""
+        out = Pile(
+            polygon,
+            history,
+            rho_g=self.rho_g,
+            outline=self.outline,
+            parent=self.parent,
+            supports=self.supports if supports is None else supports,
+        )
+        out._closure = getattr(self, "_closure", None)
+        return out
+
     def pour(self, x: float, height: float, closure: Closure | None = None) -> Pile:
         """Pour from a point source above ``x`` until the new apex is at ``(x, height)``.
 
@@ -403,16 +417,7 @@ class Pile:
         fab = self.fabric.with_region(
             part, medium, f"{self.fabric.description}; then refabricked to {medium!r}"
         )
-        out = Pile(
-            self.polygon,
-            fab,
-            rho_g=self.rho_g,
-            outline=self.outline,
-            parent=self.parent,
-            supports=self.supports,
-        )
-        out._closure = getattr(self, "_closure", None)
-        return out
+        return self._like(self.polygon, fab)
 
     def carve(self, polygon) -> Pile:
         """Remove material grain by grain, leaving ``polygon`` (Sec. 4).
@@ -437,16 +442,7 @@ class Pile:
                 f"up to {far:.3g} beyond its outline); one can only carve material that "
                 "exists. Intersect it with pile.polygon first if that is what you mean."
             )
-        out = Pile(
-            polygon,
-            self.history,
-            rho_g=self.rho_g,
-            outline=self.outline,
-            parent=self.parent,
-            supports=self.supports,
-        )
-        out._closure = getattr(self, "_closure", None)
-        return out
+        return self._like(polygon, self.history)
 
     # ---------------------------------------------------------------- supports
     def with_supports(self, *supports) -> Pile:
@@ -477,16 +473,7 @@ class Pile:
                     f"support {i} ({sup.geometry.wkt[:60]}...) neither overlaps nor touches "
                     "the pile: it would support nothing. Move it into contact with the pile."
                 )
-        out = Pile(
-            self.polygon,
-            self.history,
-            rho_g=self.rho_g,
-            outline=self.outline,
-            parent=self.parent,
-            supports=self.supports + tuple(supports),
-        )
-        out._closure = getattr(self, "_closure", None)
-        return out
+        return self._like(self.polygon, self.history, self.supports + tuple(supports))
 
     def _support_index(self, i):
         if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
