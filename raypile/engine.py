@@ -216,13 +216,15 @@ class RayEngine:
         norm[norm == 0] = 1.0
         return t, edge, tx / norm, ty / norm
 
-    def _junction(self, jx, jy, ux, uy, ra, tx, ty):
+    def _junction(self, jx, jy, ux, uy, ra, tx, ty, beside=False):
         """The region beyond ``J`` along ``u`` and the split there.
 
+        With ``beside`` (the first leg of a point weight's own rays), a ray that meets the
+        void runs along a free face from a corner: it continues in the region beside it.
         Returns ``(rb, n_a, out_a, out_b, in_a, in_b)`` with ``rb = -1`` for the void.
         """
         rb = self.region_at(jx + _PROBE * ux, jy + _PROBE * uy)
-        void = np.flatnonzero((rb < 0) & (uy < 0))  # a ray going down never meets the void
+        void = np.flatnonzero((rb < 0) & (uy < 0)) if beside else np.zeros(0, int)
         if void.size:
             # a ray that runs along a free face from a vertex (a weight at an apex): the
             # region beside the face, just off the ray's line on either side
@@ -636,7 +638,7 @@ class RayEngine:
                 break
             v = self._slopes(region, k)
             t, edge, tx, ty = self._cast(px, py, v, region, down=True, skip=skip, start=start)
-            start = False
+            first_leg, start = start, False
             t = np.where(np.isfinite(t), t, py)  # nothing below: straight to the base
             t = np.clip(t, 0.0, py)  # the base is y = 0
             jx, jy = px + v * t, py - t
@@ -649,8 +651,10 @@ class RayEngine:
             jx, jy, tx, ty, k = jx[inner], jy[inner], tx[inner], ty[inner], k[inner]
             edge, kind, src = edge[inner], kind[inner], src[inner]
             ux, uy = v / np.hypot(v, 1.0), -1.0 / np.hypot(v, 1.0)
+            # a point weight's own rays that run along a free face from a corner (a weight
+            # at an apex) continue in the region beside that face
             rb, n_a, sa, sb, out_a, out_b, in_a, in_b = self._junction(
-                jx, jy, ux, uy, region, tx, ty
+                jx, jy, ux, uy, region, tx, ty, beside=first_leg
             )
             # our ray arrives from side a; the junction's outgoing rays take its force
             _, oc, v1, v2, two = _outgoing_pair(out_a, out_b, sa, sb)

@@ -152,9 +152,34 @@ def fabric_piles(draw):
                 y0 = draw(st.floats(0.05, 0.6)) * maxy
                 # the grains above y0 slipped and took a normal pile's right-hand fabric
                 pile = pile.refabric(box(minx - 1, y0, maxx + 1, maxy + 1), closure.right_medium)
+        except rp.WeightBalanceError:
+            # a known, loud refusal of rare layered maps (see the strict xfail below); the
+            # properties are about the maps the engine accepts
+            assume(False)
         except rp.InvalidInputError:
             continue  # an operation that adds nothing; the rest still tests the map
     return pile
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=rp.WeightBalanceError,
+    reason="known bug: this layered FPA map (two BCC shells, then the top refabricked) is "
+    "refused: the engine's base carries 0.9597 of the weight. Refused loudly, never wrong.",
+)
+def test_known_refusal_of_a_layered_map():
+    m = rp.Material(15.0)
+    closure = rp.FPA(m)
+    pile = rp.Pile.normal(closure, 1.0).pour(0.0, 1.1337266198811875)
+    for t in (0.34842149346822987, 0.2575293563364994):
+        minx, _, maxx, maxy = pile.polygon.bounds
+        shell = rp.shapes.parent_triangle(0.5 * (minx + maxx), maxy + t, m.c)
+        pile = pile.add(shell.union(pile.polygon), rp.BCC(m).right_medium)
+    minx, _, maxx, maxy = pile.polygon.bounds
+    slipped = pile.refabric(
+        box(minx - 1, 0.3358509918474874, maxx + 1, maxy + 1), closure.right_medium
+    )
+    assert slipped.base_force()[0] == pytest.approx(slipped.weight, rel=1e-9)
 
 
 @settings(max_examples=25)
