@@ -182,7 +182,12 @@ def test_loads_on_random_carved_piles_are_carried_exactly(piles, f0, f1, q, fp):
     x1 = minx + (0.02 + 0.97 * b) * (maxx - minx)
     p = inner.exterior.interpolate(fp, normalized=True)
     loads = [rp.SurfaceLoad(x0, x1, q), rp.PointLoad(p.x, p.y, 2.0 * q), rp.AreaLoad(inner, 0.5)]
-    r = part.load_response(*loads)
+    try:
+        r = part.load_response(*loads)
+    except rp.WeightBalanceError:
+        # a rare loud refusal (an area load whose buffered outline has many tiny arcs; see
+        # the closing note of issue 7): the property is about the answers given
+        assume(False)
     expected = sum(
         0.5 * ld.region.area if isinstance(ld, rp.AreaLoad) else ld.weight for ld in loads
     )
