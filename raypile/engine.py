@@ -223,7 +223,15 @@ class RayEngine:
         void runs along a free face from a corner: it continues in the region beside it.
         Returns ``(rb, n_a, out_a, out_b, in_a, in_b)`` with ``rb = -1`` for the void.
         """
-        rb = self.region_at(jx + _PROBE * ux, jy + _PROBE * uy)
+        # unit normal into side a (where the ray comes from): against u
+        nx, ny = -ty, tx
+        flip = nx * ux + ny * uy > 0
+        nx = np.where(flip, -nx, nx)
+        ny = np.where(flip, -ny, ny)
+        n_a = np.stack([nx, ny], -1)
+        # probe just beyond J along the ray, pushed across the edge: a ray that crosses
+        # it at a grazing angle would otherwise probe its own side
+        rb = self.region_at(jx + _PROBE * (ux - nx), jy + _PROBE * (uy - ny))
         void = np.flatnonzero((rb < 0) & (uy < 0)) if beside else np.zeros(0, int)
         if void.size:
             # a ray that runs along a free face from a vertex (a weight at an apex): the
@@ -239,12 +247,6 @@ class RayEngine:
                 )
                 got = self.region_at(px, py)
                 rb[todo[~hold]] = got[~hold]
-        # unit normal into side a (where the ray comes from): against u
-        nx, ny = -ty, tx
-        flip = nx * ux + ny * uy > 0
-        nx = np.where(flip, -nx, nx)
-        ny = np.where(flip, -ny, ny)
-        n_a = np.stack([nx, ny], -1)
         rbs = np.where(rb >= 0, rb, ra)
         sa = np.stack([self.vp[ra], self.vm[ra]], -1)
         sb = np.stack([self.vp[rbs], self.vm[rbs]], -1)
