@@ -131,10 +131,18 @@ def test_extreme_scales_and_far_offsets(piles):
     a = unit.base_stress(x)
     b = far.base_stress(lam * x + offset * lam)
     scale = np.max(np.abs(a.szz))
+    # the far pile's positions are rounded to eps |offset| of its size: where the stress
+    # is steep (beside a face parallel to a ray) that rounding moves it by slope x shift
+    size = unit.height
+    h = 1e-9 * size
+    slope = [
+        np.abs(getattr(unit.base_stress(x + h), f) - getattr(unit.base_stress(x - h), f)) / (2 * h)
+        for f in ("szz", "sxz", "sxx")
+    ]
+    shift = 8.0 * np.finfo(float).eps * (abs(offset) + np.abs(x) / size + 1.0) * size
     # stresses scale with the length (rho g = 1): the same pile at any size and place
-    assert_allclose(b.szz / lam, a.szz, atol=RTOL * scale)
-    assert_allclose(b.sxz / lam, a.sxz, atol=RTOL * scale)
-    assert_allclose(b.sxx / lam, a.sxx, atol=RTOL * scale)
+    for f, s in zip(("szz", "sxz", "sxx"), slope):
+        assert np.all(np.abs(getattr(b, f) / lam - getattr(a, f)) <= RTOL * scale + s * shift), f
 
 
 @settings(max_examples=30)
