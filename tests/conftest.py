@@ -15,4 +15,6 @@ settings.register_profile(
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
-settings.load_profile("ci" if os.environ.get("CI") else "dev")
+# CI and the README's test command run the derandomized profile: the same examples every
+# time. HYPOTHESIS_PROFILE=dev explores new random examples (how rare refusals are found).
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
