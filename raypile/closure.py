@@ -237,15 +237,51 @@ class BCC(OSL):
 
 class FPA(OSL):
     """Fixed principal axes: ``Psi = psi`` everywhere (eq. (fixedpa)); ``eta = 1``,
-    ``mu = -2 tan phi``, ``c1 = tan psi``, ``c2 = -cot psi``."""
+    ``mu = -2 tan phi``, ``c1 = tan psi``, ``c2 = -cot psi``.
+
+    Parameters
+    ----------
+    material : Material
+    form : {"fixed-axes", "abs"}
+        ``"fixed-axes"`` (default): the principal axes are fixed when a grain is buried,
+        ``s_xx/s_zz = 1 - 2 sign(x) tan(phi) U`` with ``x`` measured from the centreline
+        of the pile as it was built (eq. (fixedpaxz)); linear, so the ray engine solves
+        it. ``"abs"``: the paper's alternative ``s_xx/s_zz = 1 - 2 tan(phi) |U|`` (Sec. 4),
+        which knows nothing of the history: the medium follows the sign of the shear. The
+        two agree on every symmetric pile; on asymmetric ones they differ, and the |U| form
+        is non-linear, so its piles are solved by the march (:func:`raypile.march`).
+    """
 
     name = "FPA"
+    FORMS = ("fixed-axes", "abs")
 
-    def __init__(self, material: Material):
+    def __init__(self, material: Material, form: str = "fixed-axes"):
         super().__init__(_material(material), eta=1.0)
+        if not isinstance(form, str) or form not in self.FORMS:
+            raise InvalidInputError(
+                f"FPA form must be 'fixed-axes' (principal axes fixed at burial, the default) "
+                f"or 'abs' (s_xx/s_zz = 1 - 2 tan(phi) |U|), got {form!r}."
+            )
+        self.form = form
+        if form == "abs":
+            self.linear = False
+            self.name = "FPA |U|"
+
+    def C(self, U):
+        if self.form == "fixed-axes":
+            return super().C(U)
+        return 1.0 + self.mu * np.abs(_reduced_shear(U))
+
+    def dC(self, U):
+        if self.form == "fixed-axes":
+            return super().dC(U)
+        U = _reduced_shear(U)
+        # at U = 0 the one-sided derivative of the side's own medium (r >= 0: U >= 0)
+        return np.where(U >= 0.0, self.mu, -self.mu)
 
     def __repr__(self):
-        return f"FPA({self.material!r})"
+        extra = "" if self.form == "fixed-axes" else ", form='abs'"
+        return f"FPA({self.material!r}{extra})"
 
 
 IFE.U_max = property(lambda self: self.material.tan_phi)

@@ -19,7 +19,7 @@ from .errors import HistoryError, InputTypeError
 from .material import Material
 from .medium import Interface, Medium
 
-__all__ = ["History"]
+__all__ = ["History", "NonlinearHistory"]
 
 
 @dataclass(frozen=True)
@@ -89,8 +89,9 @@ class History:
         if not closure.linear:
             raise HistoryError(
                 f"{closure.name} is not a linear closure, so stress does not travel along "
-                "straight light rays and the ray engine cannot build its pile; use "
-                "rp.normal_profile for its radial stress field, or choose FPA, BCC or OSL."
+                "straight light rays and a band history cannot hold it; use "
+                "rp.NonlinearHistory.normal (rp.Pile.normal does so for you), whose piles "
+                "are solved by the march."
             )
         apex_x = real_scalar(apex_x, "apex_x")
         return cls(
@@ -118,3 +119,65 @@ class History:
     def medium_at(self, x: float) -> Medium:
         """The medium at the position ``x`` (a number)."""
         return self.media[int(self.band(real_scalar(x, "x")))]
+
+
+@dataclass(frozen=True)
+class NonlinearHistory:
+    """A pile poured from a point source above ``apex_x`` with a non-linear closure.
+
+    The closure ``s_rr/s_zz = C(U)`` is written in the polar frame of that normal pile
+    (``r = |x - apex_x|``), so in Cartesian coordinates ``s_xx = s_zz C(side U)`` with
+    ``U = s_xz/s_zz`` and ``side = sign(x - apex_x)`` (as the paper turns eq. (fixedpa)
+    into eq. (fixedpaxz)). For a closure even in ``U`` (IFE, the |U| form of FPA) the
+    side does not matter. Carving keeps ``apex_x``. Stress does not travel along straight
+    rays, so these piles are solved by the march (:func:`raypile.march`).
+
+    Parameters
+    ----------
+    closure : Closure
+        IFE, ``FPA(material, form="abs")``, or a subclass of :class:`~raypile.Closure`
+        with ``C(U)`` and ``dC(U)`` (and ``U_max`` if it is defined only for
+        ``|U| <= U_max``).
+    apex_x : float
+        The centreline of the pile as it was poured.
+    description : str
+    """
+
+    closure: Closure
+    apex_x: float = 0.0
+    description: str = ""
+
+    #: a non-linear history: its piles are solved by the march only
+    nonlinear = True
+
+    def __post_init__(self):
+        if not isinstance(self.closure, Closure):
+            raise InputTypeError(
+                "closure must be a raypile closure (IFE, FPA(..., form='abs'), or a subclass "
+                f"of rp.Closure), got {type(self.closure).__name__}."
+            )
+        object.__setattr__(self, "apex_x", real_scalar(self.apex_x, "apex_x"))
+        if not isinstance(self.description, str):
+            raise InputTypeError(
+                f"description must be a str, got {type(self.description).__name__}."
+            )
+        if not self.description:
+            object.__setattr__(
+                self,
+                "description",
+                f"normal pile, {self.closure!r}, poured at x = {self.apex_x:g}",
+            )
+
+    @classmethod
+    def normal(cls, closure: Closure, apex_x: float = 0.0) -> NonlinearHistory:
+        """A normal pile of ``closure`` poured above ``apex_x``."""
+        return cls(closure, apex_x)
+
+    @property
+    def material(self) -> Material:
+        return self.closure.material
+
+    @property
+    def interfaces(self) -> tuple:
+        """The centreline (where ``side`` changes), as for a band history."""
+        return (self.apex_x,)

@@ -16,6 +16,7 @@ import shapely
 from . import shapes
 from ._validate import (
     angle_deg,
+    choice,
     extent,
     integer,
     length,
@@ -39,8 +40,9 @@ from .errors import (
 )
 from .fabric import AREA_RTOL, FabricMap, as_polygon, fill_pinholes, polygon_parts
 from .green import Rays
-from .history import History
+from .history import History, NonlinearHistory
 from .loads import PointLoad, as_loads, load_response
+from .march import march
 from .material import Material
 from .medium import Medium
 from .stability import stability
@@ -52,6 +54,9 @@ __all__ = ["Pile"]
 
 #: relative tolerance (of the pile's size) for touching the parent outline and the base
 GEOMETRY_RTOL = 1e-9
+#: cells across the footprint of the march behind ``method="march"`` (the error estimate
+#: comes from half as many)
+MARCH_NX = 800
 
 
 def _free_edges(geom, xc, tol):
@@ -111,13 +116,21 @@ class Pile:
         parent=None,
         supports=(),
     ):
-        if not isinstance(history, (History, FabricMap)):
+        if not isinstance(history, (History, FabricMap, NonlinearHistory)):
             raise InputTypeError(
-                "history must be a raypile.History or a raypile.FabricMap, got "
+                "history must be a raypile.History, FabricMap or NonlinearHistory, got "
                 f"{type(history).__name__}."
             )
+        #: a non-linear closure: solved by the march (rays need a linear closure)
+        self.nonlinear = isinstance(history, NonlinearHistory)
         polygon = _check_geometry(polygon)
         supports = tuple(supports)
+        if supports and isinstance(history, NonlinearHistory):
+            raise HistoryError(
+                f"supports are not available for the non-linear closure {history.closure!r} "
+                "yet (the march carries rigid supports for linear fabric only); use a linear "
+                "closure (FPA, BCC, OSL) with supports."
+            )
         for i, sup in enumerate(supports):
             if not isinstance(sup, Support):
                 raise InputTypeError(
@@ -168,7 +181,12 @@ class Pile:
                 "its weight would have nowhere to go. Extend it down to y = 0."
             )
         self._check_admissible()
-        self._engine = self._balanced(self.polygon, "the pile")
+        #: marches of this pile, by grid (solved at the first query that needs one)
+        self._marches = {}
+        if self.nonlinear:
+            self._engine = None  # checked by the march (at the first stress query)
+        else:
+            self._engine = self._balanced(self.polygon, "the pile")
 
     def _balanced(self, geom, what):
         """The exact engine of the material in ``geom`` (checked: it carries its weight)."""
@@ -222,7 +240,10 @@ class Pile:
 
         Its flanks are at the angle of repose; base on ``y = 0``, apex at ``(apex_x, height)``.
         """
-        history = History.normal(closure, apex_x)
+        if isinstance(closure, Closure) and not closure.linear:
+            history = NonlinearHistory.normal(closure, apex_x)
+        else:
+            history = History.normal(closure, apex_x)
         parent = shapes._parent(history.interfaces[0], height, closure.material.c)
         tri = shapes.parent_triangle(*parent)
         pile = cls(tri, history, rho_g=rho_g, outline=tri, parent=parent)
@@ -285,7 +306,7 @@ class Pile:
         fabric on each side turns by ``t`` with it (on the right the principal axis goes
         from ``psi`` to ``psi - t`` from the vertical; mirrored on the left).
         """
-        if not isinstance(closure, OSL):
+        if not isinstance(closure, OSL) or not closure.linear:
             raise InputTypeError("Pile.tilted needs a linear closure (OSL, BCC, FPA).")
         m = closure.material
         alpha = angle_deg(alpha_deg, "alpha_deg", 0.0, m.phi_deg, hi_open=False)
@@ -366,7 +387,8 @@ class Pile:
         height = length(height, "height")
         if closure is None:
             closure = getattr(self, "_closure", None) or FPA(self.material)
-        if not isinstance(closure, OSL):
+        self._rays_only("pour")
+        if not isinstance(closure, OSL) or not closure.linear:
             raise InputTypeError("pour needs a linear closure (OSL, BCC, FPA).")
         if closure.material != self.material:
             raise InvalidInputError(
@@ -396,6 +418,7 @@ class Pile:
     def add(self, region, medium: Medium) -> Pile:
         """Add material of the fabric ``medium`` where ``region`` is not yet material
         (raining onto a pile, a layer, a shell)."""
+        self._rays_only("add")
         region = _check_geometry(region, "region")
         if not isinstance(medium, Medium):
             raise InputTypeError(f"medium must be a raypile.Medium, got {type(medium).__name__}.")
@@ -408,6 +431,7 @@ class Pile:
     def refabric(self, region, medium: Medium) -> Pile:
         """Give the grains inside ``region`` the fabric ``medium`` without moving them (a
         layer that slipped, Sec. 4)."""
+        self._rays_only("refabric")
         region = _check_geometry(region, "region")
         if not isinstance(medium, Medium):
             raise InputTypeError(f"medium must be a raypile.Medium, got {type(medium).__name__}.")
@@ -534,6 +558,7 @@ class Pile:
         line : shapely LineString
             Inside the pile (its ends may lie on the boundary).
         """
+        self._rays_only("traction")
         if not isinstance(line, shapely.LineString) or line.is_empty or line.length == 0:
             raise InputTypeError(
                 f"line must be a non-empty shapely LineString, got {type(line).__name__}."
@@ -661,9 +686,9 @@ class Pile:
         geom = shapes.terraced(*self._parent_geometry("terraced"), levels, bench)
         return self._carved(f"terraced(levels={levels!r}, bench={bench!r})", geom)
 
-    def stability(self, n: int = 150):
+    def stability(self, n: int = 150, *, method="auto"):
         """Yield function over the pile and a verdict (:class:`~raypile.stability.Stability`)."""
-        return stability(self, n)
+        return stability(self, n, method=method)
 
     def _check_admissible(self):
         holes = 0
@@ -680,6 +705,8 @@ class Pile:
                 "facing down, through which every downward ray would leave the material, so "
                 "it cannot stand under any history. Fill the hole (or split the pile there)."
             )
+        if self.nonlinear:
+            return  # no straight rays: the march checks where stress would leave
         p, q, n, band, media = self._free_faces()
         # a face parallel to a ray is admissible. Allow it to overhang by a tilt of 1e-9, or
         # by a sideways shift of its end of 1e-11 of the pile's size (near-duplicate
@@ -754,9 +781,20 @@ class Pile:
     def material(self):
         return self.history.material
 
+    def _rays_only(self, what):
+        """Refuse ``what`` on a pile of a non-linear closure (it needs the ray engine)."""
+        if self.nonlinear:
+            raise HistoryError(
+                f"{what} needs the exact ray engine, which needs a linear closure; this pile's "
+                f"closure {self.history.closure!r} is non-linear (solved by the march). Use "
+                "stress, base_stress, upsilon, psi, stability or base_force, or a linear "
+                "closure (FPA, BCC, OSL)."
+            )
+
     @property
     def fabric(self) -> FabricMap:
         """The fabric map: which medium holds where (a band history, mapped)."""
+        self._rays_only("a fabric map")
         if isinstance(self.history, FabricMap):
             return self.history
         return FabricMap.from_history(self.history, self.polygon)
@@ -786,7 +824,45 @@ class Pile:
         )
 
     # ------------------------------------------------------------------ stresses
-    def _stress(self, x, y):
+    def _method(self, method):
+        """The solver for ``method``: ``'auto'`` is the rays for a linear closure and the
+        march for a non-linear one."""
+        choice(method, "method", {"auto", "rays", "march"})
+        if method == "auto":
+            return "march" if self.nonlinear else "rays"
+        if method == "rays" and self.nonlinear:
+            raise HistoryError(
+                f"method='rays' needs a linear closure; {self.history.closure!r} is "
+                "non-linear, so stress does not travel along straight rays. Use "
+                "method='march' (or 'auto')."
+            )
+        return method
+
+    def march_solution(self, nx: int = MARCH_NX):
+        """The finite-volume march of this pile on ``nx`` cells (cached):
+        :class:`~raypile.march.MarchResult` (base and interior fields).
+
+        For a non-linear closure this is where a shape the closure cannot carry is refused
+        (:class:`~raypile.errors.InadmissibleShapeError`, naming the place)."""
+        nx = integer(nx, "nx (cells across the pile)", 8, 200_000)
+        if nx not in self._marches:
+            self._marches[nx] = march(self, nx=nx)
+        return self._marches[nx]
+
+    def _marched(self, x, y):
+        """Stress from the march at the default grid, with the error estimated from a
+        grid half as fine."""
+        fine = self.march_solution(MARCH_NX)
+        coarse = self.march_solution(MARCH_NX // 2)
+        if y is None:
+            a, b = fine.base_stress(x), coarse.base_stress(x)
+        else:
+            a, b = fine.stress(x, y), coarse.stress(x, y)
+        return Stress(a.szz, a.sxz, a.sxx, method="march", error=np.abs(a.szz - b.szz))
+
+    def _stress(self, x, y, method="rays"):
+        if method == "march":
+            return self._marched(x, y)
         if y is None:
             szz, sxz, sxx = self._engine.evaluate_base(x)
         else:
@@ -796,7 +872,7 @@ class Pile:
             szz, sxz, sxx = g * szz, g * sxz, g * sxx
         return Stress(szz, sxz, sxx)
 
-    def base_stress(self, x, *, sources=None, loads=()) -> Stress:
+    def base_stress(self, x, *, sources=None, loads=(), method="auto") -> Stress:
         """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
 
         ``szz`` is piecewise linear in ``x`` and may jump under the centreline of an
@@ -812,9 +888,23 @@ class Pile:
         loads : sequence of SurfaceLoad or AreaLoad, optional
             External loads superposed on the self-weight. Point loads put delta functions on
             the base, which have no value at a point: use :meth:`load_response` for them.
+        method : {"auto", "rays", "march"}
+            ``"rays"``: the exact ray engine (linear closures). ``"march"``: the
+            finite-volume march (any closure; cell averages on 800 cells, linear between
+            them, with ``.error`` estimated from 400 cells). ``"auto"``: rays if the closure
+            is linear, else the march. The result's ``.method`` says which ran.
         """
         x = real_array(x, "x")
+        method = self._method(method)
         loads = () if loads is None else as_loads(loads)
+        if method == "march":
+            if sources is not None or loads:
+                self._rays_only("base_stress(sources=..., loads=...)")
+                raise InvalidInputError(
+                    "sources and loads need method='rays' (the march solves the pile's own "
+                    "weight only)."
+                )
+            return self._stress(x, None, "march")
         if loads:
             if any(isinstance(ld, PointLoad) for ld in loads):
                 raise InvalidInputError(
@@ -834,7 +924,7 @@ class Pile:
         g = self.rho_g
         return Stress(g * szz, g * sxz, g * sxx)
 
-    def stress(self, x, y, *, loads=()) -> Stress:
+    def stress(self, x, y, *, loads=(), method="auto") -> Stress:
         """Stress at points ``(x, y)`` (broadcast); NaN for points outside the material.
 
         A point on the boundary between two regions gets the limit from below.
@@ -845,10 +935,17 @@ class Pile:
         loads : sequence of SurfaceLoad or AreaLoad, optional
             External loads superposed on the self-weight. A point load's rays are line
             deltas of stress, which have no value at a point: use :meth:`green` for them.
+        method : {"auto", "rays", "march"}
+            As for :meth:`base_stress`; the march interpolates its cell averages
+            bilinearly (``sxx`` from the closure at the point).
         """
         x = real_array(x, "x")
         y = real_array(y, "y")
+        method = self._method(method)
         loads = () if loads is None else as_loads(loads)
+        if loads and method == "march":
+            self._rays_only("stress(loads=...)")
+            raise InvalidInputError("loads need method='rays' (the march solves the self-weight).")
         if any(isinstance(ld, PointLoad) for ld in loads):
             raise InvalidInputError(
                 "a point load's rays are line deltas of stress inside the pile, which have no "
@@ -862,7 +959,7 @@ class Pile:
             ) from None
         inside = shapely.intersects_xy(self.polygon, x, y)
         xi, yi = x[inside], y[inside]  # only the points in the material are evaluated
-        st = self._stress(xi, yi)
+        st = self._stress(xi, yi, method)
         if loads:
             extra = self.load_response(*loads).stress(xi, yi)
             st = Stress(st.szz + extra.szz, st.sxz + extra.sxz, st.sxx + extra.sxx)
@@ -872,26 +969,31 @@ class Pile:
             out[inside] = a
             return out
 
-        return Stress(full(st.szz), full(st.sxz), full(st.sxx))
+        err = None if st.error is None else full(st.error)
+        return Stress(full(st.szz), full(st.sxz), full(st.sxx), st.method, err)
 
-    def upsilon(self, x, y):
+    def upsilon(self, x, y, *, method="auto"):
         """Coulomb yield function ``R/(P sin phi)`` at ``(x, y)``; ``> 1`` means slip."""
-        st = self.stress(x, y)
+        st = self.stress(x, y, method=method)
         return upsilon(st.szz, st.sxz, st.sxx, self.material.phi_deg)
 
-    def psi(self, x, y):
+    def psi(self, x, y, *, method="auto"):
         """Angle (degrees) of the major principal axis to the downward vertical."""
-        st = self.stress(x, y)
+        st = self.stress(x, y, method=method)
         return psi(st.szz, st.sxz, st.sxx)
 
     def base_breakpoints(self):
         """x positions on the base between which the base stress is exactly linear."""
+        self._rays_only("base_breakpoints")
         b = self._engine.base_breakpoints()
         minx, _, maxx, _ = self.polygon.bounds
         return b[(b >= minx - self._tol) & (b <= maxx + self._tol)]
 
-    def base_force(self):
-        """``(int szz dx, int sxz dx)`` over the base, integrated exactly piece by piece."""
+    def base_force(self, *, method="auto"):
+        """``(int szz dx, int sxz dx)`` over the base: integrated exactly piece by piece
+        (rays), or summed over the cells of the march (which conserves both)."""
+        if self._method(method) == "march":
+            return self.march_solution(MARCH_NX).force()
         fz, fx = self._engine.force()  # direct evaluation, not the table
         return self.rho_g * fz, self.rho_g * fx
 
@@ -908,10 +1010,12 @@ class Pile:
             Its ``base_stress(x)`` is the distributed part; point loads give delta forces
             (``delta_x``, ``delta_force``); ``force(x0, x1)`` integrates everything exactly.
         """
+        self._rays_only("load_response")
         return load_response(self, as_loads(loads))
 
     def green(self, x0, y0) -> Rays:
         """Rays of a unit point weight at ``(x0, y0)`` inside the pile (Fig. 5a)."""
+        self._rays_only("green")
         x0 = real_scalar(x0, "x0")
         y0 = real_scalar(y0, "y0")
         if not shapely.intersects_xy(self.polygon, x0, y0):

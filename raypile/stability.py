@@ -13,6 +13,7 @@ import shapely
 
 from ._validate import integer
 from .errors import InputTypeError
+from .stress import Stress
 from .strips import rings_of
 
 __all__ = ["Stability", "stability", "YIELD_TOL"]
@@ -20,6 +21,10 @@ __all__ = ["Stability", "stability", "YIELD_TOL"]
 #: Upsilon above 1 + YIELD_TOL counts as yield (the outer region of an OSL pile is at 1
 #: exactly; points sampled 1e-7 inside a free surface carry ~1e-9 rounding)
 YIELD_TOL = 1e-6
+#: for stresses from the march, Upsilon counts as yield only beyond 1 + MARCH_YIELD_TOL +
+#: its error estimate (the difference from the march on half as many cells): Upsilon is a
+#: ratio, and near the apex and the kinks of the stress the march resolves it to about 1e-2
+MARCH_YIELD_TOL = 0.02
 
 
 @dataclass(frozen=True)
@@ -52,10 +57,12 @@ class Stability:
     verdict: str
 
 
-def _surface_samples(pile, per_edge=25):
-    """Points just inside every boundary edge (the surface is where yield starts)."""
+def _surface_samples(pile, per_edge=25, eps=None):
+    """Points just inside every boundary edge (the surface is where yield starts), by
+    ``eps`` (default 1e-7 of the pile's size)."""
     minx, _, maxx, maxy = pile.polygon.bounds
-    eps = 1e-7 * max(maxx - minx, maxy)
+    if eps is None:
+        eps = 1e-7 * max(maxx - minx, maxy)
     pts = []
     for ring in rings_of(pile.polygon):
         a, b = ring[:-1], ring[1:]
@@ -72,11 +79,12 @@ def _surface_samples(pile, per_edge=25):
     return p[shapely.intersects_xy(pile.polygon, p[:, 0], p[:, 1])]
 
 
-def stability(pile, n=150) -> Stability:
+def stability(pile, n=150, *, method="auto") -> Stability:
     """Evaluate ``Upsilon`` on an ``n x n`` grid and just inside every free surface.
 
     ``n`` (an integer from 2 to 5000) sets the grid; the free surfaces are sampled in
-    any case, so even a coarse grid finds yield that starts at the surface.
+    any case, so even a coarse grid finds yield that starts at the surface. ``method`` is
+    passed to :meth:`Pile.stress` (``"auto"``: rays for a linear closure, else the march).
     """
     if not (hasattr(pile, "stress") and hasattr(pile, "polygon")):
         raise InputTypeError(f"stability needs a raypile.Pile, got {type(pile).__name__}.")
@@ -85,16 +93,43 @@ def stability(pile, n=150) -> Stability:
     gx, gy = np.meshgrid(np.linspace(minx, maxx, n), np.linspace(0.0, maxy, n))
     scale = pile.rho_g * max(maxy, 1e-300)
 
-    def ups_at(x, y):
-        st = pile.stress(x, y)
+    def ups_at(x, y, coarse=False):
+        if coarse:
+            from .pile import MARCH_NX  # noqa: PLC0415 (pile imports this module)
+
+            inside = shapely.intersects_xy(pile.polygon, x, y)
+            st = pile.march_solution(MARCH_NX // 2).stress(x, y)
+            st = Stress(*(np.where(inside, a, np.nan) for a in (st.szz, st.sxz, st.sxx)))
+        else:
+            st = pile.stress(x, y, method=method)
         u = st.upsilon(pile.material.phi_deg)
         # on a free surface the stress vanishes and its ratios are rounding noise; the
         # surface is sampled just inside instead
         return np.where(np.abs(st.P) > 1e-10 * scale, u, np.nan)
 
+    marched = _resolve(pile, method) == "march"
+    # the march resolves a free surface over a few cells: its surface samples lie three
+    # cells inside, and each value counts as yield only beyond its own error estimate
+    # (the difference from the march on half as many cells)
+    eps = 3.0 * pile.march_solution().dx if marched else None
+    surf = _surface_samples(pile, eps=eps)
     ups = ups_at(gx, gy)
-    surf = _surface_samples(pile)
+    tol = np.full(ups.size + len(surf), YIELD_TOL)
+    if marched:
+        # within two cells of the surface (and of a corner) the march has no resolved value
+        near = shapely.distance(pile.polygon.boundary, shapely.points(surf)) < 2.0 * eps / 3.0
+        surf = surf[~near]
+        grid_near = (
+            shapely.distance(pile.polygon.boundary, shapely.points(gx, gy)) < 2.0 * eps / 3.0
+        )
+        ups = np.where(grid_near, np.nan, ups)
+        tol = np.full(ups.size + len(surf), MARCH_YIELD_TOL)
     us = ups_at(surf[:, 0], surf[:, 1])
+    if marched:
+        coarse = np.concatenate([ups_at(gx, gy, coarse=True).ravel(), ups_at(*surf.T, coarse=True)])
+        fine = np.concatenate([ups.ravel(), us])
+        with np.errstate(invalid="ignore"):
+            tol = tol + np.nan_to_num(np.abs(fine - coarse), nan=0.0, posinf=0.0)
     allv = np.concatenate(
         [
             np.nan_to_num(ups.ravel(), nan=-1.0, posinf=np.inf),
@@ -105,14 +140,24 @@ def stability(pile, n=150) -> Stability:
     k = int(np.argmax(allv))
     umax = float(allv[k])
     inside = ~np.isnan(ups)
-    frac = float(np.mean(ups[inside] > 1 + YIELD_TOL)) if inside.any() else 0.0
-    stable = umax <= 1 + YIELD_TOL
+    beyond = allv > 1.0 + tol
+    grid_beyond = beyond[: ups.size].reshape(ups.shape)
+    frac = float(np.mean(grid_beyond[inside])) if inside.any() else 0.0
+    stable = not beyond.any()
+    if marched and not stable:  # the largest value that is beyond its error
+        k = int(np.argmax(np.where(beyond, allv, -np.inf)))
+        umax = float(allv[k])
     where = (float(allp[k, 0]), float(allp[k, 1]))
     if stable:
         verdict = (
             f"stable: Upsilon <= 1 everywhere (largest {umax:.4f} "
             f"near ({where[0]:.3g}, {where[1]:.3g}))"
         )
+        if marched:
+            verdict += (
+                f" within the march's resolution of Upsilon ({MARCH_YIELD_TOL:g} plus its "
+                "error estimate)"
+            )
     else:
         verdict = (
             f"yields: Upsilon reaches {umax:.4g} near ({where[0]:.3g}, {where[1]:.3g}); "
@@ -121,3 +166,9 @@ def stability(pile, n=150) -> Stability:
         if not math.isfinite(umax):
             verdict += " (the material is in tension there, which cohesionless grains cannot carry)"
     return Stability(stable, umax, where, frac, gx, gy, ups, verdict)
+
+
+def _resolve(pile, method):
+    """The solver ``pile.stress`` uses for ``method``."""
+    resolve = getattr(pile, "_method", None)
+    return resolve(method) if resolve is not None else "rays"

@@ -79,11 +79,20 @@ class Stress:
     szz, sxz, sxx : ndarray
         Vertical normal, shear and horizontal normal stress (units of ``rho_g`` times length;
         with the default ``rho_g = 1`` the scale is the weight of a unit column).
+    method : str
+        The solver that produced them: ``"rays"`` (the exact ray engine, to rounding) or
+        ``"march"`` (the finite-volume march, :func:`raypile.march`).
+    error : ndarray or None
+        For the march: the estimated discretisation error of ``szz`` at each point, the
+        difference from the same march on a grid half as fine (for a second-order scheme
+        about three times the actual error of the finer grid). ``None`` for the rays.
     """
 
     szz: np.ndarray
     sxz: np.ndarray
     sxx: np.ndarray
+    method: str = "rays"
+    error: np.ndarray | None = None
 
     @property
     def P(self):

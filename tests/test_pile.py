@@ -311,7 +311,7 @@ def test_bad_query_points_and_histories():
     with pytest.raises(rp.InputTypeError):
         pile.base_stress(["a"])
     with pytest.raises(rp.HistoryError, match="linear"):
-        rp.Pile.normal(rp.IFE(SAND), 1.0)
+        rp.Pile.normal(rp.IFE(SAND), 1.0).green(0.0, 0.5)
     with pytest.raises(rp.InvalidInputError):
         rp.Pile.normal(rp.FPA(SAND), -1.0)
     with pytest.raises(rp.InputTypeError):
