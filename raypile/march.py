@@ -255,13 +255,17 @@ class _ClosureLaw:
                 f"{self.name}: C(0) = {self.eta0:.4g} must be positive (sxx/szz where there is "
                 "no shear), or the two characteristics of an unsheared state lean the same way."
             )
-        out = []
+        out, sonic = [], []
         for sgn in (-1.0, 1.0):
             Us = sgn * np.linspace(0.0, self.cap, 4001)
             eta = self.tangent(Us, 1.0, clip=False)[0]
             bad = np.flatnonzero(~(eta >= SONIC_FLOOR * self.eta0))
             out.append(Us[bad[0] - 1] if bad.size else Us[-1])
+            bad = np.flatnonzero(~(eta > 0.0))
+            sonic.append(Us[bad[0]] if bad.size else np.inf * sgn)
         self.bounds = (float(out[0]), float(out[1]))
+        #: beyond these U (right of the centreline) both characteristics lean one way
+        self.sonic = (float(sonic[0]), float(sonic[1]))
 
     def speeds(self, U, side):
         eta, mu = self.tangent(U, side)
@@ -279,10 +283,11 @@ class _ClosureLaw:
         return out
 
     def flux(self, szz, sxz, side):
+        """``sxx`` of the closure, continued linearly (along its tangent) beyond the range
+        of the waves, so that the waves are exactly those of the flux marched."""
         U = self.reduced(szz, sxz)
-        C = np.asarray(self.closure.C(side * U), dtype=float)
-        eta0, mu0 = self.tangent(np.zeros_like(U), side)
-        return np.where(szz > 0.0, szz * C, eta0 * szz + mu0 * sxz), U
+        eta, mu = self.tangent(U, side)
+        return eta * szz + mu * sxz, U
 
     def step(self, n, szz, sxz):
         fx, U = self.flux(szz, sxz, self.side)
@@ -317,7 +322,7 @@ def _limiter(theta):
 #: of an IFE pile, a slip line) one of them would stand still, and waves sent the wrong
 #: way there grow into spikes. Only the split of each flux jump is affected: the scheme
 #: stays conservative for the closure's own flux
-SONIC_FLOOR = 0.05
+SONIC_FLOOR = 0.01
 
 #: interior fields are stored at most at this many levels
 _MAX_LEVELS = 1500
@@ -326,13 +331,16 @@ _MAX_LEVELS = 1500
 #: a cell's stress is significant (its U is not rounding noise) above this fraction of
 #: the largest vertical stress in its level
 _SIGNIFICANT = 1e-3
+#: the closure's domain is checked in cells at least this many cells inside the material
+INNER_CELLS = 3
 #: leaked fractions above this many cell widths (relative to the pile's width) refuse
 _LEAK_CELLS = 4.0
 
 
 class _Checker:
-    """What a non-linear march must not meet: states outside the closure's domain, loss of
-    hyperbolicity, stress leaving through a free surface. Raises naming the place."""
+    """What a non-linear march must not meet inside the material: states outside the
+    closure's domain, or beyond the range of its waves (near-sonic, or not hyperbolic);
+    stress leaving through a free surface. Raises naming the place."""
 
     def __init__(self, law, hist, pile, xm, levels, rho_g):
         self.law, self.xm, self.levels = law, xm, levels
@@ -347,10 +355,10 @@ class _Checker:
         if top <= 0.0:
             return
         # cells cut by a free surface (and their neighbours) hold a little weight and the
-        # shear their neighbours send them, so their U is noise: only cells two or more
-        # cells inside the material are checked
+        # shear their neighbours send them, so their U is noise: only cells INNER_CELLS or
+        # more cells inside the material are checked
         inner = full.copy()
-        for k in (1, 2):
+        for k in range(1, INNER_CELLS + 1):
             inner[k:] &= full[:-k]
             inner[:-k] &= full[k:]
         sig = (szz > _SIGNIFICANT * top) & inner
@@ -370,15 +378,26 @@ class _Checker:
                     f"domain |U| <= {umax:.4g} (no stress state of the closure exists "
                     "there: the grains would slip). Make the faces above that point gentler."
                 )
-        _, _, disc = self.law.speeds(U, self.law.side)
-        bad = sig & (disc < 0.0)
+        # beyond the range of the waves the march continues the closure along its tangent
+        # (so that the waves are exact): allowed only beside a free surface
+        lo, hi = self.law.bounds
+        side = self.law.side
+        bad = sig & np.where(side > 0, (U < lo) | (U > hi), (U > -lo) | (U < -hi))
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
+            eta, mu = self.law.tangent(U[k : k + 1], side[k : k + 1], clip=False)
+            disc = float(mu[0] ** 2 + 4.0 * eta[0])
+            what = (
+                f"loses hyperbolicity (C'^2 + 4 (C - U C') = {disc:.3g} < 0)"
+                if disc < 0
+                else f"has C - U C' = {float(eta[0]):.3g}, below {SONIC_FLOOR:g} of its value "
+                "at U = 0: both characteristics lean (nearly) the same way, so stress cannot "
+                "be marched down from the surface"
+            )
             raise InadmissibleShapeError(
-                f"{self.name} loses hyperbolicity at ({self.xm[k]:.4g}, {y:.4g}) "
-                f"(U = {U[k]:.4g}: C'^2 + 4 (C - U C') = {disc[k]:.3g} < 0), so stress "
-                "cannot be marched down from the surface there; the closure cannot carry "
-                "this shape."
+                f"{self.name} cannot carry this shape: at ({self.xm[k]:.4g}, {y:.4g}), "
+                f"U = sxz/szz = {U[k]:.4g}, where the closure {what}. Make the faces above "
+                "that point gentler."
             )
 
     def leak(self, leaked, where, dx):
