@@ -224,10 +224,11 @@ class _ClosureLaw:
         m = closure.material
         #: the closure's own domain (IFE: |U| <= tan phi), if it has one
         self.umax = float(getattr(closure, "U_max", np.inf))
-        # a Coulomb-admissible state has |U| <= tan phi (the horizontal plane does not
-        # slip); wave speeds are taken at most there, so nearly empty cells at a free
-        # surface (whose U is rounding noise) keep the Courant number bounded
-        self.cap = 0.95 * min(self.umax, m.tan_phi)
+        # wave speeds are taken at most at |U| = cap, so nearly empty cells at a free
+        # surface (whose U is rounding noise) keep the Courant number bounded: inside the
+        # closure's own domain, or (without one) up to twice tan phi, well beyond the
+        # Coulomb limit of the horizontal plane (|U| <= tan phi)
+        self.cap = 0.95 * self.umax if np.isfinite(self.umax) else 2.0 * m.tan_phi
         self._wave_range()
 
     @staticmethod
@@ -387,13 +388,20 @@ class _Checker:
             k = int(np.flatnonzero(bad)[0])
             eta, mu = self.law.tangent(U[k : k + 1], side[k : k + 1], clip=False)
             disc = float(mu[0] ** 2 + 4.0 * eta[0])
-            what = (
-                f"loses hyperbolicity (C'^2 + 4 (C - U C') = {disc:.3g} < 0)"
-                if disc < 0
-                else f"has C - U C' = {float(eta[0]):.3g}, below {SONIC_FLOOR:g} of its value "
-                "at U = 0: both characteristics lean (nearly) the same way, so stress cannot "
-                "be marched down from the surface"
-            )
+            if abs(U[k]) >= self.law.cap:
+                what = (
+                    f"is beyond the range |U| <= {self.law.cap:.4g} the march supports for it "
+                    f"(the horizontal plane itself slips beyond |U| = tan phi = "
+                    f"{self.law.closure.material.tan_phi:.4g})"
+                )
+            elif disc < 0:
+                what = f"loses hyperbolicity (C'^2 + 4 (C - U C') = {disc:.3g} < 0)"
+            else:
+                what = (
+                    f"has C - U C' = {float(eta[0]):.3g}, below {SONIC_FLOOR:g} of its value at "
+                    "U = 0: both characteristics lean (nearly) the same way, so stress cannot "
+                    "be marched down from the surface"
+                )
             raise InadmissibleShapeError(
                 f"{self.name} cannot carry this shape: at ({self.xm[k]:.4g}, {y:.4g}), "
                 f"U = sxz/szz = {U[k]:.4g}, where the closure {what}. Make the faces above "
