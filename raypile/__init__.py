@@ -35,7 +35,7 @@ from .errors import (
     WeightBalanceError,
 )
 from .green import Rays
-from .history import History
+from .history import History, NonlinearHistory
 from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .march import ConeMarchResult, MarchResult, march, march_cone
 from .material import Material
@@ -64,6 +64,7 @@ __all__ = [
     "TunnelLoad",
     "tunnel_load",
     "History",
+    "NonlinearHistory",
     "Pile",
     "normal_profile",
     "closed_form",

@@ -97,13 +97,17 @@ class InadmissibleShapeError(InvalidInputError):
         ``dx/dz`` of the offending ray (z pointing down).
     side : str
         ``'left'`` or ``'right'`` of the parent centreline.
+    where : tuple or None
+        For the march (non-linear closures): the point ``(x, y)`` where it met a state the
+        closure cannot carry.
     """
 
-    def __init__(self, message, *, edge=None, slope=None, side=None):
+    def __init__(self, message, *, edge=None, slope=None, side=None, where=None):
         super().__init__(message)
         self.edge = edge
         self.slope = slope
         self.side = side
+        self.where = where
 
 
 class ConvergenceError(RaypileError, ValueError, ArithmeticError):

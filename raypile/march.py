@@ -226,9 +226,9 @@ class _ClosureLaw:
         self.umax = float(getattr(closure, "U_max", np.inf))
         # wave speeds are taken at most at |U| = cap, so nearly empty cells at a free
         # surface (whose U is rounding noise) keep the Courant number bounded: inside the
-        # closure's own domain, or (without one) up to twice tan phi, well beyond the
+        # closure's own domain, or (without one) up to ten times tan phi, far beyond the
         # Coulomb limit of the horizontal plane (|U| <= tan phi)
-        self.cap = 0.95 * self.umax if np.isfinite(self.umax) else 2.0 * m.tan_phi
+        self.cap = 0.95 * self.umax if np.isfinite(self.umax) else 10.0 * m.tan_phi
         self._wave_range()
 
     @staticmethod
@@ -377,7 +377,8 @@ class _Checker:
                     f"{self.name} cannot carry this shape: at ({self.xm[k]:.4g}, {y:.4g}) the "
                     f"march reaches |U| = |sxz/szz| = {abs(U[k]):.4g}, beyond the closure's "
                     f"domain |U| <= {umax:.4g} (no stress state of the closure exists "
-                    "there: the grains would slip). Make the faces above that point gentler."
+                    "there: the grains would slip). Make the faces above that point gentler.",
+                    where=(float(self.xm[k]), y),
                 )
         # beyond the range of the waves the march continues the closure along its tangent
         # (so that the waves are exact): allowed only beside a free surface
@@ -405,7 +406,8 @@ class _Checker:
             raise InadmissibleShapeError(
                 f"{self.name} cannot carry this shape: at ({self.xm[k]:.4g}, {y:.4g}), "
                 f"U = sxz/szz = {U[k]:.4g}, where the closure {what}. Make the faces above "
-                "that point gentler."
+                "that point gentler.",
+                where=(float(self.xm[k]), y),
             )
 
     def leak(self, leaked, where, dx):
@@ -436,6 +438,7 @@ class _Checker:
             "not stand (a characteristic leaves through it). Make it gentler or keep the "
             "material beyond it.",
             edge=edge,
+            where=where,
         )
 
 
@@ -537,8 +540,18 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
 
     sub = lo + dx * (np.arange(nx * subsamples) + 0.5) / subsamples
     levels = ymax - dz * np.arange(nz + 1)
-    below = _column_material(rings_of(pile.polygon), sub, levels)
+    rings = rings_of(pile.polygon)
+    below = _column_material(rings, sub, levels)
     source = (below[:-1] - below[1:]).reshape(nz, nx, subsamples).mean(axis=2)  # per step
+    # the material length of a column is piecewise linear in x with kinks at the outline's
+    # vertices: the cells holding one are integrated on a 64 times finer sub-grid, so the
+    # march carries the weight to ~1e-9 of it even for thin piles
+    vx = np.concatenate([r[:, 0] for r in rings])
+    kinked = np.unique(np.clip(((vx - lo) / dx).astype(int), 0, nx - 1))
+    fine = 64 * subsamples
+    xs = lo + dx * (kinked[:, None] + (np.arange(fine)[None, :] + 0.5) / fine)
+    b = _column_material(rings, xs.ravel(), levels).reshape(nz + 1, kinked.size, fine)
+    source[:, kinked] = (b[:-1] - b[1:]).mean(axis=2)
     void = source <= 0.0  # cells with no material at that step
     full = source >= dz * (1.0 - 1e-9)  # cells all material at that step
     rho_g = pile.rho_g

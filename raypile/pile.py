@@ -851,14 +851,15 @@ class Pile:
 
     def _marched(self, x, y):
         """Stress from the march at the default grid, with the error estimated from a
-        grid half as fine."""
+        grid half as fine (twice the difference: an upper bound wherever the march
+        converges at least like dx^0.6, as it does even at jumps of the stress)."""
         fine = self.march_solution(MARCH_NX)
         coarse = self.march_solution(MARCH_NX // 2)
         if y is None:
             a, b = fine.base_stress(x), coarse.base_stress(x)
         else:
             a, b = fine.stress(x, y), coarse.stress(x, y)
-        return Stress(a.szz, a.sxz, a.sxx, method="march", error=np.abs(a.szz - b.szz))
+        return Stress(a.szz, a.sxz, a.sxx, method="march", error=2.0 * np.abs(a.szz - b.szz))
 
     def _stress(self, x, y, method="rays"):
         if method == "march":

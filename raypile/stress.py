@@ -83,9 +83,10 @@ class Stress:
         The solver that produced them: ``"rays"`` (the exact ray engine, to rounding) or
         ``"march"`` (the finite-volume march, :func:`raypile.march`).
     error : ndarray or None
-        For the march: the estimated discretisation error of ``szz`` at each point, the
-        difference from the same march on a grid half as fine (for a second-order scheme
-        about three times the actual error of the finer grid). ``None`` for the rays.
+        For the march: the estimated discretisation error of ``szz`` at each point, twice
+        the difference from the same march on a grid half as fine (an upper bound wherever
+        the march converges at least like ``dx**0.6``; where it converges at second order,
+        about six times the actual error). ``None`` for the rays.
     """
 
     szz: np.ndarray

@@ -1,0 +1,301 @@
+"""Non-linear closures (IFE, the |U| form of FPA, a user's C(U)) on the generalised march.
+
+Independent references: the IFE shooting solution of the RSF ODE (``normal_profile``), the
+exact ray engine (for closures that are linear, or coincide with a linear one), force
+balance, and the paper's statement about the one-sided pile under the |U| form.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from strategies import carved_polygons, closures
+
+import raypile as rp
+
+SAND = rp.Material(30)
+
+
+def _l1(a, b):
+    return float(np.sum(np.abs(a - b)) / np.sum(np.abs(b)))
+
+
+class UserOSL(rp.Closure):
+    """An OSL closure written as a user's closure: the march does not know it is linear."""
+
+    name = "user OSL"
+
+    def __init__(self, material, eta, mu):
+        super().__init__(material)
+        self.eta, self.mu = eta, mu
+
+    def C(self, U):
+        return self.eta + self.mu * np.asarray(U, dtype=float)
+
+    def dC(self, U):
+        return np.full_like(np.asarray(U, dtype=float), self.mu)
+
+
+# ----------------------------------------------------------------------------- IFE
+@pytest.mark.parametrize("phi", [15.0, 30.0, 45.0])
+def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
+    sand = rp.Material(phi)
+    ife = rp.IFE(sand)
+    pile = rp.Pile.normal(ife, height=1.0)
+    prof = rp.normal_profile(ife, np.linspace(0.0, 1.0, 4001))
+    errs = []
+    for nx in (200, 800):
+        r = pile.march_solution(nx)
+        exact = np.interp(np.abs(r.x) / sand.c, prof.S, prof.szz, right=0.0)
+        errs.append(_l1(r.szz, exact))
+        shear = np.sign(r.x) * np.interp(np.abs(r.x) / sand.c, prof.S, prof.szr, right=0.0)
+        assert np.sum(np.abs(r.sxz - shear)) / np.sum(exact) < 3 * errs[-1] + 1e-4
+    assert errs[1] < 2e-4  # the issue asks for 1e-3
+    assert errs[1] < errs[0] / 4  # converging (order ~1.4 in L1, limited at the surface)
+    # inside, on the level y = 0.4 (depth 0.6): sigma = rho g z s(S)
+    x = np.linspace(-0.55 * sand.c, 0.55 * sand.c, 201)
+    st_ = pile.stress(x, np.full_like(x, 0.4))
+    assert st_.method == "march"
+    exact = 0.6 * np.interp(np.abs(x) / (0.6 * sand.c), prof.S, prof.szz)
+    assert _l1(st_.szz, exact) < 5e-4
+    # IFE: every stress state the march returns is at incipient failure
+    ups = pile.upsilon(x, np.full_like(x, 0.4))
+    np.testing.assert_allclose(ups, 1.0, atol=1e-9)
+
+
+def test_ife_weight_is_carried():
+    pile = rp.Pile.normal(rp.IFE(SAND), height=1.0)
+    fz, fx = pile.base_force()
+    assert abs(fz / pile.weight - 1.0) < 1e-6
+    assert abs(fx) < 1e-9 * pile.weight
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    phi=st.floats(15.0, 45.0),
+    kind=st.sampled_from(["truncate", "crater", "flatten", "terraced"]),
+    t=st.floats(0.25, 0.8),
+)
+def test_carved_ife_piles_carry_their_weight(phi, kind, t):
+    pile = rp.Pile.normal(rp.IFE(rp.Material(phi)), height=1.0)
+    part = {
+        "truncate": lambda: pile.truncate(t),
+        "crater": lambda: pile.crater(0.5 * t, phi * t),
+        "flatten": lambda: pile.flatten(phi * t),
+        "terraced": lambda: pile.terraced([0.3 * t, 0.6 * t], 0.1 * pile.material.c * t),
+    }[kind]()
+    r = part.march_solution(400)
+    assert abs(r.force()[0] / part.weight - 1.0) < 1e-6
+    assert abs(r.force()[1]) < 1e-9 * part.weight
+    assert r.leaked < 1e-3
+    b = part.base_stress(np.linspace(*part.polygon.bounds[::2], 50))
+    assert b.method == "march" and np.all(np.isfinite(b.error))
+
+
+# ------------------------------------------------------------------ the |U| form of FPA
+@settings(max_examples=8, deadline=None)
+@given(
+    phi=st.floats(15.0, 45.0),
+    kind=st.sampled_from(["normal", "truncate", "flatten"]),
+    t=st.floats(0.3, 0.8),
+    height=st.floats(0.5, 2.0),
+    apex=st.floats(-1.0, 1.0),
+)
+def test_abs_form_agrees_with_fixed_axes_on_symmetric_piles(phi, kind, t, height, apex):
+    sand = rp.Material(phi)
+
+    def carve(p):
+        return {
+            "normal": lambda: p,
+            "truncate": lambda: p.truncate(t * height),
+            "flatten": lambda: p.flatten(phi * t),
+        }[kind]()
+
+    fixed = carve(rp.Pile.normal(rp.FPA(sand), height, apex))
+    absf = carve(rp.Pile.normal(rp.FPA(sand, form="abs"), height, apex))
+    r = absf.march_solution(800)
+    assert _l1(r.szz, fixed.base_stress(r.x).szz) < 1e-3  # against the exact rays
+    # and the very march of the fixed-axes media: everywhere the sign of the shear picks the
+    # medium the history gave (sign(sxz) = sign(x - apex))
+    lin = rp.march(fixed, nx=800)
+    assert _l1(r.szz, lin.szz) < 1e-12
+
+
+def test_the_forms_differ_under_a_crater():
+    """A symmetric pile, yet not equivalent: beside the crater's walls the shear changes
+    sign inside a half of the pile, and the |U| form switches medium there."""
+    fixed = rp.Pile.normal(rp.FPA(SAND)).crater(0.3, 12.0)
+    absf = rp.Pile.normal(rp.FPA(SAND, form="abs")).crater(0.3, 12.0)
+    r = absf.march_solution(800)
+    lin = rp.march(fixed, nx=800)
+    assert _l1(lin.szz, fixed.base_stress(lin.x).szz) < 1e-3
+    assert _l1(r.szz, lin.szz) > 5e-3  # five times the march's own error
+    y = r.levels[:, None] * np.ones_like(r.x)[None, :]
+    X = np.ones_like(r.levels)[:, None] * r.x[None, :]
+    wrong = (r.field_szz > 1e-3) & (np.sign(r.field_sxz) != np.sign(X)) & (np.abs(X) > 0.05)
+    assert wrong.any() and np.all(y[wrong] < 1.0)
+
+
+@pytest.mark.parametrize("phi", [20.0, 30.0, 40.0])
+def test_one_sided_pile_at_repose_stands_under_the_abs_form(phi):
+    """Sec. 4: with s_xx/s_zz = 1 - 2 tan(phi) |U| the one-sided pile of Fig. 10 stands with
+    its new face at beta = phi, and its stress is the normal pile's about its own apex."""
+    sand = rp.Material(phi)
+    c = sand.c
+    one = rp.Pile.normal(rp.FPA(sand, form="abs"), height=1.0).one_sided(phi)
+    ref = rp.Pile.normal(rp.FPA(sand), height=0.5, apex_x=-c / 2)
+    x = np.linspace(-c, 0.0, 401)
+    b = one.base_stress(x)
+    assert b.method == "march"
+    assert _l1(b.szz, ref.base_stress(x).szz) < 1e-3
+    X, Y = np.meshgrid(np.linspace(-c, 0, 41), np.linspace(0.02, 0.45, 23))
+    s1, s2 = one.stress(X, Y), ref.stress(X, Y)
+    both = ~np.isnan(s1.szz) & ~np.isnan(s2.szz)
+    assert _l1(s1.szz[both], s2.szz[both]) < 2e-3
+    assert _l1(s1.sxz[both], s2.sxz[both]) < 5e-3 * np.sum(np.abs(s2.szz[both])) / np.sum(
+        np.abs(s2.sxz[both])
+    )
+    assert one.stability(40).stable
+    # fixed principal axes: the same shape yields (beta_max < phi), or cannot stand at all
+    try:
+        fixed = rp.Pile.normal(rp.FPA(sand), height=1.0).one_sided(phi)
+    except rp.InadmissibleShapeError:
+        pass
+    else:
+        assert not fixed.stability(40).stable
+    # and the |U| form cannot go steeper than repose
+    assert not rp.Pile.normal(rp.FPA(sand, form="abs"), 1.0).one_sided(phi + 3).stability(40).stable
+
+
+def test_the_two_forms_differ_on_an_asymmetric_pile():
+    """Fig. 10c (beta = 15 deg): the two forms give different base stresses."""
+    fixed = rp.Pile.normal(rp.FPA(SAND)).one_sided(15)
+    absf = rp.Pile.normal(rp.FPA(SAND, form="abs")).one_sided(15)
+    x = np.linspace(*fixed.polygon.bounds[::2], 300)
+    assert _l1(absf.base_stress(x).szz, fixed.base_stress(x).szz) > 0.05
+    for p in (fixed, absf):
+        assert abs(p.base_force()[0] / p.weight - 1) < 1e-6
+
+
+def test_abs_form_closure_itself():
+    fa = rp.FPA(SAND, form="abs")
+    U = np.array([-0.3, -0.1, 0.0, 0.2])
+    np.testing.assert_allclose(fa.C(U), 1.0 - 2.0 * SAND.tan_phi * np.abs(U))
+    np.testing.assert_allclose(fa.dC(U), -2.0 * SAND.tan_phi * np.where(U >= 0, 1.0, -1.0))
+    assert not fa.linear and rp.FPA(SAND).linear
+    # on the right of a normal pile (U >= 0) it is the fixed-axes closure
+    prof_abs = rp.normal_profile(fa, np.linspace(0, 1, 11))
+    prof_fix = rp.normal_profile(rp.FPA(SAND), np.linspace(0, 1, 11))
+    np.testing.assert_allclose(prof_abs.szz, prof_fix.szz, atol=1e-9)
+
+
+# ------------------------------------------------------------ any closure, any pile
+@settings(max_examples=6, deadline=None)
+@given(st.data())
+def test_a_users_closure_on_carved_piles_matches_the_rays(data):
+    """A linear closure the march does not know is linear (the non-linear code path, with
+    the centreline's side rule) against the exact rays on random carved piles."""
+    closure = data.draw(closures())
+    height = data.draw(st.floats(0.5, 2.0))
+    apex = data.draw(st.floats(-1.0, 1.0))
+    poly = data.draw(carved_polygons(closure, height, apex))
+    rays = rp.Pile.normal(closure, height, apex).carve(poly)
+    user = rp.Pile.normal(UserOSL(closure.material, closure.eta, closure.mu), height, apex)
+    user = user.carve(poly)
+    assert user.nonlinear and not rays.nonlinear
+    try:
+        r = user.march_solution(800)
+    except rp.InadmissibleShapeError as exc:
+        # the march supports |U| <= 10 tan(phi) for a closure without a domain; the rays
+        # show the refusal is right: the exact stress goes beyond that next to the point
+        assert "beyond the range" in str(exc)
+        x, y = exc.where
+        d = 0.02 * height
+        X, Y = np.meshgrid(np.linspace(x - d, x + d, 41), np.linspace(y - d, y + d, 41))
+        s = rays.stress(X, Y)
+        assert np.nanmax(np.abs(s.sxz / s.szz)) > 5.0 * closure.material.tan_phi
+        return
+    lin = rp.march(rays, nx=800)
+    assert _l1(r.szz, lin.szz) < 1e-9  # the same scheme on the same waves
+    minx, _, maxx, _ = rays.polygon.bounds
+    if rays.height > 0.2 * height and rays.area > 0.1 * rays.height * (maxx - minx):
+        assert _l1(r.szz, rays.base_stress(r.x).szz) < 3e-3
+    assert abs(r.force()[0] / rays.weight - 1) < 1e-6
+
+
+# -------------------------------------------------------------- linear closures
+@pytest.mark.parametrize(
+    "build",
+    [
+        lambda f: rp.Pile.normal(f).truncate(0.5),
+        lambda f: rp.Pile.normal(f).crater(0.4, 15),
+        lambda f: rp.Pile.normal(f).one_sided(19),
+        lambda f: rp.Pile.normal(f).asymmetric(30, 12),
+    ],
+    ids=["truncated", "crater", "one-sided", "fig11"],
+)
+def test_method_march_reproduces_the_rays_on_carved_piles(build):
+    pile = build(rp.FPA(SAND))
+    x = np.linspace(*pile.polygon.bounds[::2], 1001)
+    m = pile.base_stress(x, method="march")
+    r = pile.base_stress(x)
+    assert r.method == "rays" and r.error is None and m.method == "march"
+    assert _l1(m.szz, r.szz) < 1e-3
+    # the error estimate is honest: no smaller than the actual error (in L1)
+    assert np.sum(m.error) >= np.sum(np.abs(m.szz - r.szz))
+    X, Y = np.meshgrid(np.linspace(*pile.polygon.bounds[::2], 60), np.linspace(0.01, 0.4, 20))
+    a, b = pile.stress(X, Y, method="march"), pile.stress(X, Y)
+    ok = ~np.isnan(b.szz)
+    assert _l1(a.szz[ok], b.szz[ok]) < 3e-3
+
+
+def test_method_march_reproduces_the_rays_on_fabric_maps():
+    f = rp.FPA(SAND)
+    for pile in (rp.Pile.normal(f).pour(1.5, 0.8), rp.Pile.normal(f).pour(0.8, 1.0).pour(1.6, 1.0)):
+        errs = [
+            _l1(r.szz, pile.base_stress(r.x).szz) for r in map(pile.march_solution, (400, 1600))
+        ]
+        # cells take the medium at their centre, so inclined interfaces converge like dx
+        assert errs[1] < 1e-3 and errs[1] < errs[0] / 2.5
+
+
+def test_march_converges_at_second_order_where_the_stress_is_smooth():
+    for pile in (rp.Pile.normal(rp.FPA(SAND)), rp.Pile.normal(rp.OSL(SAND, eta=0.7)).truncate(0.6)):
+        kinks = pile.base_breakpoints()
+        errs = []
+        for nx in (400, 1600):
+            r = pile.march_solution(nx)
+            far = np.min(np.abs(r.x[:, None] - kinks[None, :]), axis=1) > 0.1
+            exact = pile.base_stress(r.x).szz
+            errs.append(np.sum(np.abs(r.szz - exact)[far]) / np.sum(np.abs(exact[far])))
+        assert errs[1] < errs[0] / 2 ** (2 * 1.8)  # observed order >= 1.8
+
+
+def test_method_auto_picks_the_solver():
+    lin = rp.Pile.normal(rp.FPA(SAND))
+    non = rp.Pile.normal(rp.IFE(SAND))
+    assert lin.stress([0.0], [0.5]).method == "rays"
+    assert non.stress([0.0], [0.5]).method == "march"
+    assert lin.base_stress([0.0], method="march").method == "march"
+    assert non.nonlinear and isinstance(non.history, rp.NonlinearHistory)
+    assert not lin.nonlinear
+    with pytest.raises(rp.HistoryError, match="method='march'"):
+        non.stress([0.0], [0.5], method="rays")
+    with pytest.raises(rp.HistoryError, match="fabric"):
+        _ = non.fabric
+    # carving keeps the closure and the centreline
+    part = non.truncate(0.5)
+    assert part.history.closure is non.history.closure and part.history.apex_x == 0.0
+
+
+def test_shapes_a_closure_cannot_carry_are_refused_naming_the_place():
+    with pytest.raises(rp.InadmissibleShapeError, match=r"at \(-?[0-9.]+, [0-9.]+\)"):
+        rp.Pile.normal(rp.IFE(SAND)).one_sided(35).base_stress([-0.5])
+    with pytest.raises(rp.InadmissibleShapeError, match="free surface from") as info:
+        rp.Pile.normal(rp.FPA(SAND, form="abs")).one_sided(75).base_stress([-0.5])
+    assert info.value.edge is not None
+    # an IFE pile at repose on one side stands: it is the normal IFE pile about its apex
+    one = rp.Pile.normal(rp.IFE(SAND)).one_sided(30)
+    ref = rp.Pile.normal(rp.IFE(SAND), height=0.5, apex_x=-SAND.c / 2)
+    x = np.linspace(-SAND.c, 0, 301)
+    assert _l1(one.base_stress(x).szz, ref.base_stress(x).szz) < 1e-3
