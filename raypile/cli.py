@@ -322,7 +322,7 @@ def pile_from_ops(ops, sand, *, rho_g=1.0):
 
 def _base_pile(args, poly, sand):
     """The pile of ``raypile base POLYGON``: carved from a normal pile, or bin-filled."""
-    from . import BCC, FPA, OSL, Pile
+    from . import BCC, FPA, IFE, OSL, Pile
     from .errors import InvalidInputError
 
     if args.history == "bin":
@@ -354,7 +354,12 @@ def _base_pile(args, poly, sand):
                     f"--eta {args.eta:g} does not apply to --closure {name}, whose eta is fixed "
                     "by the angle of repose; use --closure OSL to choose eta."
                 )
-            closure = {"FPA": FPA, "BCC": BCC}[name](sand)
+            closure = {
+                "FPA": FPA,
+                "BCC": BCC,
+                "IFE": IFE,
+                "FPA-abs": lambda m: FPA(m, form="abs"),
+            }[name](sand)
         apex_x = 0.0 if args.apex_x is None else args.apex_x
         xy = np.asarray(__import__("shapely").get_coordinates(poly))
         height = args.height
@@ -382,12 +387,15 @@ def _base_output(args, pile, points):
             raise InvalidInputError(f"--x must be finite numbers, got {args.x!r}.")
     else:
         minx, _, maxx, _ = pile.polygon.bounds
-        x = np.unique(np.concatenate([np.linspace(minx, maxx, points), pile.base_breakpoints()]))
+        x = np.linspace(minx, maxx, points)
+        if not pile.nonlinear:  # the march has cell averages, not exact breakpoints
+            x = np.unique(np.concatenate([x, pile.base_breakpoints()]))
     st = pile.base_stress(x)
     fz, fx = pile.base_force()
     supports = [pile.support_force(i) for i in range(len(pile.supports))]
     carried = fz + sum(f[1] for f in supports)
-    if not math.isclose(carried, pile.weight, rel_tol=1e-9, abs_tol=0.0):
+    rtol = 1e-6 if pile.nonlinear else 1e-9
+    if not math.isclose(carried, pile.weight, rel_tol=rtol, abs_tol=0.0):
         raise InvalidInputError(
             f"internal check failed: base and supports carry {carried} != weight {pile.weight}."
         )
@@ -399,7 +407,10 @@ def _base_output(args, pile, points):
         "weight": pile.weight,
         "base_force": fz,
         "history": pile.history.description,
+        "method": st.method,
     }
+    if st.error is not None:
+        table["error"] = st.error.tolist()
     if supports:
         table["support_forces"] = [{"Fx": a, "Fz": b} for a, b in supports]
     fmt = args.format or ("json" if args.out and args.out.endswith(".json") else "csv")
@@ -410,6 +421,11 @@ def _base_output(args, pile, points):
         buf.write(
             f"# {pile.history.description}; weight {pile.weight:.10g}, base force {fz:.10g}\n"
         )
+        if st.error is not None:
+            buf.write(
+                f"# solved by the finite-volume march; estimated error of szz up to "
+                f"{float(np.max(st.error)):.3g}\n"
+            )
         for i, (a, b) in enumerate(supports):
             buf.write(f"# support {i}: Fx {a:.10g}, Fz {b:.10g}\n")
         w = csv.writer(buf, lineterminator="\n")
@@ -495,9 +511,10 @@ def main(argv=None) -> int:
     )
     b.add_argument(
         "--closure",
-        choices=["FPA", "BCC", "OSL"],
+        choices=["FPA", "BCC", "OSL", "IFE", "FPA-abs"],
         default=None,
-        help="closure of the normal parent pile (default FPA)",
+        help="closure of the normal parent pile (default FPA; IFE and FPA-abs, the |U| form "
+        "of FPA, are non-linear and solved by the finite-volume march)",
     )
     b.add_argument("--phi", type=float, default=30.0, help="angle of repose, degrees")
     b.add_argument(

@@ -77,8 +77,9 @@ def plot_base_stress(ax, pile, x=None, components=("szz", "sxz"), n=2001, **kw):
         minx, _, maxx, _ = pile.polygon.bounds
         pad = 0.05 * (maxx - minx)
         x = np.linspace(minx - pad, maxx + pad, n)
-        b = pile.base_breakpoints()
-        x = np.sort(np.concatenate([x, b - 1e-9 * (maxx - minx), b + 1e-9 * (maxx - minx)]))
+        if not getattr(pile, "nonlinear", False):  # the march has no exact breakpoints
+            b = pile.base_breakpoints()
+            x = np.sort(np.concatenate([x, b - 1e-9 * (maxx - minx), b + 1e-9 * (maxx - minx)]))
     st = pile.base_stress(x)
     names = {"szz": r"$\sigma_{zz}$", "sxz": r"$\sigma_{xz}$", "sxx": r"$\sigma_{xx}$"}
     for comp in components:

@@ -299,3 +299,25 @@ def test_shapes_a_closure_cannot_carry_are_refused_naming_the_place():
     ref = rp.Pile.normal(rp.IFE(SAND), height=0.5, apex_x=-SAND.c / 2)
     x = np.linspace(-SAND.c, 0, 301)
     assert _l1(one.base_stress(x).szz, ref.base_stress(x).szz) < 1e-3
+
+
+def test_cli_base_with_a_non_linear_closure(tmp_path, capsys):
+    import json
+
+    from raypile.cli import main
+
+    poly = "POLYGON ((-1.7 0, 1.7 0, 0.5 0.5, -0.5 0.5, -1.7 0))"
+    out = tmp_path / "ife.json"
+    assert main(["base", poly, "--closure", "IFE", "--points", "41", "--out", str(out)]) == 0
+    table = json.loads(out.read_text())
+    assert table["method"] == "march" and len(table["error"]) == 41
+    from shapely import wkt
+
+    pile = rp.Pile.normal(rp.IFE(SAND), height=1.7 * SAND.tan_phi).carve(wkt.loads(poly))
+    np.testing.assert_allclose(table["szz"], pile.base_stress(table["x"]).szz, atol=1e-12)
+    assert abs(table["base_force"] / table["weight"] - 1) < 1e-6
+    # steeper than repose: refused in one line, naming the point
+    steep = "POLYGON ((-1.7 0, 1.7 0, 0.5 0.7, -0.5 0.7, -1.7 0))"
+    assert main(["base", steep, "--closure", "IFE"]) != 0
+    err = capsys.readouterr().err
+    assert "IFE cannot carry this shape: at (" in err and err.count("\n") == 1
