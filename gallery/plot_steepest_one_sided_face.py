@@ -33,7 +33,7 @@ for beta in betas:
 fig, ax = plt.subplots(figsize=(8, 5), constrained_layout=True)
 ax.plot(betas, fixed, "o-", label="fixed principal axes (rays)")
 ax.plot(betas, absf, "s--", label=r"$s_{xx}/s_{zz} = 1 - 2\tan\phi\,|U|$ (march)")
-ax.fill_between(betas, 1.0, 1.0 + 0.02, color="0.85", label="march's resolution of Υ")
+ax.fill_between(betas, 1.0, 1.0 + 0.03, color="0.85", label="march's resolution of Υ")
 ax.axhline(1.0, color="k", lw=0.8)
 ax.axvline(rp.beta_max(30), color="C0", ls=":", label=rf"$\beta_{{max}}$ = {rp.beta_max(30):.1f}°")
 ax.axvline(30.0, color="C1", ls=":", label=r"$\beta = \phi$ = 30°")

@@ -23,7 +23,7 @@ from .errors import (
 from .material import Material
 from .medium import Interface, Medium
 
-__all__ = ["Closure", "IFE", "OSL", "BCC", "FPA"]
+__all__ = ["Closure", "IFE", "OSL", "BCC", "FPA", "check_closure"]
 
 
 def _material(material):
@@ -286,3 +286,92 @@ class FPA(OSL):
 
 IFE.U_max = property(lambda self: self.material.tan_phi)
 IFE.U_max.__doc__ = "Largest |U| for which the IFE closure is defined (tan phi)."
+
+
+def check_closure(closure):
+    """Check a closure before a march uses it: ``C`` and ``dC`` give finite real arrays of
+    the shape of ``U``, ``dC`` is the derivative of ``C`` (one-sided at kinks), ``C(0)``
+    lies within the Rankine bounds, and ``U_max`` (if any) is a positive number.
+
+    Raises
+    ------
+    InputTypeError, InvalidInputError, CoulombBoundsError
+        Naming what is wrong with the closure and how to fix it.
+    """
+    name = getattr(closure, "name", type(closure).__name__)
+    if not isinstance(closure, Closure):
+        raise InputTypeError(
+            f"closure must be a raypile closure (a subclass of rp.Closure), got "
+            f"{type(closure).__name__}."
+        )
+    if not isinstance(getattr(closure, "material", None), Material):
+        raise InputTypeError(
+            f"the closure {type(closure).__name__} has no material: call "
+            "super().__init__(material) in its __init__."
+        )
+    m = closure.material
+    umax = getattr(closure, "U_max", math.inf)
+    if isinstance(umax, bool) or not isinstance(umax, (int, float, np.floating, np.integer)):
+        raise InputTypeError(f"{name}: U_max must be a number (or absent), got {umax!r:.40}.")
+    umax = float(umax)
+    if math.isnan(umax) or umax <= 0.0:
+        raise InvalidInputError(
+            f"{name}: U_max = {umax!r} must be positive (the closure is defined for "
+            "|U| <= U_max); leave it out if C(U) is defined for every U."
+        )
+    cap = 0.9 * umax if math.isfinite(umax) else 2.0 * m.tan_phi
+    U = np.linspace(-cap, cap, 41)
+
+    def call(f, what, u):
+        try:
+            with np.errstate(all="ignore"):
+                out = f(u)
+        except NotImplementedError:
+            raise InputTypeError(
+                f"{name} does not define {what}(U); a closure needs both C(U) and dC(U)."
+            ) from None
+        except Exception as exc:  # a user's closure may fail in any way: say where
+            raise InvalidInputError(
+                f"{name}.{what}(U) failed on an array of U ({type(exc).__name__}: {exc}); "
+                f"{what} must accept a numpy array and work element by element."
+            ) from None
+        arr = np.asarray(out)
+        if arr.dtype.kind not in "fiu":
+            raise InvalidInputError(
+                f"{name}.{what}(U) must return real numbers, got dtype {arr.dtype}."
+            )
+        if arr.shape != np.shape(u):
+            raise InvalidInputError(
+                f"{name}.{what}(U) returned shape {arr.shape} for U of shape {np.shape(u)}; it "
+                "must work element by element."
+            )
+        arr = arr.astype(float)
+        if not np.all(np.isfinite(arr)):
+            k = int(np.flatnonzero(~np.isfinite(arr))[0])
+            raise InvalidInputError(
+                f"{name}.{what}(U) is not finite at U = {float(np.ravel(u)[k]):.4g} "
+                f"({float(arr.ravel()[k])!r}), inside the range |U| <= {cap:.4g} a pile needs."
+            )
+        return arr
+
+    C = call(closure.C, "C", U)
+    dC = call(closure.dC, "dC", U)
+    c0 = float(call(closure.C, "C", np.zeros(1))[0])
+    if not (m.eta_min * (1 - 1e-9) <= c0 <= m.eta_max * (1 + 1e-9)):
+        raise CoulombBoundsError(
+            f"{name}: C(0) = {c0:.6g} (s_xx/s_zz where there is no shear) violates the Coulomb "
+            f"bounds for phi = {m.phi_deg:g} deg: need {m.eta_min:.6g} <= C(0) <= "
+            f"{m.eta_max:.6g} (Rankine's coefficients)."
+        )
+    h = 1e-6 * cap
+    right = (call(closure.C, "C", U + h) - C) / h
+    left = (C - call(closure.C, "C", U - h)) / h
+    tol = 1e-3 * (1.0 + np.abs(dC))
+    bad = (np.abs(right - dC) > tol) & (np.abs(left - dC) > tol)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise InvalidInputError(
+            f"{name}.dC(U) is not the derivative of C(U): at U = {U[k]:.4g}, dC = {dC[k]:.6g} "
+            f"but the slope of C is {0.5 * (left[k] + right[k]):.6g}. Fix dC."
+        )
+    return closure

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import real_array, real_scalar
-from .closure import Closure
+from .closure import OSL, Closure, check_closure
 from .errors import HistoryError, InputTypeError
 from .material import Material
 from .medium import Interface, Medium
@@ -93,6 +93,19 @@ class History:
                 "rp.NonlinearHistory.normal (rp.Pile.normal does so for you), whose piles "
                 "are solved by the march."
             )
+        if not isinstance(closure, OSL):
+            raise InputTypeError(
+                f"{type(closure).__name__} says it is linear but is not an OSL closure (which "
+                "provides left_medium and right_medium); subclass rp.OSL, or set "
+                "linear = False to have its piles solved by the march."
+            )
+        U = np.linspace(-closure.material.tan_phi, closure.material.tan_phi, 9)
+        if not np.allclose(closure.C(U), closure.eta + closure.mu * U, rtol=1e-12, atol=1e-12):
+            raise HistoryError(
+                f"{type(closure).__name__} overrides C(U), which is no longer eta + mu U, yet "
+                "says it is linear: the rays would use eta and mu and ignore it. Set "
+                "linear = False (the march then solves its piles)."
+            )
         apex_x = real_scalar(apex_x, "apex_x")
         return cls(
             (closure.left_medium, closure.right_medium),
@@ -156,6 +169,7 @@ class NonlinearHistory:
                 "closure must be a raypile closure (IFE, FPA(..., form='abs'), or a subclass "
                 f"of rp.Closure), got {type(self.closure).__name__}."
             )
+        check_closure(self.closure)
         object.__setattr__(self, "apex_x", real_scalar(self.apex_x, "apex_x"))
         if not isinstance(self.description, str):
             raise InputTypeError(

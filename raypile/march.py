@@ -22,7 +22,12 @@ import shapely
 
 from ._validate import integer, real_array, real_scalar
 from .closure import Closure
-from .errors import InadmissibleShapeError, InputTypeError, InvalidInputError
+from .errors import (
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidInputError,
+    SupportedRangeError,
+)
 from .fabric import FabricMap
 from .secondary import as_secondary
 from .strips import rings_of
@@ -228,7 +233,7 @@ class _ClosureLaw:
         # surface (whose U is rounding noise) keep the Courant number bounded: inside the
         # closure's own domain, or (without one) up to ten times tan phi, far beyond the
         # Coulomb limit of the horizontal plane (|U| <= tan phi)
-        self.cap = 0.95 * self.umax if np.isfinite(self.umax) else 10.0 * m.tan_phi
+        self.cap = (1.0 - 1e-9) * self.umax if np.isfinite(self.umax) else 10.0 * m.tan_phi
         self._wave_range()
 
     @staticmethod
@@ -246,9 +251,12 @@ class _ClosureLaw:
         return C - U * mu, mu
 
     def _wave_range(self):
-        """``(lo, hi)``: on the right of the centreline the waves are taken at ``U`` in
-        ``[lo, hi]`` (mirrored on the left): within the cap, and where the tangent ``eta``
-        stays above the sonic floor (the range that holds the pile's interior)."""
+        """``(lo, hi)``: on the right of the centreline the closure is marched as it is for
+        ``U`` in ``[lo, hi]`` (mirrored on the left): within the cap, and where its tangent
+        ``eta = C - U C'`` is positive, so that the two characteristics lean to opposite
+        sides (the range that holds a pile's interior; beyond it the march continues the
+        closure along its tangent, which only the partly filled cells at a free surface
+        need)."""
         self.bounds = (-self.cap, self.cap)
         self.eta0 = float(self.tangent(np.zeros(1), 1.0, clip=False)[0][0])
         if not self.eta0 > 0.0:
@@ -256,17 +264,13 @@ class _ClosureLaw:
                 f"{self.name}: C(0) = {self.eta0:.4g} must be positive (sxx/szz where there is "
                 "no shear), or the two characteristics of an unsheared state lean the same way."
             )
-        out, sonic = [], []
+        out = []
         for sgn in (-1.0, 1.0):
-            Us = sgn * np.linspace(0.0, self.cap, 4001)
+            Us = sgn * np.linspace(0.0, self.cap, 8001)
             eta = self.tangent(Us, 1.0, clip=False)[0]
-            bad = np.flatnonzero(~(eta >= SONIC_FLOOR * self.eta0))
+            bad = np.flatnonzero(~(eta > 0.0))  # beyond: both characteristics lean one way
             out.append(Us[bad[0] - 1] if bad.size else Us[-1])
-            bad = np.flatnonzero(~(eta > 0.0))
-            sonic.append(Us[bad[0]] if bad.size else np.inf * sgn)
         self.bounds = (float(out[0]), float(out[1]))
-        #: beyond these U (right of the centreline) both characteristics lean one way
-        self.sonic = (float(sonic[0]), float(sonic[1]))
 
     def speeds(self, U, side):
         eta, mu = self.tangent(U, side)
@@ -318,12 +322,18 @@ def _limiter(theta):
 
 
 #: the wave speeds of a non-linear closure are those of a tangent medium whose ``eta`` is
-#: at least this fraction of its value at ``U = 0``: the two characteristics then point to
-#: opposite sides, as they do inside a pile; where ``C - U C'`` vanishes (the free surface
-#: of an IFE pile, a slip line) one of them would stand still, and waves sent the wrong
-#: way there grow into spikes. Only the split of each flux jump is affected: the scheme
-#: stays conservative for the closure's own flux
+#: at least this fraction of its value at ``U = 0``: where ``C - U C'`` vanishes (the free
+#: surface of an IFE pile, a slip line) one characteristic stands still, and waves sent the
+#: wrong way there grow into spikes. Only the split of each flux jump into waves is
+#: affected: the scheme stays conservative for the closure's own flux
 SONIC_FLOOR = 0.01
+
+#: inside the material, a cell may pass the end of the wave range (the sonic point, where
+#: ``C - U C'`` vanishes) by this fraction of it before the march refuses: the free surface
+#: of an IFE pile lies at the sonic point, and at small phi the interior comes within 2%
+#: of it, so the scheme's own overshoot reaches it (the closure, continued along its
+#: tangent there, differs from C by less than 1e-4 of it)
+SONIC_SLACK = 0.03
 
 #: interior fields are stored at most at this many levels
 _MAX_LEVELS = 1500
@@ -332,6 +342,10 @@ _MAX_LEVELS = 1500
 #: a cell's stress is significant (its U is not rounding noise) above this fraction of
 #: the largest vertical stress in its level
 _SIGNIFICANT = 1e-3
+#: the march refuses to take more cell updates than this (about a minute)
+MAX_CELL_STEPS = 1e8
+#: the base of a non-linear march must carry the weight to this fraction of it
+MARCH_WEIGHT_RTOL = 1e-6
 #: the closure's domain is checked in cells at least this many cells inside the material
 INNER_CELLS = 3
 #: leaked fractions above this many cell widths (relative to the pile's width) refuse
@@ -383,6 +397,7 @@ class _Checker:
         # beyond the range of the waves the march continues the closure along its tangent
         # (so that the waves are exact): allowed only beside a free surface
         lo, hi = self.law.bounds
+        lo, hi = lo * (1.0 + SONIC_SLACK), hi * (1.0 + SONIC_SLACK)
         side = self.law.side
         bad = sig & np.where(side > 0, (U < lo) | (U > hi), (U > -lo) | (U < -hi))
         if bad.any():
@@ -399,9 +414,8 @@ class _Checker:
                 what = f"loses hyperbolicity (C'^2 + 4 (C - U C') = {disc:.3g} < 0)"
             else:
                 what = (
-                    f"has C - U C' = {float(eta[0]):.3g}, below {SONIC_FLOOR:g} of its value at "
-                    "U = 0: both characteristics lean (nearly) the same way, so stress cannot "
-                    "be marched down from the surface"
+                    f"has C - U C' = {float(eta[0]):.3g} <= 0: both characteristics lean the "
+                    "same way, so stress cannot be marched down from the surface"
                 )
             raise InadmissibleShapeError(
                 f"{self.name} cannot carry this shape: at ({self.xm[k]:.4g}, {y:.4g}), "
@@ -409,6 +423,23 @@ class _Checker:
                 "that point gentler.",
                 where=(float(self.xm[k]), y),
             )
+
+    def balance(self, fz, fx, weight, where, nx):
+        """The base must carry the weight with no net shear: stress that flows out of the
+        grid's sides (past a face that cannot stand) is lost to it."""
+        if abs(fz - weight) <= MARCH_WEIGHT_RTOL * weight and abs(fx) <= MARCH_WEIGHT_RTOL * weight:
+            return
+        near = (
+            f" (it first left the material near ({where[0]:.4g}, {where[1]:.4g}))" if where else ""
+        )
+        raise InadmissibleShapeError(
+            f"{self.name} cannot carry this shape: the march's base carries {fz / weight:.6g} "
+            f"of the weight with a net shear of {fx / weight:.3g} of it, so stress left the "
+            f"material through a free face{near}: a face steeper than the closure's "
+            "characteristics cannot stand. If the pile has parts only a few cells wide, march "
+            f"on more cells (now {nx}: rp.march(pile, nx=...) or pile.march_nx).",
+            where=where,
+        )
 
     def leak(self, leaked, where, dx):
         if leaked <= _LEAK_CELLS * dx / self.width:
@@ -515,6 +546,8 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
     nx = integer(nx, "nx (cells across the pile)", 8, 200_000)
     cfl = _courant(cfl, 1.0, "the f-wave scheme", 0.9)
     subsamples = integer(subsamples, "subsamples", 1, 64)
+    if not isinstance(keep, (bool, np.bool_)):
+        raise InputTypeError(f"keep must be True or False, got {keep!r:.40}.")
     edges, ymax = _grid(pile, nx)
     nx = edges.size - 1
     dx = edges[1] - edges[0]
@@ -528,10 +561,12 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
         media = hist.media if not getattr(pile, "supports", ()) else pile.fabric.media
         vmax = max(max(abs(m.v_plus), abs(m.v_minus)) for m in media)
     steps = ymax / (cfl * dx / vmax)
-    if steps * nx > 2e9:
-        raise InvalidInputError(
-            f"the march would take {steps:.3g} depth steps of {nx} cells; raise cfl "
-            f"(now {cfl:g}) or lower nx."
+    if steps * nx > MAX_CELL_STEPS:
+        raise SupportedRangeError(
+            f"the march would take {steps:.3g} depth steps of {nx} cells ({steps * nx:.2g} "
+            f"cell updates, more than {MAX_CELL_STEPS:.0e}): its characteristics are as flat as "
+            f"|dx/dz| = {vmax:.3g}, and the depth step is limited by the fastest. March on "
+            "fewer cells (nx, or pile.march_nx), or use the exact rays for a linear closure."
         )
     nz = int(np.ceil(steps))
     dz = ymax / nz
@@ -677,6 +712,9 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
     leaked = float(lost / total) if total > 0 else 0.0
     if check is not None:
         check.leak(leaked, leak_at, dx)
+        fz = float(np.sum(szz) * dx + np.sum(absorbed[:, 1]))
+        fxs = float(np.sum(sxz) * dx + np.sum(absorbed[:, 0]))
+        check.balance(fz, fxs, rho_g * pile.polygon.area, leak_at, nx)
     forces = tuple((float(a), float(b)) for a, b in absorbed)
     fx, _, _ = law.step(nz - 1, szz, sxz)
     return MarchResult(

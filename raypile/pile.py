@@ -183,6 +183,9 @@ class Pile:
         self._check_admissible()
         #: marches of this pile, by grid (solved at the first query that needs one)
         self._marches = {}
+        #: cells across the footprint of the march behind ``method="march"`` (the error
+        #: estimate marches on half as many); raise it for piles with small separate parts
+        self.march_nx = MARCH_NX
         if self.nonlinear:
             self._engine = None  # checked by the march (at the first stress query)
         else:
@@ -513,12 +516,14 @@ class Pile:
         """``(Fx, Fz)``: the force of the material on support ``i`` (``Fz > 0`` pushes it
         down), integrated exactly over its contact. With the base force, the supports
         carry the weight: ``sum Fz = weight``, ``sum Fx = 0`` (checked to 1e-9)."""
+        self._rays_only("support_force")
         fx, fz = self._engine.support_force(self._support_index(i))
         return self.rho_g * fx, self.rho_g * fz
 
     def support_traction(self, i, n: int = 200) -> Traction:
         """Traction of the material on support ``i`` at ``n`` points along its contact
         (:class:`~raypile.supports.Traction`; the resultant is exact)."""
+        self._rays_only("support_traction")
         i = self._support_index(i)
         n = integer(n, "n (points along the contact)", 2, 10_000_000)
         eng = self._engine
@@ -838,13 +843,14 @@ class Pile:
             )
         return method
 
-    def march_solution(self, nx: int = MARCH_NX):
+    def march_solution(self, nx: int | None = None):
         """The finite-volume march of this pile on ``nx`` cells (cached):
         :class:`~raypile.march.MarchResult` (base and interior fields).
 
         For a non-linear closure this is where a shape the closure cannot carry is refused
         (:class:`~raypile.errors.InadmissibleShapeError`, naming the place)."""
-        nx = integer(nx, "nx (cells across the pile)", 8, 200_000)
+        nx = self.march_nx if nx is None else nx
+        nx = integer(nx, "nx (cells across the pile)", 16, 200_000)
         if nx not in self._marches:
             self._marches[nx] = march(self, nx=nx)
         return self._marches[nx]
@@ -853,8 +859,8 @@ class Pile:
         """Stress from the march at the default grid, with the error estimated from a
         grid half as fine (twice the difference: an upper bound wherever the march
         converges at least like dx^0.6, as it does even at jumps of the stress)."""
-        fine = self.march_solution(MARCH_NX)
-        coarse = self.march_solution(MARCH_NX // 2)
+        fine = self.march_solution()
+        coarse = self.march_solution(self.march_nx // 2)
         if y is None:
             a, b = fine.base_stress(x), coarse.base_stress(x)
         else:
@@ -994,7 +1000,7 @@ class Pile:
         """``(int szz dx, int sxz dx)`` over the base: integrated exactly piece by piece
         (rays), or summed over the cells of the march (which conserves both)."""
         if self._method(method) == "march":
-            return self.march_solution(MARCH_NX).force()
+            return self.march_solution().force()
         fz, fx = self._engine.force()  # direct evaluation, not the table
         return self.rho_g * fz, self.rho_g * fx
 

@@ -23,8 +23,11 @@ __all__ = ["Stability", "stability", "YIELD_TOL"]
 YIELD_TOL = 1e-6
 #: for stresses from the march, Upsilon counts as yield only beyond 1 + MARCH_YIELD_TOL +
 #: its error estimate (the difference from the march on half as many cells): Upsilon is a
-#: ratio, and near the apex and the kinks of the stress the march resolves it to about 1e-2
-MARCH_YIELD_TOL = 0.02
+#: ratio, and near the apex and the kinks of the stress the march resolves it to 1e-2 to 3e-2
+MARCH_YIELD_TOL = 0.03
+#: and it is not sampled closer than this many cells to a free surface, where partly filled
+#: cells make Upsilon (a ratio of stresses that vanish there) unresolved
+MARCH_SURFACE_CELLS = 4
 
 
 @dataclass(frozen=True)
@@ -95,10 +98,8 @@ def stability(pile, n=150, *, method="auto") -> Stability:
 
     def ups_at(x, y, coarse=False):
         if coarse:
-            from .pile import MARCH_NX  # noqa: PLC0415 (pile imports this module)
-
             inside = shapely.intersects_xy(pile.polygon, x, y)
-            st = pile.march_solution(MARCH_NX // 2).stress(x, y)
+            st = pile.march_solution(pile.march_nx // 2).stress(x, y)
             st = Stress(*(np.where(inside, a, np.nan) for a in (st.szz, st.sxz, st.sxx)))
         else:
             st = pile.stress(x, y, method=method)
@@ -108,20 +109,19 @@ def stability(pile, n=150, *, method="auto") -> Stability:
         return np.where(np.abs(st.P) > 1e-10 * scale, u, np.nan)
 
     marched = _resolve(pile, method) == "march"
-    # the march resolves a free surface over a few cells: its surface samples lie three
-    # cells inside, and each value counts as yield only beyond its own error estimate
-    # (the difference from the march on half as many cells)
-    eps = 3.0 * pile.march_solution().dx if marched else None
+    # the march resolves a free surface over a few cells: its surface samples lie five
+    # cells inside, and each value counts as yield only beyond 1 + MARCH_YIELD_TOL and its
+    # own error estimate (the difference from the march on half as many cells)
+    eps = (MARCH_SURFACE_CELLS + 1.0) * pile.march_solution().dx if marched else None
     surf = _surface_samples(pile, eps=eps)
     ups = ups_at(gx, gy)
     tol = np.full(ups.size + len(surf), YIELD_TOL)
     if marched:
-        # within two cells of the surface (and of a corner) the march has no resolved value
-        near = shapely.distance(pile.polygon.boundary, shapely.points(surf)) < 2.0 * eps / 3.0
+        # close to the surface (and to a corner) the march has no resolved value of Upsilon
+        band = MARCH_SURFACE_CELLS * pile.march_solution().dx
+        near = shapely.distance(pile.polygon.boundary, shapely.points(surf)) < band
         surf = surf[~near]
-        grid_near = (
-            shapely.distance(pile.polygon.boundary, shapely.points(gx, gy)) < 2.0 * eps / 3.0
-        )
+        grid_near = shapely.distance(pile.polygon.boundary, shapely.points(gx, gy)) < band
         ups = np.where(grid_near, np.nan, ups)
         tol = np.full(ups.size + len(surf), MARCH_YIELD_TOL)
     us = ups_at(surf[:, 0], surf[:, 1])

@@ -321,3 +321,107 @@ def test_cli_base_with_a_non_linear_closure(tmp_path, capsys):
     assert main(["base", steep, "--closure", "IFE"]) != 0
     err = capsys.readouterr().err
     assert "IFE cannot carry this shape: at (" in err and err.count("\n") == 1
+
+
+class _Bad(rp.Closure):
+    name = "bad"
+
+    def __init__(self, material, C=None, dC=None, U_max=None):
+        super().__init__(material)
+        self._C, self._dC = C, dC
+        if U_max is not None:
+            self.U_max = U_max
+
+    def C(self, U):
+        return self._C(np.asarray(U, dtype=float))
+
+    def dC(self, U):
+        return self._dC(np.asarray(U, dtype=float))
+
+
+def _ok_C(U):
+    return 0.8 + 0.0 * U
+
+
+def _ok_dC(U):
+    return 0.0 * U
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, text",
+    [
+        (dict(C=lambda U: "x", dC=_ok_dC), rp.InvalidInputError, "real numbers"),
+        (dict(C=lambda U: np.ones((2, 2)), dC=_ok_dC), rp.InvalidInputError, "shape"),
+        (dict(C=lambda U: 0.8 + U[:3], dC=_ok_dC), rp.InvalidInputError, "shape"),
+        (dict(C=lambda U: float(U), dC=_ok_dC), rp.InvalidInputError, "failed on an array"),
+        (dict(C=lambda U: U / 0.0, dC=_ok_dC), rp.InvalidInputError, "not finite"),
+        (dict(C=_ok_C, dC=lambda U: np.nan * U), rp.InvalidInputError, "dC(U) is not finite"),
+        (dict(C=lambda U: 0.8 + 0.1 * U, dC=_ok_dC), rp.InvalidInputError, "not the derivative"),
+        (dict(C=lambda U: 0.1 + 0.0 * U, dC=_ok_dC), rp.CoulombBoundsError, "C(0) = 0.1"),
+        (dict(C=lambda U: 0.8 + 1j * U, dC=_ok_dC), rp.InvalidInputError, "real numbers"),
+        (dict(C=_ok_C, dC=_ok_dC, U_max=0.0), rp.InvalidInputError, "U_max = 0.0 must be"),
+        (dict(C=_ok_C, dC=_ok_dC, U_max=-1.0), rp.InvalidInputError, "must be positive"),
+        (dict(C=_ok_C, dC=_ok_dC, U_max=float("nan")), rp.InvalidInputError, "must be positive"),
+        (dict(C=_ok_C, dC=_ok_dC, U_max="x"), rp.InputTypeError, "U_max must be a number"),
+    ],
+)
+def test_badly_behaved_user_closures_are_refused_when_the_pile_is_made(kwargs, error, text):
+    with pytest.raises(error, match=None) as info:
+        rp.Pile.normal(_Bad(SAND, **kwargs))
+    assert type(info.value) is error and text in str(info.value), str(info.value)
+    assert isinstance(info.value, (ValueError, TypeError))
+
+
+def test_closures_that_forget_their_parts_are_refused():
+    class NoDC(rp.Closure):
+        def C(self, U):
+            return 0.8 + 0.0 * np.asarray(U)
+
+    with pytest.raises(rp.InputTypeError, match="needs both C"):
+        rp.Pile.normal(NoDC(SAND))
+
+    class NoInit(rp.Closure):
+        def __init__(self, material):
+            pass
+
+    with pytest.raises(rp.InputTypeError, match="super"):
+        rp.Pile.normal(NoInit(SAND))
+
+    class ClaimsLinear(rp.Closure):
+        linear = True
+
+    with pytest.raises(rp.InputTypeError, match="linear"):
+        rp.Pile.normal(ClaimsLinear(SAND))
+
+    class SecretlyCurved(rp.FPA):
+        def C(self, U):
+            return super().C(U) + 0.1 * np.asarray(U) ** 2
+
+    with pytest.raises(rp.HistoryError, match="linear = False"):
+        rp.Pile.normal(SecretlyCurved(SAND))
+
+
+def test_a_vertical_ife_face_is_refused_not_half_carried():
+    """The hostile review's column: no weight may leave through the sides of the grid."""
+    import shapely
+
+    col = rp.Pile(shapely.box(-0.1, 0, 0.1, 1), rp.NonlinearHistory(rp.IFE(SAND)))
+    with pytest.raises(rp.InadmissibleShapeError, match="carries 0.4"):
+        col.base_force()
+    p = rp.Pile.normal(rp.IFE(SAND))
+    cut = p.carve(p.polygon.intersection(shapely.box(-5, 0, -0.5, 5)))
+    with pytest.raises(rp.InadmissibleShapeError, match="free face"):
+        cut.stability(40)
+    with pytest.raises(rp.HistoryError, match="linear closure"):
+        p.support_force(0)
+
+
+def test_march_resolution_is_the_users_to_choose():
+    p = rp.Pile.normal(rp.IFE(SAND)).truncate(0.5)
+    x = np.linspace(-1.5, 1.5, 61)
+    coarse = p.base_stress(x)
+    p.march_nx = 1600
+    fine = p.base_stress(x)
+    assert np.max(fine.error) < np.max(coarse.error) and p.march_solution().edges.size > 1600
+    with pytest.raises(rp.SupportedRangeError, match="fewer cells"):
+        rp.Pile.normal(rp.FPA(rp.Material(89)), 1.0).base_stress([0.0], method="march")
