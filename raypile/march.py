@@ -467,7 +467,8 @@ class _Checker:
             f"{self.name} cannot carry this shape: the march sends {100 * leaked:.3g}% of "
             f"the vertical stress out of the material through {face}, so that face could "
             "not stand (a characteristic leaves through it). Make it gentler or keep the "
-            "material beyond it.",
+            "material beyond it; if the pile has parts only a few cells wide, march on more "
+            "cells (rp.march(pile, nx=...) or pile.march_nx).",
             edge=edge,
             where=where,
         )

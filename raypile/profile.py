@@ -427,7 +427,12 @@ def _shoot_from_centre(sys_, b1):
         mid = 0.5 * (lo + hi)
         if hi - lo < 1e-12 * hi:
             break
-        s_mid = run(mid)
+        try:
+            s_mid = run(mid)
+        except ConvergenceError:
+            # scipy's event root finder trips on a ragged step of this one trajectory
+            # (seen at phi = 12, 43 and 53 deg): its neighbour a rounding away is smooth
+            s_mid = run(mid * (1.0 + 1e-9))
         if too_small(s_mid):
             lo, s_lo = mid, s_mid
         else:

@@ -89,3 +89,16 @@ def test_profile_matches_ray_engine(phi):
     assert_allclose(st_.szz, 2.0 * prof.szz, atol=1e-9)
     assert_allclose(st_.sxz, 2.0 * prof.szr, atol=1e-9)
     assert_allclose(st_.sxx, 2.0 * prof.srr, atol=1e-9)
+
+
+@pytest.mark.parametrize("phi", [12.0, 43.0, 53.0])
+def test_ife_shooting_survives_a_ragged_trajectory(phi):
+    """At these angles one bisection step used to trip scipy's event root finder and the
+    whole IFE profile was refused; it must solve, carry its weight and match the march."""
+    sand = rp.Material(phi)
+    prof = rp.normal_profile(rp.IFE(sand), np.linspace(0.0, 1.0, 20001))
+    # above phi ~ 52 deg the shooting carries the weight to only ~3e-5 (its surface end)
+    assert abs(np.trapezoid(prof.szz, prof.S) - 0.5) < (1e-6 if phi < 50 else 3e-5)
+    r = rp.march(rp.Pile.normal(rp.IFE(sand)), nx=400)
+    exact = np.interp(np.abs(r.x) / sand.c, prof.S, prof.szz, right=0.0)
+    assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 5e-4
