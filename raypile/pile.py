@@ -863,6 +863,9 @@ class Pile:
         coarse = self.march_solution(self.march_nx // 2)
         if y is None:
             a, b = fine.base_stress(x), coarse.base_stress(x)
+            # cell averages reach half a cell past the foot: zero off the footprint
+            on = shapely.intersects_xy(self.polygon, x, np.zeros_like(x))
+            a, b = (Stress(*(np.where(on, c, 0.0) for c in (t.szz, t.sxz, t.sxx))) for t in (a, b))
         else:
             a, b = fine.stress(x, y), coarse.stress(x, y)
         return Stress(a.szz, a.sxz, a.sxx, method="march", error=2.0 * np.abs(a.szz - b.szz))
