@@ -363,15 +363,22 @@ def check_closure(closure):
             f"bounds for phi = {m.phi_deg:g} deg: need {m.eta_min:.6g} <= C(0) <= "
             f"{m.eta_max:.6g} (Rankine's coefficients)."
         )
-    h = 1e-6 * cap
+    h = 1e-6 * max(cap, m.tan_phi)
     right = (call(closure.C, "C", U + h) - C) / h
     left = (C - call(closure.C, "C", U - h)) / h
     tol = 1e-3 * (1.0 + np.abs(dC))
-    bad = (np.abs(right - dC) > tol) & (np.abs(left - dC) > tol)
+    # at a kink any value between the one-sided slopes is a derivative (np.sign gives 0)
+    lo, hi = np.minimum(left, right) - tol, np.maximum(left, right) + tol
+    bad = (dC < lo) | (dC > hi)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
+        slope = (
+            f"{left[k]:.6g}"
+            if abs(left[k] - right[k]) <= tol[k]
+            else f"{left[k]:.6g} on the left and {right[k]:.6g} on the right"
+        )
         raise InvalidInputError(
             f"{name}.dC(U) is not the derivative of C(U): at U = {U[k]:.4g}, dC = {dC[k]:.6g} "
-            f"but the slope of C is {0.5 * (left[k] + right[k]):.6g}. Fix dC."
+            f"but the slope of C is {slope}. Fix dC."
         )
     return closure

@@ -342,8 +342,8 @@ _MAX_LEVELS = 1500
 #: a cell's stress is significant (its U is not rounding noise) above this fraction of
 #: the largest vertical stress in its level
 _SIGNIFICANT = 1e-3
-#: the march refuses to take more cell updates than this (about a minute)
-MAX_CELL_STEPS = 1e8
+#: the march refuses to take more cell updates than this (about half a minute)
+MAX_CELL_STEPS = 5e7
 #: the base of a non-linear march must carry the weight to this fraction of it
 MARCH_WEIGHT_RTOL = 1e-6
 #: the closure's domain is checked in cells at least this many cells inside the material
@@ -433,11 +433,13 @@ class _Checker:
             f" (it first left the material near ({where[0]:.4g}, {where[1]:.4g}))" if where else ""
         )
         raise InadmissibleShapeError(
-            f"{self.name} cannot carry this shape: the march's base carries {fz / weight:.6g} "
-            f"of the weight with a net shear of {fx / weight:.3g} of it, so stress left the "
-            f"material through a free face{near}: a face steeper than the closure's "
-            "characteristics cannot stand. If the pile has parts only a few cells wide, march "
-            f"on more cells (now {nx}: rp.march(pile, nx=...) or pile.march_nx).",
+            f"{self.name} cannot carry this shape: the march's base misses "
+            f"{1 - fz / weight:.3g} of the weight (net shear {fx / weight:.3g} of it; the "
+            f"march must carry it to {MARCH_WEIGHT_RTOL:g}), so stress left the material "
+            f"through a free face{near}. Either a face is steeper than the closure's "
+            "characteristics and cannot stand, or the grid is too coarse for the shape "
+            f"({nx} cells across: march on more, with rp.march(pile, nx=...) or "
+            "pile.march_nx).",
             where=where,
         )
 

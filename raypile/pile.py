@@ -183,9 +183,7 @@ class Pile:
         self._check_admissible()
         #: marches of this pile, by grid (solved at the first query that needs one)
         self._marches = {}
-        #: cells across the footprint of the march behind ``method="march"`` (the error
-        #: estimate marches on half as many); raise it for piles with small separate parts
-        self.march_nx = MARCH_NX
+        self._march_nx = MARCH_NX
         if self.nonlinear:
             self._engine = None  # checked by the march (at the first stress query)
         else:
@@ -376,6 +374,7 @@ class Pile:
             supports=self.supports if supports is None else supports,
         )
         out._closure = getattr(self, "_closure", None)
+        out._march_nx = self._march_nx
         return out
 
     def pour(self, x: float, height: float, closure: Closure | None = None) -> Pile:
@@ -711,7 +710,8 @@ class Pile:
                 "it cannot stand under any history. Fill the hole (or split the pile there)."
             )
         if self.nonlinear:
-            return  # no straight rays: the march checks where stress would leave
+            self._check_nonlinear_faces()
+            return  # otherwise the march checks where stress would leave
         p, q, n, band, media = self._free_faces()
         # a face parallel to a ray is admissible. Allow it to overhang by a tilt of 1e-9, or
         # by a sideways shift of its end of 1e-11 of the pile's size (near-duplicate
@@ -729,6 +729,55 @@ class Pile:
                 if out.any():
                     i = int(np.flatnonzero(out)[0])
                     self._refuse_face(tuple(p[i]), tuple(q[i]), v, k)
+
+    def _check_nonlinear_faces(self):
+        """Free faces a non-linear closure cannot carry, found from the geometry (the march
+        alone can be fooled: stress that enters a narrow void, such as a steep crater,
+        comes back out of it further down).
+
+        - Any closure: a face that overhangs (its outward normal points down).
+        - A closure with a domain (IFE, at incipient failure throughout): a face steeper
+          than the angle of repose.
+        - The |U| form of FPA: a face that a ray of its own medium leaves through. At a
+          free face the shear has the sign of the way it faces, so a face looking to +x
+          holds the right medium and one looking to -x the left.
+        """
+        p, q, n = _free_edges(self.polygon, None, self._tol)
+        closure = self.history.closure
+        phi = self.material.phi
+        tilt = 1e-9
+        for i in range(len(p)):
+            nx_, ny_ = n[i]
+            face = math.degrees(math.atan2(q[i][1] - p[i][1], q[i][0] - p[i][0]))
+            where = f"({p[i][0]:.6g}, {p[i][1]:.6g}) to ({q[i][0]:.6g}, {q[i][1]:.6g})"
+            if ny_ < -tilt:
+                reason = "it overhangs: its outward normal points down"
+            elif math.isfinite(getattr(closure, "U_max", math.inf)) and (
+                math.atan2(abs(nx_), ny_) > phi + tilt
+            ):
+                reason = (
+                    f"it is steeper ({math.degrees(math.atan2(abs(nx_), ny_)):.4g} deg) than "
+                    f"the angle of repose ({self.material.phi_deg:g} deg), which "
+                    f"{closure.name}, at incipient failure everywhere, cannot carry"
+                )
+            elif isinstance(closure, FPA) and closure.form == "abs" and abs(nx_) > tilt:
+                medium = closure.right_medium if nx_ > 0 else closure.left_medium
+                out = [v for v in medium.slopes if (v * nx_ - ny_) / math.hypot(v, 1.0) > tilt]
+                if not out:
+                    continue
+                reason = (
+                    f"the ray dx/dz = {out[0]:.6g} of the medium it holds (the "
+                    f"{'right' if nx_ > 0 else 'left'} medium: the shear at a face takes "
+                    "the sign of the way it faces) leaves the material through it"
+                )
+            else:
+                continue
+            raise InadmissibleShapeError(
+                f"the free surface from {where} (direction {face:.2f} deg) cannot stand under "
+                f"{closure!r}: {reason}. Make that face gentler or keep the material beyond "
+                "it.",
+                edge=(tuple(map(float, p[i])), tuple(map(float, q[i]))),
+            )
 
     def _free_faces(self):
         """Free-surface edges ``(p, q, n)``, the index of the medium behind each, and the
@@ -843,6 +892,17 @@ class Pile:
             )
         return method
 
+    @property
+    def march_nx(self) -> int:
+        """Cells across the footprint of the march behind ``method="march"`` (800 by
+        default; the error estimate marches on half as many). Raise it for piles with small
+        separate parts: the grid spans the whole footprint. Carving keeps it."""
+        return self._march_nx
+
+    @march_nx.setter
+    def march_nx(self, nx):
+        self._march_nx = integer(nx, "march_nx (cells across the pile)", 64, 200_000)
+
     def march_solution(self, nx: int | None = None):
         """The finite-volume march of this pile on ``nx`` cells (cached):
         :class:`~raypile.march.MarchResult` (base and interior fields).
@@ -850,7 +910,7 @@ class Pile:
         For a non-linear closure this is where a shape the closure cannot carry is refused
         (:class:`~raypile.errors.InadmissibleShapeError`, naming the place)."""
         nx = self.march_nx if nx is None else nx
-        nx = integer(nx, "nx (cells across the pile)", 16, 200_000)
+        nx = integer(nx, "nx (cells across the pile)", 32, 200_000)
         if nx not in self._marches:
             self._marches[nx] = march(self, nx=nx)
         return self._marches[nx]

@@ -12,7 +12,7 @@ import numpy as np
 import shapely
 
 from ._validate import integer
-from .errors import InputTypeError
+from .errors import InputTypeError, SupportedRangeError
 from .stress import Stress
 from .strips import rings_of
 
@@ -28,6 +28,8 @@ MARCH_YIELD_TOL = 0.03
 #: and it is not sampled closer than this many cells to a free surface, where partly filled
 #: cells make Upsilon (a ratio of stresses that vanish there) unresolved
 MARCH_SURFACE_CELLS = 4
+#: and it is given for angles of repose from this many degrees
+MARCH_PHI_MIN = 6.0
 
 
 @dataclass(frozen=True)
@@ -109,6 +111,13 @@ def stability(pile, n=150, *, method="auto") -> Stability:
         return np.where(np.abs(st.P) > 1e-10 * scale, u, np.nan)
 
     marched = _resolve(pile, method) == "march"
+    if marched and pile.material.phi_deg < MARCH_PHI_MIN:
+        raise SupportedRangeError(
+            f"stability from the march is checked for angles of repose from {MARCH_PHI_MIN:g} "
+            f"degrees (this pile: {pile.material.phi_deg:g}): below that the pile is so flat "
+            "that the march resolves Upsilon only to about 5e-2. Use a linear closure and "
+            "method='rays', or pile.upsilon on points of your choice."
+        )
     # the march resolves a free surface over a few cells: its surface samples lie five
     # cells inside, and each value counts as yield only beyond 1 + MARCH_YIELD_TOL and its
     # own error estimate (the difference from the march on half as many cells)
@@ -119,10 +128,17 @@ def stability(pile, n=150, *, method="auto") -> Stability:
     if marched:
         # close to the surface (and to a corner) the march has no resolved value of Upsilon
         band = MARCH_SURFACE_CELLS * pile.march_solution().dx
-        near = shapely.distance(pile.polygon.boundary, shapely.points(surf)) < band
+        free = _free_surface(pile)
+        near = shapely.distance(free, shapely.points(surf)) < band
         surf = surf[~near]
-        grid_near = shapely.distance(pile.polygon.boundary, shapely.points(gx, gy)) < band
+        grid_near = shapely.distance(free, shapely.points(gx, gy)) < band
         ups = np.where(grid_near, np.nan, ups)
+        if not (np.isfinite(ups).any() or len(surf)):
+            raise SupportedRangeError(
+                f"the march does not resolve Upsilon anywhere in this pile: every sample lies "
+                f"within {MARCH_SURFACE_CELLS} cells of a free surface. March on more cells "
+                f"(pile.march_nx, now {pile.march_nx})."
+            )
         tol = np.full(ups.size + len(surf), MARCH_YIELD_TOL)
     us = ups_at(surf[:, 0], surf[:, 1])
     if marched:
@@ -166,6 +182,17 @@ def stability(pile, n=150, *, method="auto") -> Stability:
         if not math.isfinite(umax):
             verdict += " (the material is in tension there, which cohesionless grains cannot carry)"
     return Stability(stable, umax, where, frac, gx, gy, ups, verdict)
+
+
+def _free_surface(pile):
+    """The pile's boundary without the base ``y = 0`` (lines)."""
+    lines = []
+    tol = 1e-9 * max(pile.polygon.bounds[2] - pile.polygon.bounds[0], pile.polygon.bounds[3])
+    for ring in rings_of(pile.polygon):
+        for a, b in zip(ring[:-1], ring[1:]):
+            if not (abs(a[1]) <= tol and abs(b[1]) <= tol):
+                lines.append(shapely.LineString([a, b]))
+    return shapely.MultiLineString(lines) if lines else pile.polygon.boundary
 
 
 def _resolve(pile, method):

@@ -13,6 +13,7 @@ settings.register_profile(
     max_examples=60,
     deadline=None,
     derandomize=True,
+    database=None,  # no replay of examples saved by earlier local runs: the same run everywhere
     suppress_health_check=[HealthCheck.too_slow],
 )
 # CI and the README's test command run the derandomized profile: the same examples every

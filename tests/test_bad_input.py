@@ -125,7 +125,7 @@ CASES = [
         "ife-steeper-than-repose",
         lambda: rp.Pile.normal(rp.IFE(SAND)).one_sided(40).base_stress([-0.5]),
         E.InadmissibleShapeError,
-        "IFE cannot carry this shape: at (",
+        "steeper (40 deg) than the angle of repose",
     ),
     (
         "abs-face-a-ray-leaves",

@@ -256,7 +256,7 @@ def test_method_march_reproduces_the_rays_on_fabric_maps():
             _l1(r.szz, pile.base_stress(r.x).szz) for r in map(pile.march_solution, (400, 1600))
         ]
         # cells take the medium at their centre, so inclined interfaces converge like dx
-        assert errs[1] < 1e-3 and errs[1] < errs[0] / 2.5
+        assert errs[1] < 1e-3 and errs[1] < errs[0] / 3
 
 
 def test_march_converges_at_second_order_where_the_stress_is_smooth():
@@ -289,8 +289,9 @@ def test_method_auto_picks_the_solver():
 
 
 def test_shapes_a_closure_cannot_carry_are_refused_naming_the_place():
-    with pytest.raises(rp.InadmissibleShapeError, match=r"at \(-?[0-9.]+, [0-9.]+\)"):
-        rp.Pile.normal(rp.IFE(SAND)).one_sided(35).base_stress([-0.5])
+    with pytest.raises(rp.InadmissibleShapeError, match=r"steeper \(35 deg\)") as info:
+        rp.Pile.normal(rp.IFE(SAND)).one_sided(35)
+    assert info.value.edge is not None
     with pytest.raises(rp.InadmissibleShapeError, match="free surface from") as info:
         rp.Pile.normal(rp.FPA(SAND, form="abs")).one_sided(75).base_stress([-0.5])
     assert info.value.edge is not None
@@ -320,7 +321,7 @@ def test_cli_base_with_a_non_linear_closure(tmp_path, capsys):
     steep = "POLYGON ((-1.7 0, 1.7 0, 0.5 0.7, -0.5 0.7, -1.7 0))"
     assert main(["base", steep, "--closure", "IFE"]) != 0
     err = capsys.readouterr().err
-    assert "IFE cannot carry this shape: at (" in err and err.count("\n") == 1
+    assert "cannot stand under IFE" in err and "steeper" in err and err.count("\n") == 1
 
 
 class _Bad(rp.Closure):
@@ -401,19 +402,31 @@ def test_closures_that_forget_their_parts_are_refused():
         rp.Pile.normal(SecretlyCurved(SAND))
 
 
-def test_a_vertical_ife_face_is_refused_not_half_carried():
-    """The hostile review's column: no weight may leave through the sides of the grid."""
+def test_a_vertical_ife_face_is_refused_not_half_carried(monkeypatch):
+    """The hostile reviews' column and craters: refused from the geometry, and the march's
+    own weight balance refuses the column too (it would carry 42% of the weight)."""
     import shapely
 
-    col = rp.Pile(shapely.box(-0.1, 0, 0.1, 1), rp.NonlinearHistory(rp.IFE(SAND)))
-    with pytest.raises(rp.InadmissibleShapeError, match="carries 0.4"):
-        col.base_force()
+    hist = rp.NonlinearHistory(rp.IFE(SAND))
+    with pytest.raises(rp.InadmissibleShapeError, match="steeper"):
+        rp.Pile(shapely.box(-0.1, 0, 0.1, 1), hist)
     p = rp.Pile.normal(rp.IFE(SAND))
-    cut = p.carve(p.polygon.intersection(shapely.box(-5, 0, -0.5, 5)))
-    with pytest.raises(rp.InadmissibleShapeError, match="free face"):
-        cut.stability(40)
+    with pytest.raises(rp.InadmissibleShapeError, match="steeper"):
+        p.carve(p.polygon.intersection(shapely.box(-5, 0, -0.5, 5)))
+    for depth, wall in ((0.1, 80), (0.3, 85), (0.6, 89)):
+        with pytest.raises(rp.InadmissibleShapeError, match="steeper"):
+            p.crater(depth, wall)
+    fa = rp.Pile.normal(rp.FPA(SAND, form="abs"))
+    with pytest.raises(rp.InadmissibleShapeError, match="of the medium it holds"):
+        fa.crater(0.3, 80)  # each wall holds the medium of the way it looks
+    fa.crater(0.3, 55)  # within the ray of its medium (60 deg): stands
     with pytest.raises(rp.HistoryError, match="linear closure"):
         p.support_force(0)
+    # without the geometric check, the march's balance catches the column
+    monkeypatch.setattr(rp.Pile, "_check_nonlinear_faces", lambda self: None)
+    col = rp.Pile(shapely.box(-0.1, 0, 0.1, 1), hist)
+    with pytest.raises(rp.InadmissibleShapeError, match="misses 0.5"):
+        col.base_force()
 
 
 def test_march_resolution_is_the_users_to_choose():
