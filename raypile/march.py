@@ -197,9 +197,6 @@ class _MediaLaw:
         self.eta_g, self.mu_g, self.vp_g, self.vm_g = eta_g, mu_g, vp_g, vm_g
         self.fabric = fabric
 
-    def max_speed(self):
-        return float(max(np.max(np.abs(self.vp_g)), np.max(np.abs(self.vm_g))))
-
     def step(self, n, szz, sxz):
         eta, mu = self.eta_g[n], self.mu_g[n]
         return eta * szz + mu * sxz, self.vm_g[n], self.vp_g[n]
@@ -357,13 +354,12 @@ class _Checker:
     closure's domain, or beyond the range of its waves (near-sonic, or not hyperbolic);
     stress leaving through a free surface. Raises naming the place."""
 
-    def __init__(self, law, hist, pile, xm, levels, rho_g):
+    def __init__(self, law, pile, xm, levels):
         self.law, self.xm, self.levels = law, xm, levels
         self.name = law.name
         self.tol = 1e-9
         self.width = float(pile.polygon.bounds[2] - pile.polygon.bounds[0])
         self.polygon = pile.polygon
-        self.worst_u = 0.0
 
     def __call__(self, n, szz, sxz, full):
         top = float(np.max(szz)) if szz.size else 0.0
@@ -384,7 +380,6 @@ class _Checker:
         umax = self.law.umax
         if np.isfinite(umax):
             bad = sig & (np.abs(U) > umax * (1.0 + self.tol))
-            self.worst_u = max(self.worst_u, float(np.max(np.abs(U[sig]))) / umax)
             if bad.any():
                 k = int(np.flatnonzero(bad)[np.argmax(np.abs(U[bad]))])
                 raise InadmissibleShapeError(
@@ -620,7 +615,7 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
     ]
     total = lost = 0.0
     leak_at = None
-    check = _Checker(law, hist, pile, xm, levels, rho_g) if nonlinear else None
+    check = _Checker(law, pile, xm, levels) if nonlinear else None
 
     for n in range(nz):
         szz += 0.5 * source[n] * rho_g
