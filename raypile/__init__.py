@@ -5,6 +5,7 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 """
 
 from . import plotting, shapes  # noqa: F401  (rp.plotting, rp.shapes)
+from .axisym import AxisymMarch, march_axisym
 from .closure import BCC, FPA, IFE, OSL, Closure
 from .comparison import ComparisonProfile, edwards_oakeshott_profile, trollope_profile
 from .cone import (
@@ -18,8 +19,10 @@ from .cone import (
     cone_profile,
     load_measurements,
 )
+from .conepile import Cone, ConeStability, ConeStress, CraterRepose, crater_repose
 from .errors import (
     AngleRangeError,
+    AxisFocusingError,
     ConvergenceError,
     CoulombBoundsError,
     HistoryError,
@@ -71,6 +74,13 @@ __all__ = [
     "Profile",
     "march",
     "march_cone",
+    "Cone",
+    "ConeStress",
+    "ConeStability",
+    "crater_repose",
+    "CraterRepose",
+    "march_axisym",
+    "AxisymMarch",
     "ConeMarchResult",
     "cone_profile",
     "ConeProfile",
@@ -108,6 +118,7 @@ __all__ = [
     "HistoryError",
     "IllPosedInterfaceError",
     "InadmissibleShapeError",
+    "AxisFocusingError",
     "ConvergenceError",
     "SupportedRangeError",
     "WeightBalanceError",

@@ -19,6 +19,7 @@ __all__ = [
     "HistoryError",
     "IllPosedInterfaceError",
     "InadmissibleShapeError",
+    "AxisFocusingError",
     "ConvergenceError",
     "SupportedRangeError",
     "WeightBalanceError",
@@ -108,6 +109,35 @@ class InadmissibleShapeError(InvalidInputError):
         self.slope = slope
         self.side = side
         self.where = where
+
+
+class AxisFocusingError(InadmissibleShapeError):
+    """A cone whose closures focus weight onto the axis: no regular stress field.
+
+    The hoop source ``(s_cc - s_rr)/r`` of the axisymmetric equations amplifies shear that
+    arrives at the axis with one sign (for FPA + D2, whose ``s_cc = P - R`` has a corner
+    where FPA's axis stress is isotropic, inward shear, as under a crater) at a rate
+    ``K / r``; the march's axis cells then grow without bound as the grid is refined, a
+    line load on the axis rather than a stress field.
+
+    Attributes
+    ----------
+    where : tuple
+        ``(r, y)`` of the first cell found beyond the bound.
+    K : float
+        ``(s_cc - s_rr) / s_rz`` of the closures as ``U -> 0`` with the sign found there
+        (the growth rate of that shear is ``K / r``); regular pairs have ``K <= 0``.
+    amplification : float
+        The largest stress found, in units of the lithostatic ``rho_g * height``.
+    nr : int
+        Cells of the march that found it.
+    """
+
+    def __init__(self, message, *, where=None, K=None, amplification=None, nr=None):
+        super().__init__(message, where=where)
+        self.K = K
+        self.amplification = amplification
+        self.nr = nr
 
 
 class ConvergenceError(RaypileError, ValueError, ArithmeticError):

@@ -29,7 +29,6 @@ from .errors import (
     SupportedRangeError,
 )
 from .fabric import FabricMap
-from .secondary import as_secondary
 from .strips import rings_of
 
 __all__ = ["MarchResult", "march", "ConeMarchResult", "march_cone"]
@@ -751,96 +750,25 @@ class ConeMarchResult:
     nz: int
 
 
-def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: float = 0.4):
-    """Direct solution of the axisymmetric stress equations of a cone, without the RSF ODE.
+def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: float = 0.45):
+    """Direct solution of the axisymmetric stress equations of a normal cone of unit height,
+    without the RSF ODE: the march of :func:`raypile.axisym.march_axisym` on
+    ``rp.Cone.normal(primary, secondary)`` (second order where the stress is smooth; about
+    2e-5 (L1) on 400 cells for FPA + D1).
 
-    Marches, downwards from the apex of a cone of unit height with flanks at the angle of
-    repose, the conservation laws in the r-weighted variables ``Q = r (s_zz, s_rz)``::
-
-        d_z (r s_zz) + d_r (r s_rz) = r chi          (chi = 1 in the material)
-        d_z (r s_rz) + d_r (r s_rr) = s_cc
-
-    with ``s_rr = s_zz C(U)``, ``s_cc = s_zz D(U)`` (paper eq. (pdeD3)). The flux vanishes
-    on the axis exactly. Space: MUSCL (minmod) with the local Lax-Friedrichs flux, which
-    needs nothing but the closures; depth: SSP-RK2. It is first-order at kinks, so compare
-    with a tolerance of a few 1e-3.
+    Returns
+    -------
+    ConeMarchResult
+        Base cell averages; ``r`` in units of the height (base radius ``c = cot phi``).
     """
+    from .axisym import march_axisym
+    from .conepile import Cone
+
     if not isinstance(primary, Closure):
         raise InputTypeError(
             f"primary must be a raypile closure (IFE, BCC, FPA, OSL), got {type(primary).__name__}."
         )
-    nr = integer(nr, "nr (cells across the base)", 8, 100_000)
-    cfl = _courant(cfl, 0.5, "the MUSCL-Rusanov scheme with SSP-RK2", 0.4)
-    sec = as_secondary(secondary, primary, mu_tilde)
-    c = primary.material.c
-    R = c * (1.0 + 0.04)
-    dr = R / nr
-    r = (np.arange(nr) + 0.5) * dr
-    faces = np.arange(nr + 1) * dr
-    U_max = getattr(primary, "U_max", np.inf)
-
-    def split(Q):
-        q1, q2 = Q
-        with np.errstate(invalid="ignore", divide="ignore"):
-            U = np.where(np.abs(q1) > 1e-300, q2 / np.where(np.abs(q1) > 1e-300, q1, 1.0), 0.0)
-        # IFE is defined up to |U| = tan(phi); inside the pile |U| stays well below it, so
-        # clipping only tames nearly empty cells at the edge, keeping wave speeds bounded
-        return np.clip(U, -0.95 * U_max, 0.95 * U_max)
-
-    def flux(Q):
-        U = split(Q)
-        return np.stack([Q[1], Q[0] * primary.C(U)])
-
-    def speed(Q):
-        U = split(Q)
-        C, Cp = primary.C(U), primary.dC(U)
-        return 0.5 * (np.abs(Cp) + np.sqrt(Cp * Cp + 4.0 * np.abs(C - U * Cp)))
-
-    def minmod(a, b):
-        return np.where(a * b > 0, np.sign(a) * np.minimum(np.abs(a), np.abs(b)), 0.0)
-
-    def rhs(Q):
-        # reconstruct the stresses themselves (not r times them): dissipating r s would put
-        # a spurious flux next to the axis, where r s has a gradient even for uniform s
-        sig = Q / r
-        d = np.diff(sig, axis=1)
-        slope = np.zeros_like(sig)
-        slope[:, 1:-1] = minmod(d[:, :-1], d[:, 1:])
-        rf = faces[1:-1]
-        QL = rf * (sig[:, :-1] + 0.5 * slope[:, :-1])
-        QR = rf * (sig[:, 1:] - 0.5 * slope[:, 1:])
-        a = np.maximum(speed(QL), speed(QR))
-        F = 0.5 * (flux(QL) + flux(QR)) - 0.5 * a * (QR - QL)
-        Ff = np.zeros((2, nr + 1))
-        Ff[:, 1:-1] = F  # axis: r s = 0; outer edge: nothing leaves (no material there)
-        Ff[:, -1] = flux(Q[:, -1:])[:, 0]
-        div = (Ff[:, 1:] - Ff[:, :-1]) / dr
-        U = split(Q)
-        src = np.zeros_like(Q)
-        src[1] = Q[0] / r * sec.D(U, primary)
-        return -div + src
-
-    def weight_source(z0, z1):
-        """Exact average of r chi over each cell and depth step (chi: r <= c z)."""
-        zs = np.linspace(z0, z1, 5)
-        acc = np.zeros(nr)
-        for z in 0.5 * (zs[1:] + zs[:-1]):
-            top = np.clip(c * z, faces[:-1], faces[1:])
-            acc += 0.5 * (top**2 - faces[:-1] ** 2) / dr
-        return acc / (len(zs) - 1)
-
-    Us = np.linspace(-0.95, 0.95, 41) * (U_max if np.isfinite(U_max) else 1.0)
-    vmax = float(np.max(speed(np.stack([np.ones_like(Us), Us]))))
-    nz = int(np.ceil(1.0 / (cfl * dr / vmax)))
-    dz = 1.0 / nz
-    Q = np.zeros((2, nr))
-    for n in range(nz):
-        z0, z1 = n * dz, (n + 1) * dz
-        w = weight_source(z0, z1)
-        k1 = rhs(Q)
-        Q1 = Q + dz * k1
-        Q1[0] += dz * w
-        k2 = rhs(Q1)
-        Q = 0.5 * (Q + Q1 + dz * k2)
-        Q[0] += 0.5 * dz * w
-    return ConeMarchResult(r, Q[0] / r, Q[1] / r, nz)
+    nr = integer(nr, "nr (cells across the base)", 16, 100_000)
+    cone = Cone.normal(primary, secondary, 1.0, mu_tilde=mu_tilde)
+    res = march_axisym(cone, nr=nr, cfl=cfl)
+    return ConeMarchResult(res.r, res.szz, res.srz, res.nz)

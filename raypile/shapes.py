@@ -112,8 +112,11 @@ def crater(a, H, c, depth, inner_deg):
     depth = positive_scalar(depth, "depth")
     theta = math.radians(angle_deg(inner_deg, "inner_deg", 0.0, 90.0))
     yb = H - depth
-    L = 4.0 * c * H + 4.0 * H
-    v = Polygon([(a, yb), (a + L, yb + L * math.tan(theta)), (a - L, yb + L * math.tan(theta))])
+    # the V reaches above the apex and beyond the flanks whatever its angle
+    top = max(H, yb) + H
+    X = max((top - yb) / math.tan(theta), 2.0 * c * H)
+    top = yb + X * math.tan(theta)
+    v = Polygon([(a, yb), (a + X, top), (a - X, top)])
     return parent_triangle(a, H, c).difference(v)
 
 

@@ -1,0 +1,422 @@
+"""Direct numerical solution of the axisymmetric stress equations of a carved cone.
+
+A conical pile carved grain by grain (truncated, cratered, terraced, any solid of
+revolution) has no radial scaling, so the RSF ODE of :mod:`raypile.cone` no longer
+applies. This module marches the axisymmetric equations (paper eq. (pdeD3); ERRATA item
+3) downwards in depth ``z`` over the meridional half-plane ``r >= 0``::
+
+    d_z (r s_zz) + d_r (r s_rz) = r chi(r, z)       (chi = 1 in the material)
+    d_z s_rz + d_r s_rr = (s_cc - s_rr) / r
+
+with the primary closure ``s_rr = s_zz C(U)`` and the secondary ``s_cc = s_zz D(U)``,
+``U = s_rz / s_zz``. The first equation is marched in its r-weighted (conservative) form,
+so that ``2 pi int r s_zz dr`` over each level is the weight above it to rounding; the
+second in the plain form, whose source vanishes on the axis (``s_cc = s_rr`` there) and,
+for D1, everywhere.
+
+Scheme: second-order MUSCL reconstruction (MC limiter) of the stresses, the f-wave
+Godunov flux of the tangent medium at each face (the characteristics of the principal
+part are those of the plane problem), and Heun's (SSP-RK2) method in depth. The axis is a
+mirror (``s_zz`` even, ``s_rz`` odd). Nothing here uses the RSF ansatz, so agreement with
+:func:`~raypile.cone.cone_profile` on a normal cone checks both.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validate import integer, real_array, real_scalar
+from .errors import (
+    AxisFocusingError,
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidInputError,
+    SupportedRangeError,
+)
+from .march import (
+    _LEAK_CELLS,
+    MARCH_WEIGHT_RTOL,
+    MAX_CELL_STEPS,
+    _Checker,
+    _ClosureLaw,
+    _column_material,
+    _limiter,
+)
+from .strips import rings_of
+
+__all__ = ["AxisymMarch", "march_axisym", "CONE_NR"]
+
+#: default cells across the base radius (the error estimate comes from half as many)
+CONE_NR = 400
+#: interior fields are stored at most at this many levels
+_MAX_LEVELS = 1200
+# Gauss-Legendre points on [0, 1]: r chi is piecewise quadratic in r, so two per sub-cell
+# integrate the weight exactly between the outline's vertices
+_GL = (0.5 - 0.5 / np.sqrt(3.0), 0.5 + 0.5 / np.sqrt(3.0))
+
+
+@dataclass(frozen=True)
+class AxisymMarch:
+    """Cell averages of an axisymmetric march: on the base, and at stored depth levels.
+
+    Stresses are per unit ``rho g`` times the cone's ``rho_g`` (the same units as
+    :class:`~raypile.pile.Pile`); ``r`` and the heights ``y`` in the units of the outline.
+
+    Attributes
+    ----------
+    r : ndarray
+        Cell centres (``r >= 0``; the axis is the face ``r = 0``).
+    edges : ndarray
+        Cell faces.
+    szz, srz : ndarray
+        Base stresses (cell averages at ``y = 0``).
+    levels : ndarray
+        Heights (descending) of the stored interior fields.
+    field_szz, field_srz : ndarray
+        ``(len(levels), len(r))``.
+    nz : int
+        Depth steps.
+    leaked : float
+        Fraction of the vertical stress found in cells with no material at their level.
+    law : str
+    """
+
+    r: np.ndarray
+    edges: np.ndarray
+    szz: np.ndarray
+    srz: np.ndarray
+    levels: np.ndarray
+    field_szz: np.ndarray
+    field_srz: np.ndarray
+    nz: int
+    leaked: float
+    law: str
+    _closures: object = field(default=None, repr=False, compare=False)
+
+    @property
+    def dr(self) -> float:
+        return float(self.edges[1] - self.edges[0])
+
+    def force(self):
+        """``2 pi int r s_zz dr`` over the base cells (the march conserves it exactly)."""
+        return float(2.0 * np.pi * np.sum(self.r * self.szz) * self.dr)
+
+    def _grid_r(self):
+        return np.concatenate([[0.0], self.r, [self.edges[-1]]])
+
+    @staticmethod
+    def _axis(f):
+        """Value on the axis of cell averages ``f`` (even in r): linear extrapolation
+        from the first two cells (the stress may have a corner on the axis, the dip)."""
+        return 1.5 * f[..., 0] - 0.5 * f[..., 1]
+
+    def base(self, r):
+        """``(s_zz, s_rz)`` on the base at ``r``, linear between cell centres."""
+        r = np.abs(real_array(r, "r"))
+        rs = self._grid_r()
+        zz = np.interp(r, rs, np.concatenate([[self._axis(self.szz)], self.szz, [0.0]]), right=0.0)
+        rz = np.interp(r, rs, np.concatenate([[0.0], self.srz, [0.0]]), right=0.0)
+        return zz, rz
+
+    def at(self, r, y):
+        """``(s_zz, s_rz)`` at points ``(r, y)``, bilinear between cell centres and levels."""
+        r, y = np.broadcast_arrays(np.abs(real_array(r, "r")), real_array(y, "y"))
+        lv = self.levels[::-1]
+        rs = self._grid_r()
+        fz = self.field_szz[::-1]
+        fr = self.field_srz[::-1]
+        fz = np.concatenate([self._axis(fz)[:, None], fz, np.zeros((fz.shape[0], 1))], axis=1)
+        fr = np.concatenate([np.zeros((fr.shape[0], 1)), fr, np.zeros((fr.shape[0], 1))], axis=1)
+        i = np.clip(np.searchsorted(rs, r, side="right") - 1, 0, rs.size - 2)
+        j = np.clip(np.searchsorted(lv, y, side="right") - 1, 0, lv.size - 2)
+        tx = np.clip((r - rs[i]) / (rs[i + 1] - rs[i]), 0.0, 1.0)
+        ty = np.clip((y - lv[j]) / (lv[j + 1] - lv[j]), 0.0, 1.0)
+
+        def bil(f):
+            return (1 - ty) * ((1 - tx) * f[j, i] + tx * f[j, i + 1]) + ty * (
+                (1 - tx) * f[j + 1, i] + tx * f[j + 1, i + 1]
+            )
+
+        return bil(fz), bil(fr)
+
+
+#: a stress beyond this many times the lithostatic ``rho_g * height`` is no static state
+_BOUND = 50.0
+#: nor is a tension ``-s_zz`` beyond this fraction of it
+_TENSION = 0.05
+#: cells next to the axis in which a blow-up counts as focusing onto it
+_AXIS_CELLS = 8
+
+
+def _hoop_rate(primary, sec, sign):
+    """``(s_cc - s_rr)/s_rz`` as ``U -> 0`` with ``sign``: the rate (times ``1/r``) at which
+    the hoop source amplifies shear of that sign next to the axis."""
+    u = sign * 1e-7
+    return float((sec.D(u, primary) - primary.C(u)) / u)
+
+
+def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr):
+    """Raise for a march whose stress left every static bound (naming where)."""
+    with np.errstate(invalid="ignore"):
+        mag = np.nan_to_num(np.maximum(np.abs(szz), np.abs(srz)), nan=np.inf)
+    k = int(np.argmax(mag))
+    amp = float(mag[k] / litho)
+    where = (float(rc[k]), float(y))
+    if k < _AXIS_CELLS:
+        # the shear arriving at the axis: its sign decides the hoop source's rate there
+        near = srz[:_AXIS_CELLS]
+        sign = -1.0 if np.sum(near[np.isfinite(near)]) < 0 else 1.0
+        K = _hoop_rate(primary, sec, sign)
+        raise AxisFocusingError(
+            f"{law.name} has no regular stress field in this cone: next to the axis, at "
+            f"y = {y:.4g}, the march's stress reaches {amp:.3g} times the lithostatic "
+            f"rho_g * height ({nr} cells; it grows faster on finer grids). Shear of sign "
+            f"{'-' if sign < 0 else '+'} (pointing {'inwards' if sign < 0 else 'outwards'}) "
+            f"arrives at the axis there, and the closures' hoop source (s_cc - s_rr)/r = "
+            f"{K:.4g} s_rz / r amplifies it without bound: the weight focuses onto the axis "
+            "as a line load. This is a property of the closure pair, not of the grid (for "
+            "FPA + D2, s_cc = P - R has a corner where FPA's axis stress is isotropic); use "
+            "D1 or D3, or a primary closure with eta < 1.",
+            where=where,
+            K=K,
+            amplification=amp,
+            nr=nr,
+        )
+    raise InadmissibleShapeError(
+        f"{law.name} cannot carry this cone: at (r, y) = ({where[0]:.4g}, {where[1]:.4g}) "
+        f"the march's stress reaches {amp:.3g} times the lithostatic rho_g * height, or "
+        "tension, which no static state of cohesionless grains holds.",
+        where=where,
+    )
+
+
+class _Meridian:
+    """What :class:`~raypile.march._Checker` needs of the domain."""
+
+    def __init__(self, polygon):
+        self.polygon = polygon
+
+
+def _weight_sources(rings, edges, levels, subsamples):
+    """Per cell and step, the increment of ``s_zz`` from the weight: ``(1/(r_i dr))``
+    times ``int r chi dr dz`` over the cell and the step, exact to rounding (two Gauss
+    points per sub-cell; the cells holding a vertex of the outline on a 64 times finer
+    sub-grid)."""
+    nr = edges.size - 1
+    dr = edges[1] - edges[0]
+    lo = edges[0]
+    rc = 0.5 * (edges[1:] + edges[:-1])
+
+    def per_cell(cells, k):
+        u = (np.arange(k)[:, None] + np.asarray(_GL)[None, :]).ravel() / k  # (2k,)
+        rs = lo + dr * (cells[:, None] + u[None, :])  # (m, 2k)
+        below = _column_material(rings, rs.ravel(), levels).reshape(levels.size, *rs.shape)
+        inc = (below[:-1] - below[1:]) * rs[None]  # r times the material per step
+        return inc.mean(axis=2) / rc[cells][None, :]
+
+    src = per_cell(np.arange(nr), subsamples)
+    verts = np.concatenate([r[:, 0] for r in rings])
+    kinked = np.unique(np.clip(((verts - lo) / dr).astype(int), 0, nr - 1))
+    src[:, kinked] = per_cell(kinked, 64 * subsamples)
+    return src
+
+
+def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4):
+    """March the axisymmetric stress equations of ``cone`` (a :class:`~raypile.Cone`).
+
+    Parameters
+    ----------
+    cone : Cone
+    nr : int
+        Cells across the cone's largest radius (plus a 2% margin).
+    cfl : float
+        Courant number ``dz max|v| / dr`` in ``(0, 0.5]``.
+    subsamples : int
+        Sub-cells per cell for the weight source.
+
+    Returns
+    -------
+    AxisymMarch
+
+    Raises
+    ------
+    InadmissibleShapeError
+        If the march meets a state beyond the closure's domain or its waves, or stress
+        leaves the material through a free face (the base must carry the weight to 1e-6).
+    """
+    if not (hasattr(cone, "polygon") and hasattr(cone, "secondary")):
+        raise InputTypeError(f"march_axisym needs a raypile.Cone, got {type(cone).__name__}.")
+    nr = integer(nr, "nr (cells across the base radius)", 16, 100_000)
+    cfl = real_scalar(cfl, "cfl")
+    if not 0.0 < cfl <= 0.5:
+        raise InvalidInputError(
+            f"cfl = {cfl:g} must lie in (0, 0.5]: the MUSCL scheme with Heun's method and the "
+            "MC limiter is stable only for Courant numbers up to 0.5 (0.45 is the default)."
+        )
+    subsamples = integer(subsamples, "subsamples", 1, 64)
+    primary, sec = cone.closure, cone.secondary
+    _, _, rmax, ymax = cone.polygon.bounds
+    R = rmax * 1.02
+    dr = R / nr
+    edges = dr * np.arange(nr + 1)
+    rc = 0.5 * (edges[1:] + edges[:-1])
+    side = np.ones(nr)
+    law = _ClosureLaw(primary, side, 0.0)
+    law.name = f"{getattr(primary, 'label', primary.name)} + {sec!r}"
+    side_f = np.ones(nr + 1)
+    vmax = law.max_speed()
+    steps = ymax / (cfl * dr / vmax)
+    if steps * nr * 2 > MAX_CELL_STEPS:
+        raise SupportedRangeError(
+            f"the cone march would take {steps:.3g} depth steps of {nr} cells (more than "
+            f"{MAX_CELL_STEPS:.0e} cell updates); march on fewer cells (cone.march_nr)."
+        )
+    nz = int(np.ceil(steps))
+    dz = ymax / nz
+    levels = ymax - dz * np.arange(nz + 1)
+    rings = rings_of(cone.polygon)
+    source = _weight_sources(rings, edges, levels, subsamples) * cone.rho_g
+    # material fraction per cell and step, for the checks (r-weighted like the source)
+    full_r = _weight_sources(rings, edges, levels, 1)
+    full = full_r >= dz * (1.0 - 1e-9)  # all material at that step
+    void = source <= 0.0
+    nonlinear = not getattr(primary, "linear", True)
+    sec_D = sec.D
+    cap_lo, cap_hi = law.bounds
+    # a linear primary (OSL) has fixed waves; with D1 or D3 the hoop source is linear too
+    linear = not nonlinear and hasattr(primary, "eta")
+    if linear:
+        eta, mu = float(primary.eta), float(primary.mu)
+        vm, vp = float(primary.right_medium.v_minus), float(primary.right_medium.v_plus)
+        hoop_lin = None
+        if sec.name == "D1":
+            hoop_lin = 0.0
+        elif sec.name == "D3":
+            hoop_lin = float(sec.mu_tilde) - mu
+
+    def closures(szz, srz):
+        U = law.reduced(szz, srz)
+        Uc = np.clip(U, cap_lo, cap_hi)
+        srr = law.flux(szz, srz, 1.0)[0]
+        scc = szz * np.asarray(sec_D(Uc, primary), dtype=float)
+        return srr, scc
+
+    rf0, rf1 = edges[:-1], edges[1:]  # face radii
+    ext = np.zeros((2, nr + 4))
+
+    def rhs(szz, srz):
+        # ghosts: two mirrored cells at the axis, two empty ones beyond the grid
+        ext[0, 2:-2] = szz
+        ext[1, 2:-2] = srz
+        ext[0, 1], ext[0, 0] = szz[0], szz[1]
+        ext[1, 1], ext[1, 0] = -srz[0], -srz[1]
+        d = ext[:, 1:] - ext[:, :-1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            th = d[:, :-1] / d[:, 1:]
+        th[~np.isfinite(th)] = 0.0
+        slope = _limiter(th) * d[:, 1:]  # limited slopes of extended cells 1..n+2
+        left = ext[:, 1:-2] + 0.5 * slope[:, :-1]  # faces 0..n (r = 0 .. R)
+        right = ext[:, 2:-1] - 0.5 * slope[:, 1:]
+        zL, rL = left
+        zR, rR = right
+        if linear:
+            d1 = rR - rL
+            d2 = eta * (zR - zL) + mu * d1
+            b2 = (d2 - vm * d1) / (vp - vm)
+            b1 = d1 - b2
+            # one wave goes each way: the face flux is the left state's plus the
+            # left-going wave
+            F1 = rL + b1
+            F2 = eta * zL + mu * rL + b1 * vm
+        else:
+            fL2 = law.flux(zL, rL, 1.0)[0]
+            fR2 = law.flux(zR, rR, 1.0)[0]
+            Uf = law.reduced(zL + zR, rL + rR)
+            s1, s2, _ = law.speeds(Uf, side_f)
+            d1 = rR - rL
+            d2 = fR2 - fL2
+            with np.errstate(divide="ignore", invalid="ignore"):
+                b2 = np.where(s2 != s1, (d2 - s1 * d1) / (s2 - s1), 0.0)
+            b1 = d1 - b2
+            F1 = rL.copy()
+            F2 = fL2.copy()
+            for b, s in ((b1, s1), (b2, s2)):
+                neg = s < 0.0
+                F1 += np.where(neg, b, 0.0)
+                F2 += np.where(neg, b * s, 0.0)
+        F1[0] = 0.0  # nothing crosses the axis
+        dzz = -(rf1 * F1[1:] - rf0 * F1[:-1]) / (rc * dr)
+        drz = -(F2[1:] - F2[:-1]) / dr
+        if linear and hoop_lin is not None:
+            if hoop_lin:
+                drz += hoop_lin * srz / rc
+        else:
+            srr, scc = closures(szz, srz)
+            drz += (scc - srr) / rc
+        return dzz, drz
+
+    every = max(1, int(np.ceil(nz / _MAX_LEVELS)))
+    stored = sorted(set([0] + list(range(every, nz, every)) + [nz]))
+    slot = {n: k for k, n in enumerate(stored)}
+    f_zz = np.zeros((len(stored), nr))
+    f_rz = np.zeros((len(stored), nr))
+    szz = np.zeros(nr)
+    srz = np.zeros(nr)
+    check = _Checker(law, _Meridian(cone.polygon), rc, levels) if nonlinear else None
+    if check is not None:
+        check.width = float(rmax)
+    total = lost = 0.0
+    leak_at = None
+    wr = rc * dr
+    litho = cone.rho_g * ymax
+    with np.errstate(over="ignore", invalid="ignore"):
+        for n in range(nz):
+            w = source[n]
+            if check is not None:
+                check(n, szz, srz, full[n])
+            a1, a2 = rhs(szz, srz)
+            z1 = szz + dz * a1 + w
+            r1 = srz + dz * a2
+            b1_, b2_ = rhs(z1, r1)
+            szz = 0.5 * (szz + z1 + dz * b1_ + w)
+            srz = 0.5 * (srz + r1 + dz * b2_)
+            big = max(float(np.max(np.abs(szz))), float(np.max(np.abs(srz))))
+            tense = float(-np.min(szz))
+            if not big <= _BOUND * litho or tense > _TENSION * litho:
+                _blown_up(law, primary, sec, rc, levels[n + 1], szz, srz, litho, nr, dr)
+            out = np.abs(np.where(void[n], szz, 0.0)) * wr
+            total += np.sum(np.abs(szz) * wr)
+            lost += np.sum(out)
+            if (
+                leak_at is None
+                and np.count_nonzero(~void[n]) >= 16
+                and np.max(out) > 0.05 * np.max(np.abs(szz) * wr)
+            ):
+                k = int(np.argmax(out))
+                leak_at = (float(rc[k]), float(levels[n + 1]))
+            if (n + 1) in slot:
+                f_zz[slot[n + 1]] = szz
+                f_rz[slot[n + 1]] = srz
+    leaked = float(lost / total) if total > 0 else 0.0
+    weight = cone.weight
+    fz = float(2.0 * np.pi * np.sum(rc * szz) * dr)
+    if check is not None:
+        check.leak(leaked, leak_at, dr)
+    if abs(fz - weight) > MARCH_WEIGHT_RTOL * weight or (
+        check is None and leaked > _LEAK_CELLS * dr / rmax
+    ):
+        near = (
+            f" (it first left near r = {leak_at[0]:.4g}, y = {leak_at[1]:.4g})" if leak_at else ""
+        )
+        raise InadmissibleShapeError(
+            f"{law.name} cannot carry this cone: the march's base carries {fz / weight:.9g} of "
+            f"the weight ({100 * leaked:.3g}% of the vertical stress left the material{near}), "
+            "so a face is steeper than the closure's characteristics and cannot stand, or the "
+            f"grid ({nr} cells) is too coarse for the shape (raise cone.march_nr).",
+            where=leak_at,
+        )
+    return AxisymMarch(
+        rc, edges, szz, srz, levels[stored], f_zz, f_rz, nz, leaked, law.name, closures
+    )

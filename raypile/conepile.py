@@ -1,0 +1,777 @@
+"""Axisymmetric piles as objects: the normal cone and any solid of revolution carved from it.
+
+A :class:`Cone` is a shapely polygon in the meridional half-plane ``(r, y)``: ``r >= 0`` the
+distance from the axis, ``y`` up, the base on ``y = 0``. The solid is that polygon swept
+once around the axis ``r = 0``. Its grains keep the fabric of the normal cone they were
+buried in: the primary closure ``s_rr = s_zz C(U)`` (``U = s_rz / s_zz``) in the polar
+frame about the axis, and the secondary closure ``s_cc = s_zz D(U)`` for the hoop stress
+(paper Sec. 3: D1, D2, D3).
+
+Stress components are in units of ``rho_g`` times length, compression positive, ``z``
+down; ``szr`` is positive under the flank (it pushes material outwards going down), and
+the principal angle ``psi`` is that of the major axis of the r-z plane to the downward
+vertical, positive when it leans outwards. The normal cone is solved by the RSF ODE
+(:func:`~raypile.cone.cone_profile`, exact to ~1e-9), a carved one by the axisymmetric
+march (:func:`~raypile.axisym.march_axisym`), which also checks the normal one.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from scipy.integrate import quad
+
+from . import shapes
+from ._validate import choice, extent, integer, positive_scalar, real_array
+from ._validate import polygon as _check_geometry
+from .axisym import CONE_NR, march_axisym
+from .closure import OSL, Closure, check_closure
+from .cone import cone_profile
+from .errors import (
+    AxisFocusingError,
+    ConvergenceError,
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidInputError,
+    OutsideMaterialError,
+    SupportedRangeError,
+)
+from .pile import GEOMETRY_RTOL, _free_edges
+from .secondary import as_secondary
+from .stress import mohr
+
+__all__ = ["Cone", "ConeStress", "ConeStability", "CraterRepose", "crater_repose"]
+
+#: Upsilon from the march counts as yield only beyond 1 + this + its error estimate (as
+#: for plane piles, :data:`raypile.stability.MARCH_YIELD_TOL`)
+CONE_YIELD_TOL = 0.03
+#: and is not sampled closer than this many cells to a free surface
+CONE_SURFACE_CELLS = 4
+
+
+@dataclass(frozen=True)
+class ConeStress:
+    """Stress components of an axisymmetric pile at a set of points (the query's shape).
+
+    Attributes
+    ----------
+    szz, szr, srr, scc : ndarray
+        Vertical, shear, radial and hoop stress (units of ``rho_g`` times length). NaN
+        outside the material.
+    method : str
+        ``"rsf"`` (the RSF ODE of the normal cone) or ``"march"`` (the axisymmetric march).
+    error : ndarray or None
+        For the march: the estimated error of ``szz``, twice the difference from the march
+        on half as many cells.
+    """
+
+    szz: np.ndarray
+    szr: np.ndarray
+    srr: np.ndarray
+    scc: np.ndarray
+    method: str = "rsf"
+    error: np.ndarray | None = None
+
+    @property
+    def P(self):
+        """Mean stress of the r-z plane."""
+        return mohr(self.szz, self.szr, self.srr)[0]
+
+    @property
+    def R(self):
+        """Mohr radius of the r-z plane."""
+        return mohr(self.szz, self.szr, self.srr)[1]
+
+    def upsilon(self, phi_deg, *, three_d=False):
+        """Coulomb yield function ``R / (P sin phi)``: of the r-z plane (as the paper, Fig. 8)
+        or, with ``three_d=True``, of the largest and smallest of the three principal
+        stresses (the hoop stress is the third)."""
+        P, R = mohr(self.szz, self.szr, self.srr)
+        s = math.sin(math.radians(phi_deg))
+        if three_d:
+            hi = np.maximum(P + R, self.scc)
+            lo = np.minimum(P - R, self.scc)
+            P, R = 0.5 * (hi + lo), 0.5 * (hi - lo)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = R / (P * s)
+        out = np.where(P > 0, out, np.inf)
+        return np.where(((P == 0) & (R == 0)) | np.isnan(P), np.nan, out)
+
+    @property
+    def psi(self):
+        """Angle (degrees) of the major principal axis of the r-z plane to the downward
+        vertical, positive leaning outwards."""
+        with np.errstate(invalid="ignore"):
+            ang = 0.5 * np.degrees(np.arctan2(2.0 * self.szr, self.szz - self.srr))
+        return np.where(ang <= -90.0, ang + 180.0, ang)
+
+
+@dataclass(frozen=True)
+class ConeStability:
+    """The yield function over a cone's meridional half-plane and a verdict.
+
+    Attributes
+    ----------
+    stable : bool
+    max_upsilon : float
+    where : tuple
+        ``(r, y)`` of the maximum (of the largest value beyond its tolerance if it yields).
+    r, y, upsilon : ndarray
+        The sample grid (NaN outside the material and where unresolved).
+    verdict : str
+    """
+
+    stable: bool
+    max_upsilon: float
+    where: tuple
+    r: np.ndarray
+    y: np.ndarray
+    upsilon: np.ndarray
+    verdict: str
+
+
+class Cone:
+    """Material occupying a solid of revolution, with the fabric of a normal cone.
+
+    Build one with :meth:`Cone.normal` and carve it with :meth:`carve`, :meth:`truncate`,
+    :meth:`crater` or :meth:`terraced`.
+
+    Parameters
+    ----------
+    polygon : shapely Polygon or MultiPolygon
+        The material in the half-plane ``(r, y)``, ``r >= 0``, base on ``y = 0``.
+    closure : Closure
+        Primary closure of the normal cone the material was buried in.
+    secondary : {'D1', 'D2', 'D3'} or Secondary
+    mu_tilde : float, optional
+        For ``D3`` (default: the primary's ``mu``, or 0 for IFE).
+    parent_height : float
+        Height of that normal cone (apex at ``(0, parent_height)``).
+    rho_g : float
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
+    >>> part = cone.truncate(0.6)
+    >>> round(part.base_force() / part.weight, 6)
+    1.0
+    """
+
+    def __init__(
+        self,
+        polygon,
+        closure: Closure,
+        secondary="D1",
+        *,
+        mu_tilde=None,
+        parent_height: float = 1.0,
+        rho_g: float = 1.0,
+    ):
+        if not isinstance(closure, Closure):
+            raise InputTypeError(
+                f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got "
+                f"{type(closure).__name__}."
+            )
+        if not isinstance(closure, OSL):
+            check_closure(closure)
+        self.closure = closure
+        self.secondary = as_secondary(secondary, closure, mu_tilde)
+        c0, d0 = float(closure.C(0.0)), float(self.secondary.D(0.0, closure))
+        if abs(c0 - d0) > 1e-9 * max(1.0, abs(c0)):
+            raise InvalidInputError(
+                f"{self.secondary!r} gives s_cc/s_zz = {d0:.6g} on the axis but the primary "
+                f"closure gives s_rr/s_zz = {c0:.6g}; axial symmetry needs them equal (eq. "
+                "(eqcylindrical)). D2 cannot be used with a passive centre (eta > 1)."
+            )
+        self.parent_height = positive_scalar(parent_height, "parent_height")
+        self.rho_g = positive_scalar(rho_g, "rho_g")
+        polygon = _check_geometry(polygon)
+        self.polygon = polygon
+        shapely.prepare(self.polygon)
+        size = extent(polygon.bounds, "the cone's polygon")
+        self._tol = GEOMETRY_RTOL * size
+        minx, miny, maxx, maxy = polygon.bounds
+        if minx < -self._tol:
+            raise OutsideMaterialError(
+                f"the polygon reaches r = {minx:g} < 0; a cone's meridional polygon lies in the "
+                "half-plane r >= 0 (r is the distance from the axis)."
+            )
+        if miny < -self._tol:
+            raise OutsideMaterialError(
+                f"the polygon reaches y = {miny:g}, below the base y = 0; piles rest on y = 0."
+            )
+        if miny > self._tol:
+            raise InadmissibleShapeError(
+                f"the polygon does not rest on the base (its lowest point is at y = {miny:g}); "
+                "its weight would have nowhere to go. Extend it down to y = 0."
+            )
+        parent = self._parent_polygon()
+        outside = polygon.difference(parent)
+        if outside.area > GEOMETRY_RTOL * polygon.area:
+            raise OutsideMaterialError(
+                f"the polygon holds material outside the normal cone (area {outside.area:.3g} "
+                "outside it); one can only carve material that exists."
+            )
+        if not 0.0 < self.weight < math.inf:
+            raise SupportedRangeError(
+                f"rho_g = {self.rho_g:g} times the volume is not a finite positive weight."
+            )
+        self._check_admissible()
+        self._marches = {}
+        self._march_nr = CONE_NR
+        self._profile = None
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def normal(
+        cls, closure: Closure, secondary="D1", height: float = 1.0, *, mu_tilde=None, rho_g=1.0
+    ) -> Cone:
+        """The conical pile poured from a point source on its axis: apex ``(0, height)``,
+        flanks at the angle of repose, ``r = cot(phi) (height - y)``."""
+        height = positive_scalar(height, "height")
+        if not isinstance(closure, Closure):
+            raise InputTypeError(
+                f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got "
+                f"{type(closure).__name__}."
+            )
+        c = closure.material.c
+        poly = shapely.Polygon([(0.0, 0.0), (c * height, 0.0), (0.0, height)])
+        return cls(poly, closure, secondary, mu_tilde=mu_tilde, parent_height=height, rho_g=rho_g)
+
+    def _parent_polygon(self):
+        c, H = self.closure.material.c, self.parent_height
+        return shapely.Polygon([(0.0, 0.0), (c * H, 0.0), (0.0, H)])
+
+    @property
+    def is_normal(self) -> bool:
+        """Whether this is the uncarved normal cone."""
+        return self.polygon.symmetric_difference(self._parent_polygon()).area <= (
+            GEOMETRY_RTOL * self._parent_polygon().area
+        )
+
+    def _like(self, polygon) -> Cone:
+        out = Cone(
+            polygon,
+            self.closure,
+            self.secondary,
+            parent_height=self.parent_height,
+            rho_g=self.rho_g,
+        )
+        out._march_nr = self._march_nr
+        return out
+
+    def carve(self, polygon) -> Cone:
+        """Remove material grain by grain, leaving the solid of revolution of ``polygon``
+        (in the half-plane ``(r, y)``); the fabric is unchanged."""
+        polygon = _check_geometry(polygon)
+        outside = polygon.difference(self.polygon)
+        if outside.area > GEOMETRY_RTOL * self.polygon.area:
+            raise OutsideMaterialError(
+                f"the polygon holds material outside the cone (area {outside.area:.3g}); one "
+                "can only carve material that exists. Intersect it with cone.polygon first "
+                "if that is what you mean."
+            )
+        return self._like(polygon)
+
+    def _carved(self, what, geom) -> Cone:
+        half = shapely.box(
+            0.0, 0.0, 10.0 * self._parent_polygon().bounds[2] + 10.0, 2.0 * self.parent_height
+        )
+        kept = geom.intersection(half).intersection(self.polygon)
+        if not isinstance(kept, (shapely.Polygon, shapely.MultiPolygon)):
+            kept = shapely.MultiPolygon(
+                [g for g in shapely.get_parts(kept) if isinstance(g, shapely.Polygon)]
+            )
+        if kept.is_empty or kept.area <= GEOMETRY_RTOL * self.polygon.area:
+            raise InvalidInputError(f"{what} leaves no material: nothing of the cone remains.")
+        return self.carve(kept)
+
+    def _parent_args(self):
+        return 0.0, self.parent_height, self.closure.material.c
+
+    def truncate(self, h: float) -> Cone:
+        """Remove everything above ``y = h`` (a flat-topped heap)."""
+        return self._carved(f"truncate({h!r})", shapes.truncated(*self._parent_args(), h))
+
+    def crater(self, depth: float, wall_deg: float) -> Cone:
+        """Open a conical hole down from the apex: its tip ``depth`` below the apex on the
+        axis, its inner walls rising outwards at ``wall_deg`` (the volcano crater of Sec. 4)."""
+        return self._carved(
+            f"crater(depth={depth!r}, wall_deg={wall_deg!r})",
+            shapes.crater(*self._parent_args(), depth, wall_deg),
+        )
+
+    def terraced(self, levels, bench: float) -> Cone:
+        """Cut benches of width ``bench`` at heights ``levels`` into the flank."""
+        return self._carved(
+            f"terraced(levels={levels!r}, bench={bench!r})",
+            shapes.terraced(*self._parent_args(), levels, bench),
+        )
+
+    # ------------------------------------------------------------------ checks
+    def _free_faces(self):
+        """Free-surface edges ``(p, q, n)``: not on the base, not on the axis."""
+        p, q, n = _free_edges(self.polygon, None, self._tol)
+        on_axis = (np.abs(p[:, 0]) <= self._tol) & (np.abs(q[:, 0]) <= self._tol)
+        return p[~on_axis], q[~on_axis], n[~on_axis]
+
+    def _check_admissible(self):
+        for part in shapely.get_parts(self.polygon):
+            if len(part.interiors):
+                raise InadmissibleShapeError(
+                    "the polygon has a hole (a ring-shaped cavity in the solid): its roof is a "
+                    "free surface facing down, through which every downward characteristic "
+                    "would leave the material, so it cannot stand. Fill the hole."
+                )
+        p, q, n = self._free_faces()
+        cl = self.closure
+        tilt = 1e-9
+        for i in range(len(p)):
+            nx_, ny_ = n[i]
+            reason = None
+            if ny_ < -tilt:
+                reason = "it overhangs: its outward normal points down"
+            elif math.isfinite(getattr(cl, "U_max", math.inf)) and (
+                math.atan2(abs(nx_), ny_) > cl.material.phi + tilt
+            ):
+                reason = (
+                    f"it is steeper ({math.degrees(math.atan2(abs(nx_), ny_)):.4g} deg) than "
+                    f"the angle of repose ({cl.material.phi_deg:g} deg), which {cl.name}, at "
+                    "incipient failure everywhere, cannot carry"
+                )
+            elif isinstance(cl, OSL):
+                # the characteristics of the r-z plane are those of the plane problem
+                # (the hoop stress only adds a source); r >= 0 holds the right medium
+                for v in cl.right_medium.slopes:
+                    if (v * nx_ - ny_) / math.hypot(v, 1.0) > tilt:
+                        reason = (
+                            f"the characteristic dr/dz = {v:.6g} of the fabric leaves the "
+                            "material through it, so weight would leave the cone there"
+                        )
+                        break
+            if reason is None:
+                continue
+            face = math.degrees(math.atan2(q[i][1] - p[i][1], q[i][0] - p[i][0]))
+            raise InadmissibleShapeError(
+                f"the free surface from (r, y) = ({p[i][0]:.6g}, {p[i][1]:.6g}) to "
+                f"({q[i][0]:.6g}, {q[i][1]:.6g}) (direction {face:.2f} deg) cannot stand "
+                f"under {cl!r} + {self.secondary!r}: {reason}. Make that face gentler or "
+                "keep the material beyond it.",
+                edge=(tuple(map(float, p[i])), tuple(map(float, q[i]))),
+            )
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def material(self):
+        return self.closure.material
+
+    @property
+    def volume(self) -> float:
+        """Volume of the solid, ``2 pi`` times the area times its centroid's ``r``."""
+        return float(2.0 * math.pi * self.polygon.area * self.polygon.centroid.x)
+
+    @property
+    def weight(self) -> float:
+        """Total weight, ``rho_g * volume``."""
+        return self.rho_g * self.volume
+
+    @property
+    def height(self) -> float:
+        return float(self.polygon.bounds[3])
+
+    def __repr__(self):
+        return (
+            f"Cone({self.polygon.geom_type}, volume={self.volume:.6g}, "
+            f"closure={self.closure!r}, secondary={self.secondary!r})"
+        )
+
+    @property
+    def march_nr(self) -> int:
+        """Cells across the base radius of the march behind ``method="march"`` (400 by
+        default; the error estimate marches on half as many). Carving keeps it."""
+        return self._march_nr
+
+    @march_nr.setter
+    def march_nr(self, nr):
+        self._march_nr = integer(nr, "march_nr (cells across the base radius)", 32, 100_000)
+
+    def march_solution(self, nr: int | None = None):
+        """The axisymmetric march on ``nr`` cells (cached): :class:`~raypile.axisym.AxisymMarch`.
+
+        Here a shape the closures cannot carry is refused
+        (:class:`~raypile.errors.InadmissibleShapeError`)."""
+        nr = self._march_nr if nr is None else integer(nr, "nr", 16, 100_000)
+        if nr not in self._marches:
+            self._marches[nr] = march_axisym(self, nr=nr)
+        return self._marches[nr]
+
+    # ------------------------------------------------------------------ stresses
+    def _method(self, method):
+        choice(method, "method", {"auto", "rsf", "march"})
+        if method == "rsf" and not self.is_normal:
+            raise InvalidInputError(
+                "method='rsf' needs the normal cone (the RSF ODE assumes radial scaling, "
+                "which carving breaks); use method='march' or 'auto'."
+            )
+        if method == "auto":
+            if not self.is_normal:
+                return "march"
+            try:
+                self._rsf()
+            except ConvergenceError:
+                return "march"
+            return "rsf"
+        return method
+
+    def _rsf(self):
+        if self._profile is None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                self._profile = cone_profile(
+                    self.closure, self.secondary, np.linspace(0, 1, 3), method="rsf"
+                )
+        return self._profile
+
+    def _stress_rsf(self, r, y):
+        H, c = self.parent_height, self.material.c
+        z = H - y
+        with np.errstate(divide="ignore", invalid="ignore"):
+            S = np.where(z > 0, r / (c * np.where(z > 0, z, 1.0)), np.inf)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            prof = cone_profile(
+                self.closure, self.secondary, np.clip(S, 0, 2).ravel(), warn=False, method="rsf"
+            )
+        g = self.rho_g * np.clip(z, 0, None).ravel()
+        out = [g * a for a in (prof.szz, prof.szr, prof.srr, prof.scc)]
+        return [a.reshape(r.shape) for a in out]
+
+    def _feet(self):
+        """Radii where a free face meets the base (the stress vanishes there)."""
+        seg = self.polygon.intersection(
+            shapely.LineString(
+                [(0.0, 0.0), (1e3 * self.height + 1e3 * self.polygon.bounds[2], 0.0)]
+            )
+        )
+        ends = shapely.get_coordinates(seg)[:, 0] if not seg.is_empty else np.zeros(0)
+        return np.unique(ends[ends > self._tol])
+
+    def _base_march(self, m, r):
+        """``(s_zz, s_rz)`` of a march on the base: linear between the centres of the cells
+        under material and the feet of the free faces (zero there)."""
+        feet = self._feet()
+        on = shapely.intersects_xy(self.polygon, m.r, np.zeros_like(m.r))
+        nodes = np.concatenate([[0.0], m.r[on], feet])
+        zz = np.concatenate([[m._axis(m.szz)], m.szz[on], np.zeros(feet.size)])
+        rz = np.concatenate([[0.0], m.srz[on], np.zeros(feet.size)])
+        order = np.argsort(nodes, kind="stable")
+        nodes, zz, rz = nodes[order], zz[order], rz[order]
+        return np.interp(r, nodes, zz, right=0.0), np.interp(r, nodes, rz, right=0.0)
+
+    def _stress_march(self, r, y):
+        fine = self.march_solution()
+        coarse = self.march_solution(max(16, self._march_nr // 2))
+        res = []
+        for m in (fine, coarse):
+            if y is None:
+                zz, rz = self._base_march(m, r)
+            else:
+                zz, rz = m.at(r, y)
+            srr, scc = m._closures(zz, rz)
+            res.append((zz, rz, srr, scc))
+        return res[0], 2.0 * np.abs(res[0][0] - res[1][0])
+
+    def stress(self, r, y, *, method="auto") -> ConeStress:
+        """Stresses at points ``(r, y)`` (broadcast) of the meridional half-plane; NaN outside
+        the material.
+
+        ``method``: ``"rsf"`` (the normal cone only: the RSF ODE), ``"march"`` (the
+        axisymmetric march on :attr:`march_nr` cells, with ``.error``) or ``"auto"`` (RSF
+        for the normal cone where it has a solution, else the march).
+        """
+        r, y = np.broadcast_arrays(real_array(r, "r"), real_array(y, "y"))
+        r, y = r.astype(float), y.astype(float)
+        if np.any(r < 0):
+            raise InvalidInputError(
+                "r must be >= 0: it is the distance from the axis (the stress is the same at "
+                "every azimuth)."
+            )
+        method = self._method(method)
+        inside = shapely.intersects_xy(self.polygon, r, y)
+        if method == "rsf":
+            comps, err = self._stress_rsf(r, y), None
+        else:
+            comps, err = self._stress_march(r, y)
+        comps = [np.where(inside, a, np.nan) for a in comps]
+        if err is not None:
+            err = np.where(inside, err, np.nan)
+        return ConeStress(*comps, method=method, error=err)
+
+    def base_stress(self, r, *, method="auto") -> ConeStress:
+        """Stresses on the base ``y = 0`` at radii ``r`` (zero off the footprint)."""
+        r = real_array(r, "r").astype(float)
+        if np.any(r < 0):
+            raise InvalidInputError("r must be >= 0: it is the distance from the axis.")
+        method = self._method(method)
+        y = np.zeros_like(r)
+        on = shapely.intersects_xy(self.polygon, r, y)
+        if method == "rsf":
+            comps, err = self._stress_rsf(r, y), None
+        else:
+            comps, err = self._stress_march(r, None)
+        comps = [np.where(on, a, 0.0) for a in comps]
+        if err is not None:
+            err = np.where(on, err, 0.0)
+        return ConeStress(*comps, method=method, error=err)
+
+    def upsilon(self, r, y, *, method="auto", three_d=False):
+        """Coulomb yield function at ``(r, y)`` (of the r-z plane unless ``three_d``)."""
+        return self.stress(r, y, method=method).upsilon(self.material.phi_deg, three_d=three_d)
+
+    def psi(self, r, y, *, method="auto"):
+        """Principal angle (degrees) of the r-z plane at ``(r, y)``."""
+        return self.stress(r, y, method=method).psi
+
+    def base_force(self, *, method="auto") -> float:
+        """``2 pi int r s_zz dr`` over the base: the weight, if the solver carries it."""
+        method = self._method(method)
+        if method == "march":
+            return self.march_solution().force()
+        prof = self._rsf()
+        c, H = self.material.c, self.parent_height
+        from .profile import evaluate_pieces, ode_solution
+
+        pieces, S0, _ = ode_solution(self.closure, 1.0, self.secondary)
+
+        def f(s):
+            return 2.0 * s * evaluate_pieces(pieces, np.atleast_1d(float(s)))[0][0]
+
+        val = quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=0, epsrel=1e-12)[0]
+        del prof
+        return float(self.rho_g * math.pi * (c * H) ** 2 * H * val)
+
+    def base_map(self, n: int = 201, *, method="auto"):
+        """The base pressure over the plane: ``(x, y, p)`` on an ``n x n`` grid covering the
+        footprint (``p = s_zz`` on ``y = 0`` at radius ``hypot(x, y)``; zero off it)."""
+        n = integer(n, "n (grid points per direction)", 3, 4001)
+        R = float(self.polygon.bounds[2])
+        g = np.linspace(-R, R, n)
+        X, Y = np.meshgrid(g, g)
+        rad = np.hypot(X, Y)
+        p = self.base_stress(rad.ravel(), method=method).szz.reshape(rad.shape)
+        return X, Y, p
+
+    def stability(self, n: int = 120, *, method="auto") -> ConeStability:
+        """Yield function (of the r-z plane) over the meridional half-plane, and a verdict.
+
+        From the RSF (the normal cone), Upsilon is sampled on an ``n x n`` grid. From the
+        march, on every cell centre at every stored level, except within four cells of a
+        free surface (where partly filled cells leave it unresolved); there it counts as
+        yield only beyond ``1 + 0.03`` plus its error estimate (the difference from the
+        march on half as many cells). Tension counts as yield (``Upsilon = inf``).
+        """
+        n = integer(n, "n (grid points per direction)", 4, 2000)
+        method = self._method(method)
+        phi = self.material.phi_deg
+        _, _, rmax, ymax = self.polygon.bounds
+        if method == "march":
+            m = self.march_solution()
+            R, Y = np.meshgrid(m.r, m.levels)
+            zz, rz = m.field_szz, m.field_srz
+            st = ConeStress(zz, rz, *m._closures(zz, rz))
+            coarse = self.march_solution(max(16, self._march_nr // 2))
+            czz, crz = coarse.at(R, Y)
+            uc = ConeStress(czz, crz, *coarse._closures(czz, crz)).upsilon(phi)
+        else:
+            R, Y = np.meshgrid(np.linspace(0.0, rmax, n), np.linspace(0.0, ymax, n))
+            st = self.stress(R, Y, method=method)
+        ups = st.upsilon(phi)
+        inside = shapely.intersects_xy(self.polygon, R, Y)
+        ups = np.where(inside & (np.abs(st.P) > 1e-10 * self.rho_g * ymax), ups, np.nan)
+        tol = np.full(ups.shape, 1e-6)
+        if method == "march":
+            p, q, _ = self._free_faces()
+            free = shapely.MultiLineString([[tuple(a), tuple(b)] for a, b in zip(p, q)])
+            near = shapely.distance(free, shapely.points(R, Y)) < CONE_SURFACE_CELLS * m.dr
+            ups = np.where(near, np.nan, ups)
+            with np.errstate(invalid="ignore"):
+                tol = CONE_YIELD_TOL + np.nan_to_num(np.abs(ups - uc), nan=0.0, posinf=0.0)
+        if not np.isfinite(np.nan_to_num(ups, nan=np.inf, posinf=1.0)).any():
+            raise SupportedRangeError(
+                "no sample of Upsilon is resolved in this cone (all lie within "
+                f"{CONE_SURFACE_CELLS} cells of a free surface); raise cone.march_nr."
+            )
+        vals = np.nan_to_num(ups, nan=-1.0)
+        beyond = vals > 1.0 + tol
+        stable = not beyond.any()
+        k = int(np.argmax(vals)) if stable else int(np.argmax(np.where(beyond, vals, -np.inf)))
+        where = (float(R.ravel()[k]), float(Y.ravel()[k]))
+        umax = float(vals.ravel()[k])
+        if stable:
+            verdict = (
+                f"stable: Upsilon <= 1 everywhere (largest {umax:.4f} near r = {where[0]:.3g}, "
+                f"y = {where[1]:.3g})"
+            )
+            if method == "march":
+                verdict += (
+                    f" within the march's resolution ({CONE_YIELD_TOL:g} plus its error estimate)"
+                )
+        else:
+            verdict = (
+                f"yields: Upsilon reaches {umax:.4g} near r = {where[0]:.3g}, y = {where[1]:.3g}"
+            )
+        return ConeStability(stable, umax, where, R, Y, ups, verdict)
+
+
+def _wall_limit(closure):
+    """The steepest crater wall the fabric can carry at all (degrees): a wall rising
+    outwards at ``w`` faces inwards and up, and a characteristic ``dr/dz = v < 0`` leaves
+    through it once ``tan w > -1/v``; IFE carries no face steeper than its repose angle."""
+    phi = closure.material.phi_deg
+    if isinstance(closure, OSL):
+        v = min(closure.right_medium.slopes)
+        lim = math.degrees(math.atan(-1.0 / v)) if v < 0 else 90.0
+        return min(lim, phi)
+    return phi
+
+
+@dataclass(frozen=True)
+class CraterRepose:
+    """The steepest stable inner wall of a volcano crater (:func:`crater_repose`).
+
+    Attributes
+    ----------
+    angle : float
+        The crater's inner repose angle (degrees): ``min(face, interior)``.
+    face : float
+        The limit set by the state beside the wall itself (degrees). Within a few grains of
+        a free face the hoop stress is negligible (it is of order the distance to the face
+        over ``r``), so this is the plane limit of :func:`~raypile.repose.beta_max` for the
+        closure (exact); for IFE, the repose angle.
+    interior : float or None
+        The steepest wall for which the axisymmetric march finds the interior stable, if
+        that is below ``face`` (the 3D effect of the axis); ``None`` if the interior is
+        stable up to ``face``.
+    depth : float
+        The crater's depth (fraction of the height).
+    resolution : float
+        Degrees: the bisection tolerance (the march resolves Upsilon to 0.03 plus its
+        error estimate, outside four cells of every free face).
+    """
+
+    angle: float
+    face: float
+    interior: float | None
+    depth: float
+    resolution: float
+
+
+def crater_repose(
+    closure: Closure,
+    secondary="D1",
+    *,
+    depth: float = 0.5,
+    mu_tilde=None,
+    nr: int | None = None,
+    xtol: float = 0.1,
+    full: bool = False,
+):
+    """Steepest stable inner wall (degrees) of a volcano crater opened in a normal cone.
+
+    A conical hole is opened down from the apex of the normal cone (height 1) to
+    ``depth``, with walls rising outwards at ``w`` (paper Sec. 4). Two things limit ``w``:
+
+    - the state beside the wall: there the hoop stress is negligible, so the wall yields
+      exactly as the face of the plane one-sided pile (:func:`~raypile.repose.beta_max`
+      with this closure, from the exact rays; for IFE, the repose angle);
+    - the interior near the axis, where the cone's geometry matters: the axisymmetric
+      march (:meth:`Cone.stability`) is asked whether the crater with the face-limited
+      wall is stable, and if it is not, the wall is bisected down to the steepest stable
+      one.
+
+    Parameters
+    ----------
+    closure : Closure
+        Primary closure of the parent cone.
+    secondary : {'D1', 'D2', 'D3'} or Secondary
+    depth : float
+        Depth of the crater's tip below the apex, as a fraction of the height, in (0, 1).
+    mu_tilde : float, optional
+        For ``D3``.
+    nr : int, optional
+        Cells of the march (default :attr:`Cone.march_nr`).
+    xtol : float
+        Bisection tolerance (degrees) for an interior limit.
+    full : bool
+        Return a :class:`CraterRepose` (both limits) instead of the angle.
+
+    Raises
+    ------
+    AxisFocusingError
+        If the closure pair focuses weight onto the axis under the crater (FPA + D2): there
+        is no regular stress field, so no repose angle.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> w = rp.crater_repose(rp.FPA(rp.Material(30)), "D1", nr=100)
+    >>> round(w, 2)   # the plane beta_max: the wall, not the axis, sets it
+    19.11
+    """
+    from .repose import beta_max
+
+    if not isinstance(closure, Closure):
+        raise InputTypeError(
+            f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got {type(closure).__name__}."
+        )
+    depth = positive_scalar(depth, "depth")
+    if not depth < 1.0:
+        raise InvalidInputError(
+            f"depth = {depth:g} must lie in (0, 1): it is the crater's depth below the apex as a "
+            "fraction of the cone's height."
+        )
+    xtol = positive_scalar(xtol, "xtol")
+    if not isinstance(full, (bool, np.bool_)):
+        raise InputTypeError(f"full must be True or False, got {full!r:.40}.")
+    parent = Cone.normal(closure, secondary, 1.0, mu_tilde=mu_tilde)
+    if nr is not None:
+        parent.march_nr = nr
+    phi = closure.material.phi_deg
+    if isinstance(closure, OSL):
+        face = float(beta_max(phi, method="engine", closure=closure))
+    else:
+        face = float(phi)
+    face = min(face, _wall_limit(closure) - 1e-9)
+
+    def stable(w):
+        try:
+            return parent.crater(depth, w).stability(method="march").stable
+        except AxisFocusingError:
+            raise
+        except InadmissibleShapeError:
+            return False  # a state the closure cannot carry (IFE beyond failure)
+
+    interior = None
+    if not stable(face):
+        lo = min(1.0, 0.5 * face)
+        if not stable(lo):
+            raise ConvergenceError(
+                f"under {closure!r} + {parent.secondary!r} even a crater wall of {lo:.3g} deg "
+                "yields: no crater of this depth stands."
+            )
+        hi = face
+        while hi - lo > xtol:
+            mid = 0.5 * (lo + hi)
+            if stable(mid):
+                lo = mid
+            else:
+                hi = mid
+        interior = float(lo)
+    angle = face if interior is None else interior
+    out = CraterRepose(angle, face, interior, depth, xtol)
+    return out if full else angle

@@ -1,0 +1,314 @@
+"""Axisymmetric piles as objects (rp.Cone): the normal cone against the RSF ODE, carved cones
+by weight and convergence, refusals, the 3D crater and focusing onto the axis."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+import raypile as rp
+from raypile.axisym import march_axisym
+
+
+def l1(a, b, r):
+    """Relative L1 of two base profiles over the base area (weights r dr)."""
+    return float(np.sum(np.abs(a - b) * r) / np.sum(np.abs(b) * r))
+
+
+def closure(name, phi=33.0):
+    m = rp.Material(phi)
+    if name.startswith("OSL"):
+        return rp.OSL(m, eta=float(name[3:]))
+    return {"FPA": rp.FPA, "BCC": rp.BCC, "IFE": rp.IFE}[name](m)
+
+
+PAIRS = [
+    ("FPA", "D1"),
+    ("FPA", "D2"),
+    ("BCC", "D1"),
+    ("BCC", "D2"),
+    ("BCC", "D3"),
+    ("OSL0.8", "D1"),
+    ("OSL0.8", "D2"),
+    ("OSL1.2", "D3"),
+    ("IFE", "D1"),
+]
+
+
+@pytest.mark.parametrize("prim, sec", PAIRS)
+def test_normal_cone_march_matches_rsf(prim, sec):
+    """The march on the default grid against the RSF ODE (an independent route): L1 well
+    below the 1e-3 the march promises, and the weight to rounding."""
+    cone = rp.Cone.normal(closure(prim), sec, height=1.0)
+    r = np.linspace(0.0, cone.polygon.bounds[2], 801)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", rp.CoulombWarning)
+        ref = cone.base_stress(r, method="rsf")
+    got = cone.base_stress(r, method="march")
+    assert ref.method == "rsf" and got.method == "march"
+    assert l1(got.szz, ref.szz, r) < 2e-4
+    assert np.max(np.abs(got.szz - ref.szz)) < np.max(got.error) + 1e-4
+    assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9
+    assert abs(cone.base_force(method="rsf") / cone.weight - 1) < 1e-7
+
+
+def test_march_converges_at_second_order_on_the_normal_cone():
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    r = np.linspace(0, cone.polygon.bounds[2], 1001)
+    ref = cone.base_stress(r, method="rsf").szz
+    errs = []
+    for nr in (100, 200, 400):
+        m = cone.march_solution(nr)
+        errs.append(l1(cone._base_march(m, r)[0], ref, r))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 1.4), (errs, orders)
+
+
+def test_interior_stress_matches_rsf():
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), "D2", height=2.0, rho_g=3.0)
+    R, Y = np.meshgrid(np.linspace(0, 3.0, 40), np.linspace(0.05, 1.8, 30))
+    a = cone.stress(R, Y, method="rsf")
+    b = cone.stress(R, Y, method="march")
+    inside = ~np.isnan(a.szz)
+    assert inside.sum() > 300
+    scale = 3.0 * 2.0
+    for name in ("szz", "szr", "srr", "scc"):
+        da = np.abs(getattr(a, name) - getattr(b, name))[inside]
+        assert np.mean(da) / scale < 1e-3, name
+    # radial scaling of the RSF: s/z depends on r/z only
+    z = 2.0 - Y
+    S = R / (rp.Material(30).c * z)
+    prof = rp.cone_profile(rp.BCC(rp.Material(30)), "D2", np.clip(S, 0, 2).ravel())
+    assert_allclose(a.szz[inside], (3.0 * z.ravel() * prof.szz)[inside.ravel()], rtol=1e-9)
+
+
+def test_stress_conventions_and_outside():
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    st_ = cone.stress([0.5, 5.0], [0.2, 0.2])
+    assert st_.szr[0] > 0  # shear outward under the flank
+    assert np.isnan(st_.szz[1])  # outside the material
+    b = cone.base_stress([0.0, cone.polygon.bounds[2], 10.0], method="march")
+    assert b.szz[1] == 0 and b.szz[2] == 0 and b.szz[0] > 0
+    assert_allclose(b.srr[0], b.scc[0], rtol=1e-6)  # on the axis s_rr = s_cc
+    ups = st_.upsilon(33.0)
+    ups3 = st_.upsilon(33.0, three_d=True)
+    assert ups3[0] >= ups[0] - 1e-12  # the hoop stress can only widen the Mohr circle
+
+
+# ---------------------------------------------------------------------- carved cones
+def _carved(cone, kind, a, b):
+    if kind == "truncate":
+        return cone.truncate(a * cone.height)
+    if kind == "crater":
+        return cone.crater(a * cone.height, b * 18.0)
+    return cone.terraced([a * 0.6 * cone.height], 0.2 * b * cone.polygon.bounds[2])
+
+
+@settings(max_examples=12)
+@given(
+    prim=st.sampled_from(["FPA", "BCC", "OSL0.8", "OSL1.2"]),
+    sec=st.sampled_from(["D1", "D2", "D3"]),
+    phi=st.floats(25.0, 40.0),
+    kind=st.sampled_from(["truncate", "crater", "terraced"]),
+    a=st.floats(0.2, 0.8),
+    b=st.floats(0.2, 1.0),
+)
+def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b):
+    """Every carved cone: the march carries the weight to 1e-6 (here to 1e-9), or the pair
+    is refused loudly for focusing weight onto the axis (FPA + D2 under a crater)."""
+    cl = closure(prim, phi)
+    if sec == "D2" and cl.eta > 1:
+        with pytest.raises(rp.InvalidInputError, match="passive centre"):
+            rp.Cone.normal(cl, sec)
+        return
+    cone = rp.Cone.normal(cl, sec, height=1.5)
+    cone.march_nr = 200
+    part = _carved(cone, kind, a, b)
+    try:
+        force = part.base_force()
+    except rp.AxisFocusingError as exc:
+        assert prim == "FPA" and sec == "D2"
+        assert exc.K > 0 and exc.amplification > 1
+        return
+    assert abs(force / part.weight - 1) < 1e-9
+    r = np.linspace(0, part.polygon.bounds[2], 600)
+    fine = part.base_stress(r)
+    coarse = part.march_solution(100)
+    assert l1(part._base_march(coarse, r)[0], fine.szz, r) < 6e-3
+    assert np.all(fine.szz >= -1e-9)
+
+
+def test_carved_cone_converges_on_refinement():
+    """Self-convergence on a cone with a crater (kinks where the characteristics from the
+    rim and the tip cross): the differences between successive grids shrink."""
+    part = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1").crater(0.4, 15)
+    r = np.linspace(0, part.polygon.bounds[2], 1001)
+    prof = [part._base_march(part.march_solution(n), r)[0] for n in (100, 200, 400, 800)]
+    d = [l1(prof[i], prof[-1], r) for i in range(3)]
+    assert d[0] > d[1] > d[2]
+    assert d[2] < 1e-3  # the default grid (400) is within 1e-3 of the 800-cell solution
+
+
+def test_weight_and_volume():
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1", height=2.0, rho_g=10.0)
+    c = rp.Material(33).c
+    assert_allclose(cone.volume, math.pi * (2 * c) ** 2 * 2.0 / 3.0, rtol=1e-12)
+    assert_allclose(cone.weight, 10.0 * cone.volume)
+    top = cone.truncate(1.0)
+    # frustum volume
+    r1, r2, h = 2 * c, c, 1.0
+    assert_allclose(top.volume, math.pi * h * (r1**2 + r1 * r2 + r2**2) / 3, rtol=1e-12)
+    assert abs(top.base_force() / top.weight - 1) < 1e-9
+
+
+def test_carving_composes_and_keeps_fabric():
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), "D3", mu_tilde=0.1)
+    part = cone.truncate(0.7).crater(0.5, 10)
+    assert part.secondary.mu_tilde == 0.1
+    assert part.closure is cone.closure
+    assert part.polygon.area < cone.truncate(0.7).polygon.area
+    poly = shapely.Polygon([(0, 0), (1.2, 0), (0.6, 0.3), (0, 0.45)])
+    notch = cone.carve(poly)
+    assert abs(notch.base_force() / notch.weight - 1) < 1e-9
+    assert not notch.is_normal and cone.is_normal
+
+
+def test_base_map():
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    X, Y, p = cone.base_map(101)
+    R = np.hypot(X, Y)
+    assert p.shape == (101, 101)
+    assert np.all(p[R > cone.polygon.bounds[2]] == 0)
+    # the integral over the plane is the weight (the grid spans the footprint)
+    dA = (X[0, 1] - X[0, 0]) ** 2
+    assert abs(np.sum(p) * dA / cone.weight - 1) < 2e-2
+    # the ring of maximum pressure: off the axis (the dip)
+    k = np.unravel_index(np.argmax(p), p.shape)
+    assert R[k] > 0.2
+
+
+# ---------------------------------------------------------------------- refusals
+def test_bad_input_is_refused():
+    fpa = rp.FPA(rp.Material(33))
+    cone = rp.Cone.normal(fpa, "D1")
+    with pytest.raises(rp.InputTypeError):
+        rp.Cone.normal("FPA")
+    with pytest.raises(rp.OutsideMaterialError, match="r >= 0"):
+        rp.Cone(shapely.Polygon([(-0.1, 0), (1, 0), (0, 0.5)]), fpa)
+    with pytest.raises(rp.OutsideMaterialError, match="outside"):
+        cone.carve(shapely.Polygon([(0, 0), (3, 0), (0, 0.5)]))
+    with pytest.raises(rp.InvalidGeometryError, match="Self-intersection"):
+        cone.carve(shapely.Polygon([(0, 0), (1, 0.3), (1, 0), (0, 0.3)]))
+    with pytest.raises(rp.InadmissibleShapeError, match="does not rest"):
+        rp.Cone(shapely.Polygon([(0, 0.1), (0.5, 0.1), (0, 0.5)]), fpa)
+    with pytest.raises(rp.InadmissibleShapeError, match="hole"):
+        ring = shapely.Polygon([(0, 0), (1.4, 0), (0, 0.9)]).difference(
+            shapely.Point(0.5, 0.3).buffer(0.1)
+        )
+        cone.carve(ring)
+    with pytest.raises(rp.InvalidInputError, match="passive centre"):
+        rp.Cone.normal(rp.OSL(rp.Material(33), eta=1.2), "D2")
+    with pytest.raises(rp.InvalidInputError, match="r must be >= 0"):
+        cone.stress(-1.0, 0.1)
+    with pytest.raises(rp.NonFiniteInputError):
+        cone.base_stress([np.nan])
+    with pytest.raises(rp.InvalidInputError, match="rsf"):
+        cone.truncate(0.5).stress(0.1, 0.1, method="rsf")
+    with pytest.raises(rp.InvalidInputError):
+        cone.crater(0.4, 95)
+    with pytest.raises(rp.InvalidInputError):
+        cone.march_nr = 4
+
+
+def test_faces_that_cannot_stand_are_refused_naming_the_face():
+    fpa = rp.FPA(rp.Material(30))
+    cone = rp.Cone.normal(fpa, "D1")
+    # a crater wall steeper than the inward characteristic (30 deg for FPA at 30 deg)
+    with pytest.raises(rp.InadmissibleShapeError, match="characteristic") as exc:
+        cone.crater(0.4, 40)
+    (p, q) = exc.value.edge
+    assert p[0] == 0.0 or q[0] == 0.0  # the wall starts on the axis
+    # an outer face steeper than the outward characteristic
+    with pytest.raises(rp.InadmissibleShapeError, match="cannot stand"):
+        cone.carve(shapely.Polygon([(0, 0), (0.8, 0), (0.8, 0.3), (0, 0.5)]))
+    # an overhang
+    with pytest.raises(rp.InadmissibleShapeError, match="overhang"):
+        cone.carve(shapely.Polygon([(0, 0), (0.5, 0), (0.9, 0.2), (0, 0.4)]))
+    # IFE cannot carry a face steeper than its repose angle
+    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), "D1")
+    with pytest.raises(rp.InadmissibleShapeError, match="steeper"):
+        ife.crater(0.4, 31)
+
+
+def test_march_refuses_a_lost_weight(monkeypatch):
+    """The march's own balance check stays behind the geometric one."""
+    fpa = rp.FPA(rp.Material(30))
+    cone = rp.Cone.normal(fpa, "D1")
+    monkeypatch.setattr(rp.Cone, "_check_admissible", lambda self: None)
+    bad = cone.carve(shapely.Polygon([(0, 0), (0.6, 0), (0.6, 0.6), (0, 0.6)]))
+    with pytest.raises(rp.InadmissibleShapeError, match="weight|left"):
+        march_axisym(bad, nr=100)
+
+
+# ---------------------------------------------------------------------- the 3D crater
+def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
+    """FPA + D2: the hoop source amplifies inward shear next to the axis at the rate
+    (tan phi + sec phi)/r; the blow-up starts ever closer to the crater's tip as the grid
+    is refined (no regular field), and it is reported, never smoothed away."""
+    phi = math.radians(30)
+    part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2").crater(0.3, 15)
+    depths = []
+    for nr in (50, 100, 200):
+        with pytest.raises(rp.AxisFocusingError, match="line load") as exc:
+            march_axisym(part, nr=nr)
+        assert_allclose(exc.value.K, math.tan(phi) + 1 / math.cos(phi), rtol=1e-6)
+        assert exc.value.where[0] < 8 * part.polygon.bounds[2] / nr
+        depths.append(0.7 - exc.value.where[1])
+    assert depths[0] > 1.5 * depths[1] > 2.2 * depths[2] > 0
+    # the normal cone (outward shear on the axis: K < 0 there) is regular
+    normal = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2")
+    assert abs(normal.base_force(method="march") / normal.weight - 1) < 1e-9
+    with pytest.raises(rp.AxisFocusingError):
+        rp.crater_repose(rp.FPA(rp.Material(30)), "D2", nr=100)
+
+
+def test_crater_repose_fpa_d1_is_beta_max_at_every_depth():
+    b = rp.beta_max(30)
+    for depth in (0.3, 0.6):
+        res = rp.crater_repose(rp.FPA(rp.Material(30)), "D1", depth=depth, nr=200, full=True)
+        assert res.interior is None and res.angle == res.face
+        assert_allclose(res.angle, b, atol=1e-6)
+    # and the march sees the yield just beyond it, in the interior beside the wall
+    part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1", height=1.0).crater(0.5, b + 2.0)
+    part.march_nr = 200
+    assert not part.stability().stable
+
+
+def test_crater_repose_bcc_d2_is_set_by_the_axis():
+    """BCC + D2: the walls themselves could stand up to phi, but the interior near the tip
+    yields first: a 3D effect, nearly independent of the depth."""
+    bcc = rp.BCC(rp.Material(30))
+    res = [rp.crater_repose(bcc, "D2", depth=d, nr=200, full=True) for d in (0.3, 0.6)]
+    for r in res:
+        assert r.interior is not None and r.angle < r.face - 2.0
+    assert abs(res[0].angle - res[1].angle) < 1.0
+    # just below the angle the crater stands; well above it, it yields
+    cone = rp.Cone.normal(bcc, "D2")
+    cone.march_nr = 200
+    assert cone.crater(0.3, res[0].angle - 0.5).stability().stable
+    assert not cone.crater(0.3, res[0].angle + 2.0).stability().stable
+
+
+def test_crater_repose_bad_input():
+    fpa = rp.FPA(rp.Material(30))
+    with pytest.raises(rp.InvalidInputError, match="depth"):
+        rp.crater_repose(fpa, depth=1.2)
+    with pytest.raises(rp.InputTypeError):
+        rp.crater_repose("FPA")
+    with pytest.raises(rp.InvalidInputError):
+        rp.crater_repose(fpa, "D4")
