@@ -1,8 +1,11 @@
-"""Benchmark: one cold ``cone_profile`` call on 1000 points (target: under 50 ms).
+"""Benchmark: one cold ``cone_profile`` call on 1000 points for every closure pair.
 
 Run by hand: ``python benchmarks/bench_cone_profile.py``. Each call clears the solution
 cache, so the timing includes solving the RSF ODE (outer integration from the surface,
-shooting and matching the inner region), not just interpolation.
+shooting and matching the inner region), not just interpolation. Target: under 20 ms per
+pair and the weight carried to 1e-7 (``int_0^1 S s_zz dS = 1/6`` for a cone of unit height,
+rho g = 1; evaluated by adaptive quadrature of the RSF solution, or of the returned profile
+for the march fallback). Pairs refused or solved by the march fallback are reported as such.
 """
 
 from __future__ import annotations
@@ -11,9 +14,11 @@ import time
 import warnings
 
 import numpy as np
+from scipy.integrate import quad
 
 import raypile as rp
 from raypile import profile
+from raypile.secondary import as_secondary
 
 
 def cold(primary, secondary, S, repeat=5):
@@ -25,21 +30,36 @@ def cold(primary, secondary, S, repeat=5):
             warnings.simplefilter("ignore", rp.FallbackWarning)
             prof = rp.cone_profile(primary, secondary, S, warn=False)
         best = min(best, time.perf_counter() - t)
-    return best, prof.label
+    return best, prof
+
+
+def weight_error(primary, secondary, prof):
+    """``int_0^1 S s_zz dS - 1/6``."""
+    if "march" in prof.label:  # no ODE solution: integrate the returned profile
+        return np.trapezoid(prof.S * prof.szz, prof.S) - 1.0 / 6.0
+    pieces, S0, _ = profile.ode_solution(primary, 1.0, as_secondary(secondary, primary))
+
+    def f(s):
+        return s * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
+
+    w = quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=1e-13)[0]
+    return w - 1.0 / 6.0
 
 
 def main():
     S = np.linspace(0.0, 1.0, 1000)
     m = rp.Material(33)
+    print(f"{'pair':58s} {'cold ms':>9s} {'weight err':>11s}")
     for cl in (rp.FPA(m), rp.BCC(m), rp.OSL(m, eta=0.8), rp.OSL(m, eta=1.2), rp.IFE(m)):
         for sec in ("D1", "D2", "D3"):
             try:
-                t, label = cold(cl, sec, S, repeat=1 if cl.name == "IFE" else 5)
+                t, prof = cold(cl, sec, S, repeat=1 if cl.name == "IFE" else 5)
             except (rp.RaypileError, ValueError) as exc:
-                print(f"{cl.name:4s} {sec}: no solution ({type(exc).__name__})")
+                print(f"{cl!r:52s} {sec:5s} no solution ({type(exc).__name__})")
                 continue
-            how = "  (direct march fallback)" if "march" in label else ""
-            print(f"{cl!r:55s} {sec}: {1e3 * t:8.1f} ms{how}")
+            how = "  (direct march fallback)" if "march" in prof.label else ""
+            err = weight_error(cl, sec, prof)
+            print(f"{cl!r:52s} {sec:5s} {1e3 * t:9.1f} {err:11.1e}{how}")
     profile._CACHE.clear()
     rp.cone_profile(rp.FPA(m), "D1", S)
     t = time.perf_counter()

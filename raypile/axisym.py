@@ -103,43 +103,59 @@ class AxisymMarch:
         """``2 pi int r s_zz dr`` over the base cells (the march conserves it exactly)."""
         return float(2.0 * np.pi * np.sum(self.r * self.szz) * self.dr)
 
-    def _grid_r(self):
-        return np.concatenate([[0.0], self.r, [self.edges[-1]]])
+    @property
+    def zz_nodes(self):
+        """Where the cell values of ``s_zz`` sit: they are r-weighted averages
+        ``int r s dr / int r dr``, exact for a linear stress at ``r + dr^2 / (12 r)``
+        (``2 dr / 3`` in the first cell), not at the cell centre."""
+        return self.r + self.dr**2 / (12.0 * self.r)
 
-    @staticmethod
-    def _axis(f):
-        """Value on the axis of cell averages ``f`` (even in r): linear extrapolation
-        from the first two cells (the stress may have a corner on the axis, the dip)."""
-        return 1.5 * f[..., 0] - 0.5 * f[..., 1]
+    def axis_value(self, f):
+        """Value on the axis of the ``s_zz`` cell values ``f`` (last axis: cells): linear
+        extrapolation from the first two (the stress may have a corner there, the dip)."""
+        a, b = self.zz_nodes[:2]
+        return f[..., 0] - a * (f[..., 1] - f[..., 0]) / (b - a)
+
+    def _columns(self):
+        """Nodes and padded values: ``s_zz`` with its axis value, ``s_rz`` with 0 there;
+        both zero at the outer edge of the grid."""
+        end = self.edges[-1]
+        zn = np.concatenate([[0.0], self.zz_nodes, [end]])
+        rn = np.concatenate([[0.0], self.r, [end]])
+        return zn, rn
 
     def base(self, r):
-        """``(s_zz, s_rz)`` on the base at ``r``, linear between cell centres."""
+        """``(s_zz, s_rz)`` on the base at ``r``, linear between the cells' nodes."""
         r = np.abs(real_array(r, "r"))
-        rs = self._grid_r()
-        zz = np.interp(r, rs, np.concatenate([[self._axis(self.szz)], self.szz, [0.0]]), right=0.0)
-        rz = np.interp(r, rs, np.concatenate([[0.0], self.srz, [0.0]]), right=0.0)
+        zn, rn = self._columns()
+        zz = np.interp(r, zn, np.concatenate([[self.axis_value(self.szz)], self.szz, [0.0]]))
+        rz = np.interp(r, rn, np.concatenate([[0.0], self.srz, [0.0]]))
+        zz = np.where(r > self.edges[-1], 0.0, zz)
+        rz = np.where(r > self.edges[-1], 0.0, rz)
         return zz, rz
 
     def at(self, r, y):
-        """``(s_zz, s_rz)`` at points ``(r, y)``, bilinear between cell centres and levels."""
+        """``(s_zz, s_rz)`` at points ``(r, y)``, bilinear between the cells' nodes and the
+        stored levels."""
         r, y = np.broadcast_arrays(np.abs(real_array(r, "r")), real_array(y, "y"))
         lv = self.levels[::-1]
-        rs = self._grid_r()
+        zn, rn = self._columns()
         fz = self.field_szz[::-1]
         fr = self.field_srz[::-1]
-        fz = np.concatenate([self._axis(fz)[:, None], fz, np.zeros((fz.shape[0], 1))], axis=1)
-        fr = np.concatenate([np.zeros((fr.shape[0], 1)), fr, np.zeros((fr.shape[0], 1))], axis=1)
-        i = np.clip(np.searchsorted(rs, r, side="right") - 1, 0, rs.size - 2)
+        pad = np.zeros((fz.shape[0], 1))
+        fz = np.concatenate([self.axis_value(fz)[:, None], fz, pad], axis=1)
+        fr = np.concatenate([pad, fr, pad], axis=1)
         j = np.clip(np.searchsorted(lv, y, side="right") - 1, 0, lv.size - 2)
-        tx = np.clip((r - rs[i]) / (rs[i + 1] - rs[i]), 0.0, 1.0)
         ty = np.clip((y - lv[j]) / (lv[j + 1] - lv[j]), 0.0, 1.0)
 
-        def bil(f):
+        def bil(f, nodes):
+            i = np.clip(np.searchsorted(nodes, r, side="right") - 1, 0, nodes.size - 2)
+            tx = np.clip((r - nodes[i]) / (nodes[i + 1] - nodes[i]), 0.0, 1.0)
             return (1 - ty) * ((1 - tx) * f[j, i] + tx * f[j, i + 1]) + ty * (
                 (1 - tx) * f[j + 1, i] + tx * f[j + 1, i + 1]
             )
 
-        return bil(fz), bil(fr)
+        return bil(fz, zn), bil(fr, rn)
 
 
 #: a stress beyond this many times the lithostatic ``rho_g * height`` is no static state
@@ -155,6 +171,26 @@ def _hoop_rate(primary, sec, sign):
     the hoop source amplifies shear of that sign next to the axis."""
     u = sign * 1e-7
     return float((sec.D(u, primary) - primary.C(u)) / u)
+
+
+def _unstable_axis(law, primary, sec, sign, rc, y, u0, nr):
+    K = _hoop_rate(primary, sec, sign)
+    k = int(np.argmax(sign * u0))
+    raise AxisFocusingError(
+        f"{law.name} has no regular stress field in this cone: at the axis, at y = {y:.4g}, "
+        f"shear pointing {'inwards' if sign < 0 else 'outwards'} (U = {u0[k]:.3g}) reaches "
+        f"it. The closures' hoop source (s_cc - s_rr)/r is {K:.4g} s_rz / r for that sign "
+        "but not for the other (for FPA + D2, s_cc = P - R has a corner where FPA's axis "
+        "stress is isotropic), so such shear grows at a rate K / r that no transport along "
+        "the characteristics can match: the weight focuses onto the axis as a line load, and "
+        "even shear of rounding size grows without bound (here by more than 1e8 before the "
+        "base). Only the normal cone, whose shear points outwards at the axis, is regular "
+        "under this pair; use D1 or D3, or a primary closure with eta < 1.",
+        where=(float(rc[k]), float(y)),
+        K=K,
+        amplification=float(abs(u0[k])),
+        nr=nr,
+    )
 
 
 def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr):
@@ -190,6 +226,21 @@ def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr):
         "tension, which no static state of cohesionless grains holds.",
         where=where,
     )
+
+
+#: for a pair whose hoop source has a corner at U = 0 (D2 on FPA's isotropic axis), shear
+#: of the amplified sign beyond this |U| in the axis cells means the instability has grown
+#: from rounding (about 1e-16) by more than 1e8: refused
+_CORNER_U = 1e-8
+
+
+def _unstable_sign(primary, sec):
+    """The sign of shear the hoop source amplifies at the axis, if its rate has a corner
+    there (one-sided rates differ and one is positive), else ``None``."""
+    kp, km = _hoop_rate(primary, sec, 1.0), _hoop_rate(primary, sec, -1.0)
+    if abs(kp - km) <= 1e-6 * max(1.0, abs(kp), abs(km)) or max(kp, km) <= 0:
+        return None
+    return 1.0 if kp > km else -1.0
 
 
 class _Meridian:
@@ -371,6 +422,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     leak_at = None
     wr = rc * dr
     litho = cone.rho_g * ymax
+    corner = _unstable_sign(primary, sec)
     with np.errstate(over="ignore", invalid="ignore"):
         for n in range(nz):
             w = source[n]
@@ -382,6 +434,10 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
             b1_, b2_ = rhs(z1, r1)
             szz = 0.5 * (szz + z1 + dz * b1_ + w)
             srz = 0.5 * (srz + r1 + dz * b2_)
+            if corner is not None and szz[0] > 0:
+                u0 = srz[:3] / np.where(szz[:3] > 0, szz[:3], np.inf)
+                if np.any(corner * u0 > _CORNER_U):
+                    _unstable_axis(law, primary, sec, corner, rc, levels[n + 1], u0, nr)
             big = max(float(np.max(np.abs(szz))), float(np.max(np.abs(srz))))
             tense = float(-np.min(szz))
             if not big <= _BOUND * litho or tense > _TENSION * litho:

@@ -474,6 +474,149 @@ def _base_figure(pile) -> bytes:
     return buf.getvalue()
 
 
+def cone_command(args) -> dict:
+    """Run ``raypile cone``: the base stress of a normal or carved cone; returns the table.
+
+    Everything is computed and checked (the base carries the weight) before anything is
+    written."""
+    from . import BCC, FPA, IFE, OSL, Cone, Material
+    from ._validate import integer
+    from .errors import InvalidInputError
+
+    sand = Material(args.phi)
+    if args.eta is not None and args.closure != "OSL":
+        raise InvalidInputError("--eta goes with --closure OSL.")
+    if args.closure == "OSL":
+        if args.eta is None:
+            raise InvalidInputError("--closure OSL needs --eta.")
+        primary = OSL(sand, eta=args.eta)
+    else:
+        primary = {"FPA": FPA, "BCC": BCC, "IFE": IFE}[args.closure](sand)
+    if args.mu_tilde is not None and args.secondary != "D3":
+        raise InvalidInputError("--mu-tilde goes with --secondary D3.")
+    cone = Cone.normal(
+        primary, args.secondary, args.height, mu_tilde=args.mu_tilde, rho_g=args.rho_g
+    )
+    if args.nr is not None:
+        cone.march_nr = args.nr
+    if args.truncate is not None:
+        cone = cone.truncate(args.truncate)
+    if args.crater is not None:
+        try:
+            depth, wall = (float(v) for v in args.crater.split(","))
+        except ValueError:
+            raise InvalidInputError(
+                f"--crater must be DEPTH,WALL_DEG (e.g. 0.4,15), got {args.crater!r}."
+            ) from None
+        cone = cone.crater(depth, wall)
+    if args.terraced is not None:
+        try:
+            lv, bench = args.terraced.split(":")
+            levels = [float(v) for v in lv.split(",")]
+            bench = float(bench)
+        except ValueError:
+            raise InvalidInputError(
+                f"--terraced must be LEVELS:BENCH (e.g. 0.3,0.6:0.1), got {args.terraced!r}."
+            ) from None
+        cone = cone.terraced(levels, bench)
+    if args.polygon is not None:
+        poly = read_polygon(args.polygon)
+        cone = cone.carve(poly.intersection(cone.polygon) if args.clip else poly)
+    points = integer(args.points, "--points", 2, 10_000_000)
+    if args.r is not None:
+        try:
+            r = np.array([float(v) for v in args.r.split(",")])
+        except ValueError:
+            raise InvalidInputError(f"--r must be comma-separated radii, got {args.r!r}.") from None
+    else:
+        r = np.linspace(0.0, cone.polygon.bounds[2], points)
+    st = cone.base_stress(r, method=args.method)
+    force = cone.base_force(method=args.method)
+    if not math.isclose(force, cone.weight, rel_tol=1e-6, abs_tol=0.0):
+        raise InvalidInputError(
+            f"internal check failed: the base carries {force} != weight {cone.weight}."
+        )
+    table = {
+        "r": r.tolist(),
+        "szz": st.szz.tolist(),
+        "szr": st.szr.tolist(),
+        "srr": st.srr.tolist(),
+        "scc": st.scc.tolist(),
+        "weight": cone.weight,
+        "base_force": force,
+        "closure": f"{primary!r} + {cone.secondary!r}",
+        "method": st.method,
+    }
+    if st.error is not None:
+        table["error"] = st.error.tolist()
+    fmt = args.format or ("json" if args.out and args.out.endswith(".json") else "csv")
+    if fmt == "json":
+        text = json.dumps(table, indent=1)
+    else:
+        buf = io.StringIO()
+        buf.write(
+            f"# {table['closure']}; {cone!r}; weight {cone.weight:.10g}, base force "
+            f"{force:.10g}; method {st.method}\n"
+        )
+        if st.error is not None:
+            buf.write(f"# estimated error of szz up to {float(np.max(st.error)):.3g}\n")
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["r", "szz", "szr", "srr", "scc"])
+        for row in zip(r, st.szz, st.szr, st.srr, st.scc):
+            w.writerow([f"{v:.12g}" for v in row])
+        text = buf.getvalue()
+    figure = _cone_figure(cone) if args.figure else None
+    written = []
+    try:
+        if figure is not None:
+            Path(args.figure).write_bytes(figure)
+            written.append(Path(args.figure))
+        if args.out:
+            Path(args.out).write_text(text)
+            written.append(Path(args.out))
+    except OSError:
+        for f in written:
+            f.unlink(missing_ok=True)
+        raise
+    if not args.out:
+        sys.stdout.write(text)
+    return table
+
+
+def _cone_figure(cone) -> bytes:
+    """PNG bytes: the cone's section, its base stress and the base pressure map."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    from .plotting import draw_cone, plot_base_map
+
+    fig = plt.figure(figsize=(11, 4.2), constrained_layout=True)
+    a1, a2, a3 = fig.subplots(1, 3, width_ratios=[1.3, 1.2, 1])
+    try:
+        draw_cone(a1, cone)
+        a1.set(title=repr(cone.secondary) + " + " + cone.closure.name, xlabel="x", ylabel="y")
+        r = np.linspace(0.0, cone.polygon.bounds[2], 801)
+        st = cone.base_stress(r)
+        for name, lab in (
+            ("szz", r"$\sigma_{zz}$"),
+            ("szr", r"$\sigma_{zr}$"),
+            ("scc", r"$\sigma_{\chi\chi}$"),
+        ):
+            a2.plot(r, getattr(st, name), label=lab)
+        a2.set(xlabel="r", ylabel="base stress", title=f"base ({st.method})")
+        a2.legend()
+        im = plot_base_map(a3, cone, 151)
+        a3.legend(loc="upper right", fontsize=7)
+        fig.colorbar(im, ax=a3, label=r"$\sigma_{zz}$ on the base", shrink=0.8)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line on stderr with status 2, like every error."""
 
@@ -557,10 +700,54 @@ def main(argv=None) -> int:
     b.add_argument("--out", default=None, help="output file (.csv or .json); default stdout")
     b.add_argument("--format", choices=["csv", "json"], default=None)
     b.add_argument("--figure", default=None, help="also write a PNG figure")
+    c = sub.add_parser(
+        "cone",
+        help="base stress of a normal or carved conical pile",
+        description="Base stress of a conical pile (normal, or carved: truncated, cratered, "
+        "terraced or cut to a polygon in the meridional half-plane (r, y)). Lengths in metres "
+        "if --rho-g is in N/m^3 (stresses then in Pa).",
+    )
+    c.add_argument(
+        "polygon",
+        nargs="?",
+        default=None,
+        help="carve to this polygon in the (r, y) half-plane: WKT text or a .wkt/.geojson/.csv "
+        "file",
+    )
+    c.add_argument("--closure", choices=["FPA", "BCC", "OSL", "IFE"], default="FPA")
+    c.add_argument("--eta", type=float, default=None, help="eta of --closure OSL")
+    c.add_argument("--secondary", choices=["D1", "D2", "D3"], default="D1")
+    c.add_argument("--mu-tilde", type=float, default=None, help="mu~ of --secondary D3")
+    c.add_argument("--phi", type=float, default=33.0, help="angle of repose, degrees")
+    c.add_argument("--height", type=float, default=1.0, help="height of the normal cone")
+    c.add_argument("--rho-g", type=float, default=1.0, help="weight per unit volume")
+    c.add_argument("--truncate", type=float, default=None, metavar="H", help="cut at y = H")
+    c.add_argument(
+        "--crater",
+        default=None,
+        metavar="DEPTH,WALL_DEG",
+        help="open a crater down from the apex, walls at WALL_DEG",
+    )
+    c.add_argument(
+        "--terraced",
+        default=None,
+        metavar="LEVELS:BENCH",
+        help="benches of width BENCH at the comma-separated LEVELS",
+    )
+    c.add_argument("--clip", action="store_true", help="intersect the polygon with the cone")
+    c.add_argument("--method", choices=["auto", "rsf", "march"], default="auto")
+    c.add_argument("--nr", type=int, default=None, help="cells of the march (default 400)")
+    c.add_argument("--points", type=int, default=201, help="evaluation points across the base")
+    c.add_argument("--r", default=None, help="comma-separated radii instead")
+    c.add_argument("--out", default=None, help="output file (.csv or .json); default stdout")
+    c.add_argument("--format", choices=["csv", "json"], default=None)
+    c.add_argument("--figure", default=None, help="also write a PNG figure")
     args = parser.parse_args(argv)
     try:
         if args.command == "base":
             base_command(args)
+        elif args.command == "cone":
+            cone_command(args)
         elif args.command == "gallery":
             files = render_gallery(args.out, args.only, args.dpi)
             print(f"{len(files)} figure(s) in {args.out}")

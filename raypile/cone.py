@@ -117,6 +117,18 @@ class FallbackWarning(UserWarning):
     """A cone profile computed by the direct finite-volume march instead of the RSF ODE."""
 
 
+def rsf_expected(primary, sec) -> bool:
+    """Whether the RSF shooter is expected to solve the cone of ``primary`` + ``sec``.
+
+    IFE + D2 and IFE + D3 are not: at phi = 20-45 deg the critical shot from the axis ends
+    at an interior singular point where det = 0 and the compatibility condition both hold
+    (a characteristic through the apex, S0 = 0.829 for D2 at 33 deg), and no continuation
+    past it tried so far reaches the singular IFE surface (notes of Dec 2026). For them
+    ``method='auto'`` goes straight to the march instead of spending ~10 s failing.
+    """
+    return not (primary.name == "IFE" and sec.name != "D1")
+
+
 def cone_profile(
     primary: Closure,
     secondary="D1",
@@ -144,9 +156,10 @@ def cone_profile(
         Issue a :class:`CoulombWarning` if the closure pair yields somewhere.
     method : {'auto', 'rsf', 'march'}
         ``'rsf'``: the RSF ODE (accurate to ~1e-9). ``'march'``: the direct axisymmetric
-        finite-volume march :func:`~raypile.march.march_cone` with ``nr`` cells (accurate to
-        a few 1e-3). ``'auto'``: RSF, falling back to the march with a
-        :class:`FallbackWarning` for the pairs the RSF shooter cannot solve (IFE + D2, D3).
+        finite-volume march :func:`~raypile.march.march_cone` with ``nr`` cells (second
+        order: about 2e-5 on 400 cells). ``'auto'``: RSF, falling back to the march with a
+        :class:`FallbackWarning` for the pairs the RSF shooter cannot solve (IFE + D2 and
+        IFE + D3 go to the march directly, see :func:`rsf_expected`).
     nr : int
         Cells across the base for the march.
 
@@ -169,6 +182,16 @@ def cone_profile(
             "D2 cannot be used with a passive centre (eta > 1)."
         )
     choice(method, "method", {"auto", "rsf", "march"})
+    if method == "auto" and not rsf_expected(primary, sec):
+        warnings.warn(
+            f"{primary.name} + {sec!r} has no radial stress field the RSF shooter can reach "
+            "(its shot from the axis ends at an interior singular point, a characteristic "
+            f"through the apex); using the direct axisymmetric march ({nr} cells, about "
+            "2e-5 from the converged profile). method='rsf' tries the shooter anyway.",
+            FallbackWarning,
+            stacklevel=2,
+        )
+        method = "march"
     if method != "march":
         try:
             pieces, S0, b0 = ode_solution(primary, 1.0, sec)

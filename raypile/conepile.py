@@ -30,7 +30,7 @@ from ._validate import choice, extent, integer, positive_scalar, real_array
 from ._validate import polygon as _check_geometry
 from .axisym import CONE_NR, march_axisym
 from .closure import OSL, Closure, check_closure
-from .cone import cone_profile
+from .cone import cone_profile, rsf_expected
 from .errors import (
     AxisFocusingError,
     ConvergenceError,
@@ -421,6 +421,8 @@ class Cone:
         if method == "auto":
             if not self.is_normal:
                 return "march"
+            if not rsf_expected(self.closure, self.secondary):
+                return "march"
             try:
                 self._rsf()
             except ConvergenceError:
@@ -466,12 +468,13 @@ class Cone:
         under material and the feet of the free faces (zero there)."""
         feet = self._feet()
         on = shapely.intersects_xy(self.polygon, m.r, np.zeros_like(m.r))
-        nodes = np.concatenate([[0.0], m.r[on], feet])
-        zz = np.concatenate([[m._axis(m.szz)], m.szz[on], np.zeros(feet.size)])
-        rz = np.concatenate([[0.0], m.srz[on], np.zeros(feet.size)])
-        order = np.argsort(nodes, kind="stable")
-        nodes, zz, rz = nodes[order], zz[order], rz[order]
-        return np.interp(r, nodes, zz, right=0.0), np.interp(r, nodes, rz, right=0.0)
+        out = []
+        for nodes, vals, axis in ((m.zz_nodes, m.szz, m.axis_value(m.szz)), (m.r, m.srz, 0.0)):
+            nodes = np.concatenate([[0.0], nodes[on], feet])
+            vals = np.concatenate([[axis], vals[on], np.zeros(feet.size)])
+            order = np.argsort(nodes, kind="stable")
+            out.append(np.interp(r, nodes[order], vals[order], right=0.0))
+        return out[0], out[1]
 
     def _stress_march(self, r, y):
         fine = self.march_solution()

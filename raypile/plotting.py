@@ -6,7 +6,14 @@ import numpy as np
 
 from .strips import polygons_of
 
-__all__ = ["draw_pile", "draw_rays", "plot_base_stress", "draw_centreline"]
+__all__ = [
+    "draw_pile",
+    "draw_rays",
+    "plot_base_stress",
+    "draw_centreline",
+    "draw_cone",
+    "plot_base_map",
+]
 
 
 def draw_pile(ax, pile, *, facecolor="#e8d9a8", edgecolor="#7a6a3a", outline=True, **kw):
@@ -87,3 +94,57 @@ def plot_base_stress(ax, pile, x=None, components=("szz", "sxz"), n=2001, **kw):
     ax.set_xlabel("x")
     ax.axhline(0, color="0.7", lw=0.5)
     return ax
+
+
+def draw_cone(ax, cone, *, facecolor="#e8d9a8", edgecolor="#7a6a3a", parent=True, **kw):
+    """Draw a cone's meridional section on both sides of the axis (``x = +-r``), with the
+    normal cone it was carved from dotted and the axis dash-dotted."""
+    for sgn in (1.0, -1.0):
+        for poly in polygons_of(cone.polygon):
+            x, y = poly.exterior.xy
+            ax.fill(
+                sgn * np.asarray(x),
+                y,
+                facecolor=facecolor,
+                edgecolor=facecolor,
+                lw=0.5,
+                zorder=1,
+                **kw,
+            )
+        p, q, _ = cone._free_faces()
+        for a, b in zip(p, q):
+            ax.plot([sgn * a[0], sgn * b[0]], [a[1], b[1]], color=edgecolor, lw=1.2, zorder=2)
+    if parent:
+        c, H = cone.material.c, cone.parent_height
+        ax.plot([-c * H, 0, c * H], [0, H, 0], ls=":", color="0.5", lw=1.0, zorder=0)
+    ax.axvline(0.0, color="0.4", ls="-.", lw=0.8)
+    ax.axhline(0.0, color="k", lw=1.5, zorder=2)
+    ax.set_aspect("equal")
+    return ax
+
+
+def plot_base_map(ax, cone, n=201, *, cmap="viridis", ring=True, **kw):
+    """The base pressure ``sigma_zz`` over the plane ``(x, y)`` of a cone, with the ring of
+    maximum pressure dashed (white). Returns the image (for a colour bar)."""
+    X, Y, p = cone.base_map(n)
+    R = float(cone.polygon.bounds[2])
+    im = ax.imshow(p, origin="lower", extent=(-R, R, -R, R), cmap=cmap, **kw)
+    if ring:
+        r = np.linspace(0.0, R, 2001)
+        b = cone.base_stress(r).szz
+        r_max = float(r[int(np.argmax(b))])
+        t = np.linspace(0.0, 2.0 * np.pi, 361)
+        if r_max > 0:
+            ax.plot(
+                r_max * np.cos(t),
+                r_max * np.sin(t),
+                "w--",
+                lw=1.2,
+                label=f"maximum at r = {r_max:.3g}",
+            )
+        else:
+            ax.plot([0], [0], "w+", ms=10, label="maximum on the axis")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    return im

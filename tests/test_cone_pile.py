@@ -258,23 +258,34 @@ def test_march_refuses_a_lost_weight(monkeypatch):
 # ---------------------------------------------------------------------- the 3D crater
 def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     """FPA + D2: the hoop source amplifies inward shear next to the axis at the rate
-    (tan phi + sec phi)/r; the blow-up starts ever closer to the crater's tip as the grid
-    is refined (no regular field), and it is reported, never smoothed away."""
+    (tan phi + sec phi)/r and damps outward shear; under a crater inward shear reaches the
+    axis at its tip, and it is reported there on every grid, never smoothed away."""
     phi = math.radians(30)
     part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2").crater(0.3, 15)
-    depths = []
     for nr in (50, 100, 200):
         with pytest.raises(rp.AxisFocusingError, match="line load") as exc:
             march_axisym(part, nr=nr)
         assert_allclose(exc.value.K, math.tan(phi) + 1 / math.cos(phi), rtol=1e-6)
-        assert exc.value.where[0] < 8 * part.polygon.bounds[2] / nr
-        depths.append(0.7 - exc.value.where[1])
-    assert depths[0] > 1.5 * depths[1] > 2.2 * depths[2] > 0
-    # the normal cone (outward shear on the axis: K < 0 there) is regular
+        r, y = exc.value.where
+        assert r < 3.5 * part.polygon.bounds[2] / nr and abs(y - 0.7) < 0.05  # the tip
+    # the same march without the hoop source's corner (D1) is regular there
+    d1 = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").crater(0.3, 15)
+    res = march_axisym(d1, nr=100)
+    assert np.min(res.field_srz[:, 0]) < 0  # inward shear does reach the axis
+    # outward shear at the axis (the normal cone, a low terrace) is regular under D2
     normal = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2")
     assert abs(normal.base_force(method="march") / normal.weight - 1) < 1e-9
+    low = normal.terraced([0.3], 0.2)
+    assert abs(low.base_force() / low.weight - 1) < 1e-9
+    # a truncation leaves the axis isotropic (U = 0, D2's corner): rounding-size inward
+    # shear grows there by more than 1e8, and that is refused too
+    with pytest.raises(rp.AxisFocusingError, match="rounding"):
+        normal.truncate(0.6).base_force()
     with pytest.raises(rp.AxisFocusingError):
         rp.crater_repose(rp.FPA(rp.Material(30)), "D2", nr=100)
+    # a smooth hoop source with a positive rate (D3, mu~ > mu) is not a corner: regular
+    d3 = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(rp.FPA(rp.Material(30)).mu + 0.3))
+    assert abs(d3.crater(0.3, 15).base_force() / d3.crater(0.3, 15).weight - 1) < 1e-9
 
 
 def test_crater_repose_fpa_d1_is_beta_max_at_every_depth():

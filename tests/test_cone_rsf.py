@@ -1,0 +1,85 @@
+"""IFE cones by the RSF ODE: weight, closure, Upsilon = 1, agreement with the direct march.
+
+What is tested here is the behaviour as it stands (see /work/notes/ife_cone_rsf.md): IFE + D1
+is solved by the RSF ODE (centre shooting into the surface singular point); IFE + D2 and
+IFE + D3 have no solution reachable by that shooting (it ends in an interior singular point)
+and fall back to the direct march with a FallbackWarning. That fallback is already tested in
+tests/test_cone.py (test_ife_pairs_fall_back_to_the_direct_solver); repeating it here costs ~40 s
+(the failing shooter runs to its end), so it is not repeated.
+"""
+
+import warnings
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from scipy.integrate import quad
+
+import raypile as rp
+from raypile import profile
+
+S = np.linspace(0.0, 1.0, 2001)
+
+
+def _base_weight(primary, secondary):
+    """``int_0^1 S s_zz dS`` of the cached piecewise RSF solution, by adaptive quadrature
+    (no interpolation error); a cone of unit height carries 1/6 (rho g = 1, r = c S)."""
+    pieces, S0, _ = profile.ode_solution(primary, 1.0, rp.cone.as_secondary(secondary, primary))
+
+    def f(s):
+        return s * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
+
+    return quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=1e-13)[0]
+
+
+@settings(deadline=None, max_examples=3, derandomize=True)
+@given(st.floats(20.0, 45.0))
+def test_ife_d1_carries_the_weight(phi):
+    cl = rp.IFE(rp.Material(phi))
+    assert abs(_base_weight(cl, "D1") - 1.0 / 6.0) < 1e-7
+
+
+def test_ife_d1_obeys_its_closure_and_is_at_yield_everywhere():
+    cl = rp.IFE(rp.Material(33.0))
+    p = rp.cone_profile(cl, "D1", S)
+    inside = S < 1.0
+    U = p.szr[inside] / p.szz[inside]
+    assert_allclose(p.srr[inside], p.szz[inside] * cl.C(U), rtol=1e-12)
+    assert_allclose(p.scc, p.srr, rtol=1e-12)  # D1
+    assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-8)  # IFE: Upsilon = 1 in the r-z plane
+    assert_allclose(p.szr[0], 0.0, atol=1e-5)
+    assert p.label == "IFE + D1"  # the RSF ODE, not the march
+
+
+def test_ife_d1_agrees_with_the_direct_march():
+    """Mean |difference| to ``march_cone`` must shrink with resolution and be small.
+
+    Measured at phi = 33 deg with the march of this checkout (Dec 2026): 4.6e-5 (nr = 100)
+    and 1.2e-5 (nr = 200), second order. The git-HEAD march is first-order-ish (a few 1e-3,
+    tests/test_cone.py allows 1e-2 max at nr = 300), so the bound 1e-3 at nr = 200 and the
+    shrink factor 1.5 hold for either march; the RSF profile is the converged reference.
+    """
+    cl = rp.IFE(rp.Material(33.0))
+    fine = np.linspace(0.0, 1.0, 8001)
+    prof = rp.cone_profile(cl, "D1", fine)
+    errs = []
+    for nr in (100, 200):
+        res = rp.march_cone(cl, "D1", nr=nr)
+        s = res.r / cl.material.c
+        errs.append(
+            max(
+                np.mean(np.abs(res.szz - np.interp(s, fine, prof.szz))),
+                np.mean(np.abs(res.srz - np.interp(s, fine, prof.szr))),
+            )
+        )
+    assert errs[1] < 1e-3
+    assert errs[1] < errs[0] / 1.5
+
+
+def test_plane_ife_still_solved():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        p = rp.normal_profile(rp.IFE(rp.Material(30.0)), S)
+    assert_allclose(np.trapezoid(p.szz, S), 0.5, rtol=1e-6)
+    assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-9)
