@@ -19,7 +19,14 @@ from .cone import (
     cone_profile,
     load_measurements,
 )
-from .conepile import Cone, ConeStability, ConeStress, CraterRepose, crater_repose
+from .conepile import (
+    AxisWarning,
+    Cone,
+    ConeStability,
+    ConeStress,
+    CraterRepose,
+    crater_repose,
+)
 from .errors import (
     AngleRangeError,
     AxisFocusingError,
@@ -79,6 +86,7 @@ __all__ = [
     "ConeStability",
     "crater_repose",
     "CraterRepose",
+    "AxisWarning",
     "march_axisym",
     "AxisymMarch",
     "ConeMarchResult",

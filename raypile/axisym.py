@@ -166,6 +166,17 @@ _TENSION = 0.05
 _AXIS_CELLS = 8
 
 
+def _hoop_stiffness(law, primary, sec):
+    """The largest ``|d(D - C)/dU|`` over the range of states the march supports."""
+    lo, hi = law.bounds
+    U = np.linspace(lo, hi, 2001)
+    with np.errstate(all="ignore"):
+        f = np.asarray(sec.D(U, primary), dtype=float) - np.asarray(primary.C(U), dtype=float)
+    d = np.abs(np.diff(f) / np.diff(U))
+    d = d[np.isfinite(d)]
+    return float(np.max(d)) if d.size else 0.0
+
+
 def _hoop_rate(primary, sec, sign):
     """``(s_cc - s_rr)/s_rz`` as ``U -> 0`` with ``sign``: the rate (times ``1/r``) at which
     the hoop source amplifies shear of that sign next to the axis."""
@@ -173,52 +184,87 @@ def _hoop_rate(primary, sec, sign):
     return float((sec.D(u, primary) - primary.C(u)) / u)
 
 
-def _unstable_axis(law, primary, sec, sign, rc, y, u0, nr):
-    K = _hoop_rate(primary, sec, sign)
-    k = int(np.argmax(sign * u0))
-    raise AxisFocusingError(
-        f"{law.name} has no regular stress field in this cone: at the axis, at y = {y:.4g}, "
-        f"shear pointing {'inwards' if sign < 0 else 'outwards'} (U = {u0[k]:.3g}) reaches "
-        f"it. The closures' hoop source (s_cc - s_rr)/r is {K:.4g} s_rz / r for that sign "
-        "but not for the other (for FPA + D2, s_cc = P - R has a corner where FPA's axis "
-        "stress is isotropic), so such shear grows at a rate K / r that no transport along "
-        "the characteristics can match: the weight focuses onto the axis as a line load, and "
-        "even shear of rounding size grows without bound (here by more than 1e8 before the "
-        "base). Only the normal cone, whose shear points outwards at the axis, is regular "
-        "under this pair; use D1 or D3, or a primary closure with eta < 1.",
-        where=(float(rc[k]), float(y)),
-        K=K,
-        amplification=float(abs(u0[k])),
-        nr=nr,
+def _hoop_gain(law, primary, sec, sign):
+    """The largest ``K(U) = (D(U) - C(U)) / U`` over states with shear of ``sign`` (within the
+    march's range), and the ``U`` where it is reached: the hoop source amplifies shear there
+    at ``K / r`` (it damps it where ``K < 0``)."""
+    lo, hi = law.bounds
+    U = sign * np.linspace(1e-6, hi if sign > 0 else -lo, 2000)
+    with np.errstate(all="ignore"):
+        K = (np.asarray(sec.D(U, primary), float) - np.asarray(primary.C(U), float)) / U
+    K = np.where(np.isfinite(K), K, -np.inf)
+    k = int(np.argmax(K))
+    return float(K[k]), float(U[k])
+
+
+def _focusing_message(law, primary, sec, sign, y, what, nr):
+    K, U = _hoop_gain(law, primary, sec, sign)
+    way = "inwards" if sign < 0 else "outwards"
+    corner = _unstable_sign(primary, sec) is not None
+    why = (
+        f"{sec!r}'s hoop source has a corner there (one rate for each sign of the shear: "
+        "for D2, s_cc = P - R has a corner where the axis stress is isotropic, as FPA's is)"
+        if corner
+        else f"the hoop source (s_cc - s_rr)/r = K(U) s_rz / r reaches K = {K:.3g} for shear "
+        f"pointing {way} (at U = {U:.3g})"
+    )
+    return K, (
+        f"{law.name} has no regular stress field in this cone: next to the axis, at y = "
+        f"{y:.4g}, {what} ({nr} cells). Shear pointing {way} reaches the axis there, and "
+        f"{why}; the hoop source amplifies such shear at a rate K / r that transport along "
+        "the characteristics cannot match, so the weight focuses onto the axis as a line "
+        "load. This is a property of the closure pair and the shape, not of the grid. Use a "
+        "secondary closure whose hoop source damps that shear (D1 has none), or a shape that "
+        "keeps the shear at the axis pointing outwards (the normal cone)."
     )
 
 
-def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr):
-    """Raise for a march whose stress left every static bound (naming where)."""
+def _unstable_axis(law, primary, sec, sign, rc, y, u0, nr):
+    k = int(np.argmax(sign * u0))
+    K, msg = _focusing_message(
+        law,
+        primary,
+        sec,
+        sign,
+        y,
+        f"shear of U = {u0[k]:.3g} has grown from rounding (the state at the axis is exactly "
+        "at the corner) by more than 1e8",
+        nr,
+    )
+    raise AxisFocusingError(
+        msg, where=(float(rc[k]), float(y)), K=K, amplification=float(abs(u0[k])), nr=nr
+    )
+
+
+def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr, u_axis):
+    """Raise for a march whose stress left every static bound (naming where). ``u_axis``
+    is the shear ratio next to the axis in the last state within bounds."""
     with np.errstate(invalid="ignore"):
         mag = np.nan_to_num(np.maximum(np.abs(szz), np.abs(srz)), nan=np.inf)
     k = int(np.argmax(mag))
     amp = float(mag[k] / litho)
     where = (float(rc[k]), float(y))
     if k < _AXIS_CELLS:
-        # the shear arriving at the axis: its sign decides the hoop source's rate there
-        near = srz[:_AXIS_CELLS]
-        sign = -1.0 if np.sum(near[np.isfinite(near)]) < 0 else 1.0
-        K = _hoop_rate(primary, sec, sign)
-        raise AxisFocusingError(
-            f"{law.name} has no regular stress field in this cone: next to the axis, at "
-            f"y = {y:.4g}, the march's stress reaches {amp:.3g} times the lithostatic "
-            f"rho_g * height ({nr} cells; it grows faster on finer grids). Shear of sign "
-            f"{'-' if sign < 0 else '+'} (pointing {'inwards' if sign < 0 else 'outwards'}) "
-            f"arrives at the axis there, and the closures' hoop source (s_cc - s_rr)/r = "
-            f"{K:.4g} s_rz / r amplifies it without bound: the weight focuses onto the axis "
-            "as a line load. This is a property of the closure pair, not of the grid (for "
-            "FPA + D2, s_cc = P - R has a corner where FPA's axis stress is isotropic); use "
-            "D1 or D3, or a primary closure with eta < 1.",
+        sign = -1.0 if u_axis < 0 else 1.0
+        K, _ = _hoop_gain(law, primary, sec, sign)
+        if K > 0:
+            _, msg = _focusing_message(
+                law,
+                primary,
+                sec,
+                sign,
+                y,
+                f"the march's stress reaches {amp:.3g} times the lithostatic rho_g * height, "
+                "and closer to the crater's tip on finer grids",
+                nr,
+            )
+            raise AxisFocusingError(msg, where=where, K=K, amplification=amp, nr=nr)
+        raise InadmissibleShapeError(
+            f"{law.name}: the march became unstable next to the axis at y = {y:.4g} ({amp:.3g} "
+            f"times the lithostatic stress), although the hoop source damps shear of the sign "
+            f"found there (K = {K:.3g} <= 0). This is a failure of the march, not a property "
+            "of the closures; please report this cone.",
             where=where,
-            K=K,
-            amplification=amp,
-            nr=nr,
         )
     raise InadmissibleShapeError(
         f"{law.name} cannot carry this cone: at (r, y) = ({where[0]:.4g}, {where[1]:.4g}) "
@@ -232,15 +278,44 @@ def _blown_up(law, primary, sec, rc, y, szz, srz, litho, nr, dr):
 #: of the amplified sign beyond this |U| in the axis cells means the instability has grown
 #: from rounding (about 1e-16) by more than 1e8: refused
 _CORNER_U = 1e-8
+#: and shear below this |U| is rounding (the isotropic column under a flat top has U = 0
+#: exactly): the corner's hoop source ignores it
+_CORNER_NOISE = 1e-11
 
 
 def _unstable_sign(primary, sec):
     """The sign of shear the hoop source amplifies at the axis, if its rate has a corner
     there (one-sided rates differ and one is positive), else ``None``."""
     kp, km = _hoop_rate(primary, sec, 1.0), _hoop_rate(primary, sec, -1.0)
-    if abs(kp - km) <= 1e-6 * max(1.0, abs(kp), abs(km)) or max(kp, km) <= 0:
+    if abs(kp - km) <= 1e-3 * max(1.0, abs(kp), abs(km)) or max(kp, km) <= 0:
         return None
     return 1.0 if kp > km else -1.0
+
+
+#: inside the material (cells all material at their level) a tension -s_zz or -s_cc
+#: beyond this fraction of the lithostatic rho_g * height is refused
+_TENSION_INNER = 1e-3
+
+
+def _check_tension(law, f_zz, f_rz, closures, full, stored, rc, levels, litho):
+    """Cohesionless grains carry no tension: refuse a march whose vertical or hoop stress
+    is tensile inside the material (beyond rounding and the scheme's overshoot)."""
+    idx = np.asarray(stored[1:])
+    inner = full[idx - 1]
+    zz, rz = f_zz[1:], f_rz[1:]
+    scc = closures(zz, rz)[1]
+    for name, a in (("s_zz", zz), ("s_cc (the hoop stress)", scc)):
+        bad = inner & (a < -_TENSION_INNER * litho)
+        if bad.any():
+            j, k = np.unravel_index(int(np.argmin(np.where(bad, a, np.inf))), a.shape)
+            where = (float(rc[k]), float(levels[idx[j]]))
+            raise InadmissibleShapeError(
+                f"{law.name} puts this cone in tension: {name} = {a[j, k]:.3g} (rho_g * height "
+                f"= {litho:.3g}) at (r, y) = ({where[0]:.4g}, {where[1]:.4g}); cohesionless "
+                "grains cannot carry it, so the closure pair cannot describe this cone (for "
+                "D3, keep mu_tilde nearer the primary's mu).",
+                where=where,
+            )
 
 
 class _Meridian:
@@ -318,7 +393,11 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     law.name = f"{getattr(primary, 'label', primary.name)} + {sec!r}"
     side_f = np.ones(nr + 1)
     vmax = law.max_speed()
-    steps = ymax / (cfl * dr / vmax)
+    # the hoop source (s_cc - s_rr)/r = s_zz (D - C)/r acts on the shear at the rate
+    # (D' - C')/r: next to the axis (r = dr/2) the explicit step must resolve it
+    K = _hoop_stiffness(law, primary, sec)
+    step = min(cfl * dr / vmax, 0.5 * dr / K) if K > 0 else cfl * dr / vmax
+    steps = ymax / step
     if steps * nr * 2 > MAX_CELL_STEPS:
         raise SupportedRangeError(
             f"the cone march would take {steps:.3g} depth steps of {nr} cells (more than "
@@ -346,6 +425,8 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
             hoop_lin = 0.0
         elif sec.name == "D3":
             hoop_lin = float(sec.mu_tilde) - mu
+
+    corner = _unstable_sign(primary, sec)
 
     def closures(szz, srz):
         U = law.reduced(szz, srz)
@@ -405,7 +486,12 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
                 drz += hoop_lin * srz / rc
         else:
             srr, scc = closures(szz, srz)
-            drz += (scc - srr) / rc
+            hoop = scc - srr
+            if corner is not None:
+                # at a corner of the hoop source (D2 on FPA's isotropic axis) shear of
+                # rounding size is not physics but would seed the instability there
+                hoop = np.where(np.abs(law.reduced(szz, srz)) < _CORNER_NOISE, 0.0, hoop)
+            drz += hoop / rc
         return dzz, drz
 
     every = max(1, int(np.ceil(nz / _MAX_LEVELS)))
@@ -422,7 +508,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     leak_at = None
     wr = rc * dr
     litho = cone.rho_g * ymax
-    corner = _unstable_sign(primary, sec)
+    u_axis = 0.0
     with np.errstate(over="ignore", invalid="ignore"):
         for n in range(nz):
             w = source[n]
@@ -441,7 +527,9 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
             big = max(float(np.max(np.abs(szz))), float(np.max(np.abs(srz))))
             tense = float(-np.min(szz))
             if not big <= _BOUND * litho or tense > _TENSION * litho:
-                _blown_up(law, primary, sec, rc, levels[n + 1], szz, srz, litho, nr, dr)
+                _blown_up(law, primary, sec, rc, levels[n + 1], szz, srz, litho, nr, dr, u_axis)
+            if szz[0] > 0:
+                u_axis = float(np.sum(srz[:_AXIS_CELLS]) / np.sum(np.abs(szz[:_AXIS_CELLS])))
             out = np.abs(np.where(void[n], szz, 0.0)) * wr
             total += np.sum(np.abs(szz) * wr)
             lost += np.sum(out)
@@ -456,6 +544,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
                 f_zz[slot[n + 1]] = szz
                 f_rz[slot[n + 1]] = srz
     leaked = float(lost / total) if total > 0 else 0.0
+    _check_tension(law, f_zz, f_rz, closures, full, stored, rc, levels, litho)
     weight = cone.weight
     fz = float(2.0 * np.pi * np.sum(rc * szz) * dr)
     if check is not None:

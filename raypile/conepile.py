@@ -26,7 +26,7 @@ import shapely
 from scipy.integrate import quad
 
 from . import shapes
-from ._validate import choice, extent, integer, positive_scalar, real_array
+from ._validate import angle_deg, choice, extent, integer, positive_scalar, real_array
 from ._validate import polygon as _check_geometry
 from .axisym import CONE_NR, march_axisym
 from .closure import OSL, Closure, check_closure
@@ -39,18 +39,36 @@ from .errors import (
     InvalidInputError,
     OutsideMaterialError,
     SupportedRangeError,
+    WeightBalanceError,
 )
 from .pile import GEOMETRY_RTOL, _free_edges
 from .secondary import as_secondary
 from .stress import mohr
 
-__all__ = ["Cone", "ConeStress", "ConeStability", "CraterRepose", "crater_repose"]
+__all__ = [
+    "Cone",
+    "ConeStress",
+    "ConeStability",
+    "CraterRepose",
+    "crater_repose",
+    "AxisWarning",
+]
 
 #: Upsilon from the march counts as yield only beyond 1 + this + its error estimate (as
 #: for plane piles, :data:`raypile.stability.MARCH_YIELD_TOL`)
 CONE_YIELD_TOL = 0.03
 #: and is not sampled closer than this many cells to a free surface
 CONE_SURFACE_CELLS = 4
+#: the RSF solution must carry the weight to this (else ``method="auto"`` marches)
+RSF_WEIGHT_RTOL = 1e-6
+#: where the axis stress of the marches on ``march_nr`` and half as many cells differs by
+#: more than this fraction of the largest stress, an :class:`AxisWarning` says so
+AXIS_CONVERGENCE = 0.02
+
+
+class AxisWarning(UserWarning):
+    """The march resolves the stress next to a cone's axis poorly (its two grids differ by
+    more than 2% of the largest stress there; ``.error`` holds the estimate)."""
 
 
 @dataclass(frozen=True)
@@ -225,6 +243,8 @@ class Cone:
         self._marches = {}
         self._march_nr = CONE_NR
         self._profile = None
+        self._rsf_ok = None
+        self._pair_checked = False
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -296,11 +316,14 @@ class Cone:
 
     def truncate(self, h: float) -> Cone:
         """Remove everything above ``y = h`` (a flat-topped heap)."""
+        h = positive_scalar(h, "h (the height of the cut)")
         return self._carved(f"truncate({h!r})", shapes.truncated(*self._parent_args(), h))
 
     def crater(self, depth: float, wall_deg: float) -> Cone:
         """Open a conical hole down from the apex: its tip ``depth`` below the apex on the
         axis, its inner walls rising outwards at ``wall_deg`` (the volcano crater of Sec. 4)."""
+        depth = positive_scalar(depth, "depth (of the crater's tip below the apex)")
+        wall_deg = angle_deg(wall_deg, "wall_deg (the crater's wall)", 0.0, 90.0)
         return self._carved(
             f"crater(depth={depth!r}, wall_deg={wall_deg!r})",
             shapes.crater(*self._parent_args(), depth, wall_deg),
@@ -399,6 +422,7 @@ class Cone:
     @march_nr.setter
     def march_nr(self, nr):
         self._march_nr = integer(nr, "march_nr (cells across the base radius)", 32, 100_000)
+        self._pair_checked = False
 
     def march_solution(self, nr: int | None = None):
         """The axisymmetric march on ``nr`` cells (cached): :class:`~raypile.axisym.AxisymMarch`.
@@ -409,6 +433,46 @@ class Cone:
         if nr not in self._marches:
             self._marches[nr] = march_axisym(self, nr=nr)
         return self._marches[nr]
+
+    def _marched_pair(self):
+        """The marches on :attr:`march_nr` and half as many cells. Where they differ on the
+        axis by more than 2% of the largest stress an :class:`AxisWarning` says so (a crater's
+        tip converges slowly; a hoop source that amplifies shear at the axis may focus
+        stress there); ``.error`` reports the difference in any case."""
+        fine = self.march_solution()
+        coarse = self.march_solution(max(16, self._march_nr // 2))
+        if not self._pair_checked:
+            y = coarse.levels
+            a = fine.at(np.zeros_like(y), y)[0]
+            b = coarse.at(np.zeros_like(y), y)[0]
+            scale = max(float(np.max(fine.field_szz)), 1e-300)
+            gap = np.abs(a - b)
+            k = int(np.argmax(gap))
+            if gap[k] > AXIS_CONVERGENCE * scale:
+                from .axisym import _ClosureLaw, _hoop_gain
+
+                law = _ClosureLaw(self.closure, np.ones(1), 0.0)
+                u = fine.at(fine.r[:4], np.full(4, y[k]))[1]
+                sign = -1.0 if np.sum(u) < 0 else 1.0
+                K, U = _hoop_gain(law, self.closure, self.secondary, sign)
+                hint = (
+                    f" Shear pointing {'inwards' if sign < 0 else 'outwards'} reaches the "
+                    f"axis, where the hoop source amplifies it at up to K / r, K = {K:.3g}: "
+                    "the stress may focus towards the axis (for D3, keep mu_tilde nearer mu)."
+                    if K > 0
+                    else " The corner at the crater's tip converges slowly."
+                )
+                warnings.warn(
+                    f"{self.closure.name} + {self.secondary!r}: the march resolves the axis of "
+                    f"this cone poorly: at y = {y[k]:.4g} it gives s_zz = {a[k]:.4g} on "
+                    f"{self._march_nr} cells and {b[k]:.4g} on half as many "
+                    f"({100 * gap[k] / scale:.2g}% "
+                    f"of the largest stress; .error reports it).{hint} Raise march_nr to check.",
+                    AxisWarning,
+                    stacklevel=3,
+                )
+            self._pair_checked = True
+        return fine, coarse
 
     # ------------------------------------------------------------------ stresses
     def _method(self, method):
@@ -427,16 +491,41 @@ class Cone:
                 self._rsf()
             except ConvergenceError:
                 return "march"
-            return "rsf"
+            return "rsf" if self._rsf_ok else "march"
+        if method == "rsf":
+            self._rsf()
+            if not self._rsf_ok:
+                err = self._rsf_force() / self.weight - 1.0
+                raise WeightBalanceError(
+                    f"the RSF solution of {self.closure.name} + {self.secondary!r} carries the "
+                    f"weight only to {err:.2g} (raypile promises {RSF_WEIGHT_RTOL:g}): its "
+                    "shooting loses accuracy at the singular surface of IFE at large phi. Use "
+                    "method='march' (or 'auto', which does)."
+                )
         return method
 
     def _rsf(self):
+        """The RSF profile of the normal cone, checked: no tension, and the weight carried
+        to ``RSF_WEIGHT_RTOL`` (else ``self._rsf_ok`` is False and ``'auto'`` marches)."""
         if self._profile is None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                self._profile = cone_profile(
-                    self.closure, self.secondary, np.linspace(0, 1, 3), method="rsf"
+                prof = cone_profile(
+                    self.closure, self.secondary, np.linspace(0, 1, 801), method="rsf"
                 )
+            top = float(np.max(prof.szz))
+            for name, a in (("s_zz", prof.szz), ("s_cc (the hoop stress)", prof.scc)):
+                k = int(np.argmin(a[:-1]))
+                if a[k] < -1e-9 * top:
+                    raise InadmissibleShapeError(
+                        f"{self.closure.name} + {self.secondary!r} puts the normal cone in "
+                        f"tension: {name}/(rho g z) = {a[k]:.3g} at r/(c z) = {prof.S[k]:.3g} "
+                        "(RSF); cohesionless grains cannot carry it, so this closure pair "
+                        "cannot describe the cone (for D3, keep mu_tilde nearer mu).",
+                        where=(float(prof.S[k] * self.material.c * self.parent_height), 0.0),
+                    )
+            self._profile = prof
+            self._rsf_ok = abs(self._rsf_force() / self.weight - 1.0) <= RSF_WEIGHT_RTOL
         return self._profile
 
     def _stress_rsf(self, r, y):
@@ -477,8 +566,7 @@ class Cone:
         return out[0], out[1]
 
     def _stress_march(self, r, y):
-        fine = self.march_solution()
-        coarse = self.march_solution(max(16, self._march_nr // 2))
+        fine, coarse = self._marched_pair()
         res = []
         for m in (fine, coarse):
             if y is None:
@@ -497,7 +585,13 @@ class Cone:
         axisymmetric march on :attr:`march_nr` cells, with ``.error``) or ``"auto"`` (RSF
         for the normal cone where it has a solution, else the march).
         """
-        r, y = np.broadcast_arrays(real_array(r, "r"), real_array(y, "y"))
+        r, y = real_array(r, "r"), real_array(y, "y")
+        try:
+            r, y = np.broadcast_arrays(r, y)
+        except ValueError:
+            raise InvalidInputError(
+                f"r and y must broadcast to one shape; got {r.shape} and {y.shape}."
+            ) from None
         r, y = r.astype(float), y.astype(float)
         if np.any(r < 0):
             raise InvalidInputError(
@@ -544,18 +638,19 @@ class Cone:
         """``2 pi int r s_zz dr`` over the base: the weight, if the solver carries it."""
         method = self._method(method)
         if method == "march":
-            return self.march_solution().force()
-        prof = self._rsf()
-        c, H = self.material.c, self.parent_height
+            return self._marched_pair()[0].force()
+        return self._rsf_force()
+
+    def _rsf_force(self):
         from .profile import evaluate_pieces, ode_solution
 
+        c, H = self.material.c, self.parent_height
         pieces, S0, _ = ode_solution(self.closure, 1.0, self.secondary)
 
         def f(s):
             return 2.0 * s * evaluate_pieces(pieces, np.atleast_1d(float(s)))[0][0]
 
         val = quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=0, epsrel=1e-12)[0]
-        del prof
         return float(self.rho_g * math.pi * (c * H) ** 2 * H * val)
 
     def base_map(self, n: int = 201, *, method="auto"):
@@ -583,11 +678,10 @@ class Cone:
         phi = self.material.phi_deg
         _, _, rmax, ymax = self.polygon.bounds
         if method == "march":
-            m = self.march_solution()
+            m, coarse = self._marched_pair()
             R, Y = np.meshgrid(m.r, m.levels)
             zz, rz = m.field_szz, m.field_srz
             st = ConeStress(zz, rz, *m._closures(zz, rz))
-            coarse = self.march_solution(max(16, self._march_nr // 2))
             czz, crz = coarse.at(R, Y)
             uc = ConeStress(czz, crz, *coarse._closures(czz, crz)).upsilon(phi)
         else:
@@ -609,7 +703,7 @@ class Cone:
                 "no sample of Upsilon is resolved in this cone (all lie within "
                 f"{CONE_SURFACE_CELLS} cells of a free surface); raise cone.march_nr."
             )
-        vals = np.nan_to_num(ups, nan=-1.0)
+        vals = np.nan_to_num(ups, nan=-1.0, posinf=np.inf)
         beyond = vals > 1.0 + tol
         stable = not beyond.any()
         k = int(np.argmax(vals)) if stable else int(np.argmax(np.where(beyond, vals, -np.inf)))
@@ -628,6 +722,8 @@ class Cone:
             verdict = (
                 f"yields: Upsilon reaches {umax:.4g} near r = {where[0]:.3g}, y = {where[1]:.3g}"
             )
+            if not math.isfinite(umax):
+                verdict += " (the material is in tension there, which grains cannot carry)"
         return ConeStability(stable, umax, where, R, Y, ups, verdict)
 
 
@@ -751,9 +847,17 @@ def crater_repose(
         face = float(phi)
     face = min(face, _wall_limit(closure) - 1e-9)
 
+    at_failure = math.isfinite(getattr(closure, "U_max", math.inf))
+
     def stable(w):
         try:
-            return parent.crater(depth, w).stability(method="march").stable
+            part = parent.crater(depth, w)
+            if at_failure:
+                # IFE is at Upsilon = 1 wherever its state exists: the crater stands if the
+                # march finds that state everywhere (it refuses states beyond the domain)
+                part.base_force(method="march")
+                return True
+            return part.stability(method="march").stable
         except AxisFocusingError:
             raise
         except InadmissibleShapeError:

@@ -71,6 +71,10 @@ def carved_polygons(draw, closure, height, apex, min_knots=3, max_knots=12, para
     xs = np.unique(np.concatenate([[apex - 1.1 * half], xs, [apex + 1.1 * half]]))
     # a negative apex knot leaves a crater or a one-sided pile
     y_apex = draw(st.floats(min_value=-0.6, max_value=1.3)) * height
+    if 0.0 < y_apex < 1e-6 * height:
+        # a cut within rounding above the base at the centreline leaves a sliver there:
+        # the known refusal test_fabric.py::test_known_refusal_of_a_sliver_at_the_centreline
+        y_apex = 0.0
     ys = np.empty_like(xs)
     k = int(np.searchsorted(xs, apex))
     ys[k] = y_apex

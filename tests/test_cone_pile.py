@@ -277,10 +277,16 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     assert abs(normal.base_force(method="march") / normal.weight - 1) < 1e-9
     low = normal.terraced([0.3], 0.2)
     assert abs(low.base_force() / low.weight - 1) < 1e-9
-    # a truncation leaves the axis isotropic (U = 0, D2's corner): rounding-size inward
-    # shear grows there by more than 1e8, and that is refused too
-    with pytest.raises(rp.AxisFocusingError, match="rounding"):
-        normal.truncate(0.6).base_force()
+    # a truncation leaves the axis isotropic (U = 0 exactly, at D2's corner): regular, and
+    # rounding there is not allowed to seed the instability (the same on every grid)
+    for h in (0.6, 0.8, 0.9):
+        top = normal.truncate(h)
+        axis = [top.march_solution(n).axis_value(top.march_solution(n).szz) for n in (100, 400)]
+        assert abs(axis[0] - axis[1]) < 1e-3
+        assert abs(top.base_force() / top.weight - 1) < 1e-9
+    # a terrace whose characteristics bring inward shear to the axis near the base is not
+    with pytest.raises(rp.AxisFocusingError):
+        normal.terraced([0.5], 0.1).base_force()
     with pytest.raises(rp.AxisFocusingError):
         rp.crater_repose(rp.FPA(rp.Material(30)), "D2", nr=100)
     # a smooth hoop source with a positive rate (D3, mu~ > mu) is not a corner: regular
@@ -323,3 +329,125 @@ def test_crater_repose_bad_input():
         rp.crater_repose("FPA")
     with pytest.raises(rp.InvalidInputError):
         rp.crater_repose(fpa, "D4")
+
+
+# ---------------------------------------------------------------------- command line
+def test_cli_cone_writes_table_and_figure(tmp_path, capsys):
+    import json
+
+    from raypile.cli import main
+
+    out = tmp_path / "cone.json"
+    fig = tmp_path / "cone.png"
+    args = ["cone", "--crater", "0.4,15", "--nr", "100", "--out", str(out), "--figure", str(fig)]
+    assert main(args) == 0
+    table = json.loads(out.read_text())
+    assert table["method"] == "march" and "error" in table
+    assert table["base_force"] == pytest.approx(table["weight"], rel=1e-9)
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1").crater(0.4, 15)
+    assert table["weight"] == pytest.approx(cone.weight, rel=1e-12)
+    assert fig.stat().st_size > 5000
+    assert capsys.readouterr().out == ""
+    # the normal cone by the RSF, as CSV on stdout, at given radii
+    assert main(["cone", "--closure", "BCC", "--secondary", "D2", "--r", "0,0.5"]) == 0
+    text = capsys.readouterr().out
+    assert "method rsf" in text and text.count("\n") == 4  # comment, header, two rows
+    # a carving given as WKT in the (r, y) half-plane
+    wkt = "POLYGON ((0 0, 1.2 0, 0.6 0.3, 0 0.45, 0 0))"
+    assert main(["cone", wkt, "--points", "5"]) == 0
+    assert "r,szz,szr,srr,scc" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, text",
+    [
+        (["cone", "--crater", "0.4"], "DEPTH,WALL"),
+        (["cone", "--terraced", "0.3"], "LEVELS:BENCH"),
+        (["cone", "--eta", "0.8"], "--closure OSL"),
+        (["cone", "--closure", "OSL"], "needs --eta"),
+        (["cone", "--mu-tilde", "0.3"], "--secondary D3"),
+        (["cone", "--secondary", "D2", "--crater", "0.3,15", "--nr", "64"], "line load"),
+        (["cone", "--crater", "0.4,45"], "cannot stand"),
+        (["cone", "--r", "a,b"], "comma-separated"),
+        (["cone", "POLYGON ((0 0, 3 0, 0 1, 0 0))"], "outside"),
+    ],
+)
+def test_cli_cone_errors_are_one_line(tmp_path, capsys, monkeypatch, argv, text):
+    from raypile.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    fig = tmp_path / "f.png"
+    assert main(argv + ["--figure", str(fig)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and text in err
+    assert not fig.exists()
+
+
+# ---------------------------------------------------------------------- from a hostile review
+def test_a_pair_that_puts_the_cone_in_tension_is_refused():
+    """FPA + D3(mu~ = 0): the RSF has s_zz < 0 on the axis. It is refused by both solvers,
+    never returned."""
+    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(0.0))
+    with pytest.raises(rp.InadmissibleShapeError, match="tension"):
+        cone.base_stress([0.0, 0.5])
+    with pytest.raises(rp.InadmissibleShapeError):
+        cone.base_stress([0.0, 0.5], method="march")
+    from raypile.cli import main
+
+    assert main(["cone", "--phi", "30", "--secondary", "D3", "--mu-tilde", "0", "--r", "0"]) == 2
+
+
+def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight():
+    cone = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
+    b = cone.base_stress([0.0, 0.3])
+    assert b.method == "march"
+    assert abs(cone.base_force() / cone.weight - 1) < 1e-9
+    with pytest.raises(rp.WeightBalanceError, match="carries the weight only"):
+        cone.base_stress([0.0], method="rsf")
+
+
+def test_a_strongly_damping_hoop_source_is_marched_not_refused():
+    """BCC + D3(mu~ = -1): the hoop source damps shear at 1/r next to the axis; the depth
+    step resolves it (it used to blow up and be refused as focusing)."""
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), rp.D3(-1.0))
+    r = np.linspace(0, cone.polygon.bounds[2], 401)
+    a = cone.base_stress(r, method="rsf").szz
+    b = cone.base_stress(r, method="march").szz
+    assert l1(b, a, r) < 1e-3
+    part = cone.crater(0.3, 15)
+    assert abs(part.base_force() / part.weight - 1) < 1e-9
+    # at mu~ = -2 the explicit step used to blow up next to the axis (refused as focusing);
+    # now the march runs and finds what the RSF finds: hoop tension near the surface
+    strong = rp.Cone.normal(rp.BCC(rp.Material(30)), rp.D3(-2.0))
+    for method in ("rsf", "march"):
+        with pytest.raises(rp.InadmissibleShapeError, match="tension") as exc:
+            strong.base_stress([0.0], method=method)
+        assert not isinstance(exc.value, rp.AxisFocusingError)
+
+
+def test_finite_inward_shear_focuses_under_a_smooth_d2():
+    """OSL eta = 0.9 + D2: D2 is smooth at the axis (no corner), but for inward shear of a
+    few tenths its hoop source amplifies at K(U) > 1, and under a crater that is refused."""
+    cone = rp.Cone.normal(rp.OSL(rp.Material(30), eta=0.9), "D2")
+    with pytest.raises(rp.AxisFocusingError) as exc:
+        cone.crater(0.3, 15).base_force()
+    assert exc.value.K > 1.0
+    assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9  # normal: regular
+
+
+def test_ife_crater_repose_tends_to_the_repose_angle():
+    """IFE is at Upsilon = 1 wherever its state exists: a crater stands while the march finds
+    that state. Walls near phi put the cells beside them at the edge of IFE's domain, which
+    a coarse march overshoots near the tip; the limit rises towards phi with the grid."""
+    a = [rp.crater_repose(rp.IFE(rp.Material(30)), "D1", nr=n, full=True) for n in (100, 200)]
+    assert a[0].face == pytest.approx(30.0, abs=1e-6)
+    assert a[0].angle <= a[1].angle <= 30.0
+    assert a[1].angle > 28.5
+
+
+def test_stress_of_mismatched_shapes_is_refused():
+    cone = rp.Cone.normal(rp.FPA(rp.Material(30)))
+    with pytest.raises(rp.InvalidInputError, match="broadcast"):
+        cone.stress([0.1, 0.2], [0.1, 0.2, 0.3])
+    with pytest.raises(rp.AngleRangeError, match="wall_deg"):
+        cone.crater(0.4, 95)

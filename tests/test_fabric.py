@@ -568,3 +568,21 @@ def test_a_point_just_above_a_region_corner_is_not_given_to_that_region():
     pile = rp.Pile.normal(FPA, 1.0).refabric(tri, BCC.right_medium)
     for eps in (1e-8, 3e-9, 1e-10, 1e-13):
         assert pile.stress([0.0], [0.5 + eps]).szz[0] == pytest.approx(0.25, abs=1e-7)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=rp.WeightBalanceError,
+    reason="known bug: a cut that crosses the base within 5e-10 left of the centreline leaves "
+    "a sliver there (6e-9 of the carved pile); the engine misses a breakpoint in it and "
+    "refuses the pile. Refused loudly, never wrong. (Found by hypothesis, Dec 2026.)",
+)
+def test_known_refusal_of_a_sliver_at_the_centreline():
+    closure = rp.OSL(rp.Material(44.99999999999999), eta=0.8631854843938334)
+    pile = rp.Pile.normal(closure, 0.405378655684015, 0.5074958997137169)
+    poly = shapely.from_wkt(
+        "POLYGON ((0.5074958992069936 0, 0.5074958997137169 4.05378655684015e-10, "
+        "0.5884329126010827 0.0068849415607649, 0.5953755969643583 0, 0.5074958992069936 0))"
+    )
+    part = pile.carve(poly)
+    assert abs(part.base_force()[0] / part.weight - 1) < 1e-9
