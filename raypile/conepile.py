@@ -851,17 +851,24 @@ def crater_repose(
 
     def stable(w):
         try:
-            part = parent.crater(depth, w)
-            if at_failure:
-                # IFE is at Upsilon = 1 wherever its state exists: the crater stands if the
-                # march finds that state everywhere (it refuses states beyond the domain)
-                part.base_force(method="march")
-                return True
-            return part.stability(method="march").stable
+            with warnings.catch_warnings():
+                # the verdict already counts the march's error estimate; the axis of a
+                # crater's tip converges slowly, and saying so at every bisection step is noise
+                warnings.simplefilter("ignore", AxisWarning)
+                return _stable(w)
         except AxisFocusingError:
             raise
         except InadmissibleShapeError:
             return False  # a state the closure cannot carry (IFE beyond failure)
+
+    def _stable(w):
+        part = parent.crater(depth, w)
+        if at_failure:
+            # IFE is at Upsilon = 1 wherever its state exists: the crater stands if the
+            # march finds that state everywhere (it refuses states beyond the domain)
+            part.base_force(method="march")
+            return True
+        return part.stability(method="march").stable
 
     interior = None
     if not stable(face):

@@ -141,10 +141,11 @@ def terraced(a, H, c, levels, bench):
     for k, y in enumerate(ys):
         x = a + c * (H - y) - k * bench
         if x - bench <= a:
+            where = f"only {x - a:.4g} from" if x > a else "already past"
             raise InvalidInputError(
-                f"bench = {bench:g} is too wide: at level {y:g} the face is only "
-                f"{x - a:.4g} from the centreline, so the bench would cut through the whole "
-                "pile. Use narrower benches or fewer, lower levels."
+                f"bench = {bench:g} is too wide: at level {y:g} the face is {where} the "
+                "centreline, so the bench would cut through the whole pile. Use narrower "
+                "benches or fewer, lower levels."
             )
         pts += [(x, y), (x - bench, y)]
     k = len(ys)
