@@ -30,7 +30,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ._validate import choice, real_array
-from .closure import OSL, Closure
+from .closure import FPA, OSL, Closure
 from .errors import ConvergenceError, InputTypeError, InvalidInputError
 from .stress import psi as _psi
 from .stress import upsilon as _upsilon
@@ -307,13 +307,153 @@ def _event(fun):
 _CACHE: dict = {}
 
 
+def _cache_key(closure, kappa, secondary):
+    """Exact parameters, not the rounded repr: a sweep over eta in steps of 1e-7 must not
+    share solutions."""
+
+    def params(obj):
+        if obj is None:
+            return None
+        vals = tuple(getattr(obj, a) for a in ("eta", "mu", "mu_tilde", "form") if hasattr(obj, a))
+        mat = getattr(obj, "material", None)
+        return (type(obj), vals, getattr(mat, "phi_deg", None), repr(obj))
+
+    return (params(closure), float(kappa), params(secondary))
+
+
 def ode_solution(closure, kappa=0.0, secondary=None):
-    key = (type(closure), repr(closure), kappa, repr(secondary))
+    key = _cache_key(closure, kappa, secondary)
     if key not in _CACHE:
         if len(_CACHE) > 64:
             _CACHE.clear()
-        _CACHE[key] = _ode_solution_uncached(_RSF(closure, kappa, secondary))
+        sol = _osl_cone(closure, secondary) if kappa == 1.0 else None
+        if sol is None:
+            sol = _ode_solution_uncached(_RSF(closure, kappa, secondary))
+        _CACHE[key] = sol
     return _CACHE[key]
+
+
+def _nodes(*grids):
+    """Sorted union of ``grids`` without near-duplicates (LSODA refuses output times a
+    rounding apart)."""
+    g = np.unique(np.concatenate(grids))
+    keep = np.concatenate([[True], np.diff(g) > 1e-12])
+    return g[keep]
+
+
+def _osl_cone(closure, secondary, n=400):
+    """The cone of an OSL primary with D1, D2 or D3, fast (about 10 ms): ``None`` if it
+    does not apply (then the general solver runs).
+
+    For OSL ``C - U C' = eta`` and ``C' = mu``, so ``det A = eta/c^2 + S (mu/c - S)``
+    vanishes at ``S0 = v_plus / c``: the characteristic through the apex is known in closed
+    form and no event location is needed. The outer region is integrated from the IFS
+    surface in to ``S0`` and the inner one from the axis (its regular series) out to it,
+    both by LSODA on grids clustered geometrically at ``S0`` (where the outer solution's
+    derivative is singular) and at the axis; ``s_zz`` is matched at ``S0``. With D1 or D3
+    the ODE is linear, so two inner shots give the match exactly; with D2 a secant
+    iteration converges in a few more. Each region is then a cubic Hermite interpolant of
+    the nodes, with the ODE's own derivatives (agreeing with the adaptive DOP853 solution
+    to 2e-10).
+    """
+    from scipy.integrate import odeint
+    from scipy.interpolate import CubicHermiteSpline
+
+    plain = type(closure).C is OSL.C or isinstance(closure, FPA)  # FPA: linear = fixed axes
+    if not (isinstance(closure, OSL) and closure.linear and plain):
+        return None
+    name = getattr(secondary, "name", None)
+    if type(secondary).__name__ not in ("D1", "D2", "D3") or name not in ("D1", "D2", "D3"):
+        return None
+    m = closure.material
+    c = m.c
+    eta, mu = float(closure.eta), float(closure.mu)
+    S0 = float(closure.right_medium.v_plus) / c
+    if not 0.0 < S0 < 1.0 - 1e-6:
+        return None
+    a11, a22 = eta / c, 1.0 / c
+    if name == "D2":
+
+        def gap(p, q):  # p (C - D)
+            U = q / p if p != 0.0 else 0.0
+            C = eta + mu * U
+            return p * (C - (1.0 + C) / 2.0 + math.sqrt((1.0 - C) ** 2 / 4.0 + U * U))
+    else:
+        g = mu - (mu if name == "D1" else float(secondary.mu_tilde))
+
+        def gap(p, q):
+            return g * q
+
+    def rhs(y, S):
+        p, q = y
+        a12 = mu / c - S
+        r1 = -q - gap(p, q) / (c * S)
+        r2 = 1.0 - p - q / (c * S)
+        d = a11 * a22 + a12 * S
+        return [(r1 * a22 - a12 * r2) / d, (a11 * r2 + S * r1) / d]
+
+    def run(y0, grid):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            y, info = odeint(rhs, y0, grid, rtol=1e-12, atol=1e-14, full_output=True)
+        if info["message"] != "Integration successful." or not np.all(np.isfinite(y)):
+            raise ConvergenceError("the fast OSL cone integration failed")
+        return y
+
+    def derivs(Y, grid):
+        return np.array([rhs(y, t) for y, t in zip(Y, grid)])
+
+    try:
+        _, b1, d1 = _surface(m)
+        eps = delta = 1e-7
+        span = 1.0 - eps - S0
+        geo = S0 + delta * (span / delta) ** np.linspace(0.0, 1.0, n // 2)
+        So = _nodes(np.linspace(S0 + delta, 1.0 - eps, n), geo)[::-1]
+        Yo = run([b1 * eps, d1 * eps], So)
+        dYo = derivs(Yo, So)
+        p0 = Yo[-1, 0] - delta * dYo[-1, 0]
+        sys_ = _RSF(closure, 1.0, secondary)
+        d = sys_.s_start
+        Si = _nodes(
+            np.linspace(d, S0 - delta, n),
+            S0 - delta * ((S0 - delta - d) / delta) ** np.linspace(0.0, 1.0, n // 2),
+            d * ((S0 - delta) / d) ** np.linspace(0.0, 1.0, n // 4),
+        )
+        Si = Si[(Si >= d) & (Si <= S0 - delta)]
+
+        def shoot(b0):
+            Y = run(sys_.centre(b0), Si)
+            return Y[-1, 0] + delta * rhs(Y[-1], Si[-1])[0] - p0, Y
+
+        b_a, b_b = 0.9 * p0, 1.1 * p0
+        f_a, _ = shoot(b_a)
+        for _ in range(40):
+            f_b, Yi = shoot(b_b)
+            if abs(f_b) < 1e-11 * max(1.0, abs(p0)):
+                break
+            if f_b == f_a:
+                return None
+            b_a, b_b, f_a = b_b, b_b - f_b * (b_b - b_a) / (f_b - f_a), f_b
+        else:
+            return None
+        b0 = float(b_b)
+        dYi = derivs(Yi, Si)
+        yc = sys_.centre(b0)
+        nodes = np.concatenate([[0.0], Si])
+        vals = np.vstack([[b0, 0.0], Yi])
+        slopes = np.vstack([[(yc[0] - b0) / d, yc[1] / d], dYi])
+        inner = CubicHermiteSpline(nodes, vals, slopes, axis=0)
+        outer = CubicHermiteSpline(So[::-1], Yo[::-1], dYo[::-1], axis=0)
+    except (ConvergenceError, ValueError, ZeroDivisionError, OverflowError):
+        return None
+
+    def f_in(S, _f=inner):
+        return _f(np.asarray(S, dtype=float)).T
+
+    def f_out(S, _f=outer):
+        return _f(np.asarray(S, dtype=float)).T
+
+    return [(0.0, S0, f_in), (S0, 1.0, f_out)], S0, b0
 
 
 def _ode_solution_uncached(sys_):

@@ -83,3 +83,51 @@ def test_plane_ife_still_solved():
         p = rp.normal_profile(rp.IFE(rp.Material(30.0)), S)
     assert_allclose(np.trapezoid(p.szz, S), 0.5, rtol=1e-6)
     assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-9)
+
+
+# ------------------------------------------------------------- the fast OSL cone solver
+def _general(primary, secondary):
+    """The general RSF solver (adaptive DOP853 with event location), bypassing the fast
+    OSL path: the independent reference for it."""
+    sec = rp.cone.as_secondary(secondary, primary)
+    return profile._ode_solution_uncached(profile._RSF(primary, 1.0, sec))
+
+
+@settings(deadline=None, max_examples=8)
+@given(
+    phi=st.floats(20.0, 45.0),
+    eta=st.floats(0.05, 0.95),
+    sec=st.sampled_from(["D1", "D2", "D3"]),
+)
+def test_fast_osl_cone_matches_the_general_solver(phi, eta, sec):
+    m = rp.Material(phi)
+    lo, hi = m.eta_min, min(m.eta_max, 1.0 if sec == "D2" else 2.0)
+    cl = rp.OSL(m, eta=lo + eta * (hi - lo))
+    s = rp.cone.as_secondary(sec, cl)
+    fast = profile._osl_cone(cl, s)
+    try:
+        ref = _general(cl, sec)
+    except rp.ConvergenceError:
+        return  # no RSF solution to compare with (the march takes over)
+    assert fast is not None
+    S = np.linspace(0.0, 1.0, 1501)
+    a = profile.evaluate_pieces(fast[0], S)
+    b = profile.evaluate_pieces(ref[0], S)
+    assert abs(fast[1] - ref[1]) < 1e-12  # the kink, in closed form v_plus / c
+    assert abs(fast[2] - ref[2]) < 1e-9  # s_zz on the axis
+    assert np.max(np.abs(a[0] - b[0])) < 1e-7 and np.max(np.abs(a[1] - b[1])) < 1e-7
+    profile._CACHE.clear()
+    assert abs(_base_weight(cl, sec) - 1.0 / 6.0) < 1e-9
+
+
+def test_fpa_cone_takes_the_fast_path_and_the_cache_keeps_exact_parameters():
+    m = rp.Material(33)
+    assert profile._osl_cone(rp.FPA(m), rp.D1()) is not None
+    assert profile._osl_cone(rp.FPA(m, form="abs"), rp.D1()) is None  # non-linear form
+    assert profile._osl_cone(rp.IFE(m), rp.D1()) is None
+    # two closures whose repr rounds to the same text must not share a solution
+    a, b = rp.OSL(m, eta=0.8), rp.OSL(m, eta=0.8 + 3e-8)
+    assert repr(a) == repr(b)
+    pa = rp.cone_profile(a, "D1", [0.0]).szz[0]
+    pb = rp.cone_profile(b, "D1", [0.0]).szz[0]
+    assert pa != pb
