@@ -349,8 +349,8 @@ def _osl_cone(closure, secondary, n=400):
     vanishes at ``S0 = v_plus / c``: the characteristic through the apex is known in closed
     form and no event location is needed. The outer region is integrated from the IFS
     surface in to ``S0`` and the inner one from the axis (its regular series) out to it,
-    both by LSODA on grids clustered geometrically at ``S0`` (where the outer solution's
-    derivative is singular) and at the axis; ``s_zz`` is matched at ``S0``. With D1 or D3
+    both by LSODA (rtol 1e-10) on grids clustered geometrically at ``S0`` (where the outer
+    solution's derivative is singular) and at the axis; ``s_zz`` is matched at ``S0``. With D1 or D3
     the ODE is linear, so two inner shots give the match exactly; with D2 a secant
     iteration converges in a few more. Each region is then a cubic Hermite interpolant of
     the nodes, with the ODE's own derivatives (agreeing with the adaptive DOP853 solution
@@ -395,13 +395,26 @@ def _osl_cone(closure, secondary, n=400):
     def run(y0, grid):
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
-            y, info = odeint(rhs, y0, grid, rtol=1e-12, atol=1e-14, full_output=True)
+            y, info = odeint(rhs, y0, grid, rtol=1e-10, atol=1e-13, full_output=True)
         if info["message"] != "Integration successful." or not np.all(np.isfinite(y)):
             raise ConvergenceError("the fast OSL cone integration failed")
         return y
 
     def derivs(Y, grid):
-        return np.array([rhs(y, t) for y, t in zip(Y, grid)])
+        # the right-hand side at every node at once (as rhs, in numpy)
+        p, q, S = Y[:, 0], Y[:, 1], grid
+        if name == "D2":
+            with np.errstate(all="ignore"):
+                U = np.where(p != 0.0, q / np.where(p != 0.0, p, 1.0), 0.0)
+            C = eta + mu * U
+            gp = p * (C - (1.0 + C) / 2.0 + np.sqrt((1.0 - C) ** 2 / 4.0 + U * U))
+        else:
+            gp = g * q
+        a12 = mu / c - S
+        r1 = -q - gp / (c * S)
+        r2 = 1.0 - p - q / (c * S)
+        d = a11 * a22 + a12 * S
+        return np.stack([(r1 * a22 - a12 * r2) / d, (a11 * r2 + S * r1) / d], axis=1)
 
     try:
         _, b1, d1 = _surface(m)
