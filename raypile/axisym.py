@@ -44,6 +44,8 @@ from .march import (
     _column_material,
     _limiter,
 )
+from .profile import _plain_osl
+from .secondary import D1, D3
 from .strips import rings_of
 
 __all__ = ["AxisymMarch", "march_axisym", "CONE_NR"]
@@ -301,7 +303,10 @@ def _check_tension(law, f_zz, f_rz, closures, full, stored, rc, levels, litho):
     """Cohesionless grains carry no tension: refuse a march whose vertical or hoop stress
     is tensile inside the material (beyond rounding and the scheme's overshoot)."""
     idx = np.asarray(stored[1:])
-    inner = full[idx - 1]
+    inner = full[idx - 1].copy()
+    # next to the axis a hoop source that amplifies shear leaves an overshoot that halves
+    # with the grid (a discretisation artefact); blow-ups there are the focusing checks'
+    inner[:, :_AXIS_CELLS] = False
     zz, rz = f_zz[1:], f_rz[1:]
     scc = closures(zz, rz)[1]
     for name, a in (("s_zz", zz), ("s_cc (the hoop stress)", scc)):
@@ -415,15 +420,16 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     nonlinear = not getattr(primary, "linear", True)
     sec_D = sec.D
     cap_lo, cap_hi = law.bounds
-    # a linear primary (OSL) has fixed waves; with D1 or D3 the hoop source is linear too
-    linear = not nonlinear and hasattr(primary, "eta")
+    # a built-in linear primary (OSL) has fixed waves; with the built-in D1 or D3 the hoop
+    # source is linear too (a user's subclass overriding C or D is called as it is)
+    linear = _plain_osl(primary)
     if linear:
         eta, mu = float(primary.eta), float(primary.mu)
         vm, vp = float(primary.right_medium.v_minus), float(primary.right_medium.v_plus)
         hoop_lin = None
-        if sec.name == "D1":
+        if type(sec) is D1:
             hoop_lin = 0.0
-        elif sec.name == "D3":
+        elif type(sec) is D3:
             hoop_lin = float(sec.mu_tilde) - mu
 
     corner = _unstable_sign(primary, sec)

@@ -244,6 +244,7 @@ class Cone:
         self._march_nr = CONE_NR
         self._profile = None
         self._rsf_ok = None
+        self._rsf_checked = False
         self._pair_checked = False
 
     # ------------------------------------------------------------------ construction
@@ -491,6 +492,8 @@ class Cone:
                 self._rsf()
             except ConvergenceError:
                 return "march"
+            if self._rsf_ok:
+                self._check_rsf_stable()
             return "rsf" if self._rsf_ok else "march"
         if method == "rsf":
             self._rsf()
@@ -503,6 +506,35 @@ class Cone:
                     "method='march' (or 'auto', which does)."
                 )
         return method
+
+    def _check_rsf_stable(self):
+        """Where the hoop source amplifies the normal cone's outward shear at the axis
+        (``K(U) > 0`` for ``U > 0``: D3 with mu~ > mu, for one), the RSF may be a solution
+        the stress equations do not reach: the direct march checks it, and a march that
+        finds the axis unstable is not overruled silently."""
+        from .axisym import _ClosureLaw, _hoop_gain
+
+        if self._rsf_checked:
+            return
+        law = _ClosureLaw(self.closure, np.ones(1), 0.0)
+        K, U = _hoop_gain(law, self.closure, self.secondary, 1.0)
+        if K > 0:
+            try:
+                self._marched_pair()
+            except AxisFocusingError as exc:
+                raise AxisFocusingError(
+                    f"{self.closure.name} + {self.secondary!r}: the RSF ODE has a solution for "
+                    "the normal cone, but the direct march of the stress equations does not "
+                    f"reach it: the hoop source amplifies the outward shear at the axis at up "
+                    f"to K / r, K = {K:.3g} (at U = {U:.3g}), and the march's axis blows up "
+                    f"({exc.nr} cells). The RSF state is unstable there, so raypile returns "
+                    "neither. Keep mu_tilde nearer mu (or use D1).",
+                    where=exc.where,
+                    K=K,
+                    amplification=exc.amplification,
+                    nr=exc.nr,
+                ) from None
+        self._rsf_checked = True
 
     def _rsf(self):
         """The RSF profile of the normal cone, checked: no tension, and the weight carried

@@ -139,12 +139,22 @@ class _Stalled(Exception):
     pass
 
 
+def _plain_osl(closure) -> bool:
+    """A built-in linear OSL closure (OSL, BCC, FPA with fixed axes): ``C = eta + mu U``."""
+    from .closure import BCC
+
+    return type(closure) in (OSL, BCC) or (type(closure) is FPA and closure.linear)
+
+
 def _scalar_closures(closure, secondary):
     """Plain-float versions of C, dC/dU and D for the ODE's inner loop (numpy calls on
     scalars would dominate the cost); generic closures fall back to their own methods."""
     from .closure import IFE
+    from .secondary import D1, D2, D3
 
-    if isinstance(closure, OSL):
+    # only the built-in classes (and FPA's linear form) get the fast scalar forms: a
+    # user's subclass that overrides C or D is called as it is
+    if _plain_osl(closure):
         eta, mu = closure.eta, closure.mu
 
         def C(U):
@@ -152,7 +162,7 @@ def _scalar_closures(closure, secondary):
 
         def dC(U):
             return mu
-    elif isinstance(closure, IFE):
+    elif type(closure) is IFE:
         m = closure.material
         s, c2, cot = m.sin_phi, math.cos(m.phi) ** 2, m.c
 
@@ -169,16 +179,16 @@ def _scalar_closures(closure, secondary):
         def dC(U):
             return float(closure.dC(U))
 
-    name = getattr(secondary, "name", None)
-    if name == "D1":
+    kind = type(secondary)
+    if kind is D1:
 
         def D(U, Cu):
             return Cu
-    elif name == "D2":
+    elif kind is D2:
 
         def D(U, Cu):
             return (1.0 + Cu) / 2.0 - math.sqrt((1.0 - Cu) ** 2 / 4.0 + U * U)
-    elif name == "D3":
+    elif kind is D3:
         eta3, mu3 = C(0.0), secondary.mu_tilde
 
         def D(U, Cu):
@@ -311,12 +321,17 @@ def _cache_key(closure, kappa, secondary):
     """Exact parameters, not the rounded repr: a sweep over eta in steps of 1e-7 must not
     share solutions."""
 
+    from .closure import BCC, IFE
+    from .secondary import D1, D2, D3
+
     def params(obj):
         if obj is None:
             return None
+        if type(obj) not in (OSL, BCC, FPA, IFE, D1, D2, D3):
+            return (type(obj), obj)  # a user's class: its own object (its parameters unknown)
         vals = tuple(getattr(obj, a) for a in ("eta", "mu", "mu_tilde", "form") if hasattr(obj, a))
         mat = getattr(obj, "material", None)
-        return (type(obj), vals, getattr(mat, "phi_deg", None), repr(obj))
+        return (type(obj), vals, getattr(mat, "phi_deg", None))
 
     return (params(closure), float(kappa), params(secondary))
 
@@ -359,12 +374,14 @@ def _osl_cone(closure, secondary, n=400):
     from scipy.integrate import odeint
     from scipy.interpolate import CubicHermiteSpline
 
-    plain = type(closure).C is OSL.C or isinstance(closure, FPA)  # FPA: linear = fixed axes
-    if not (isinstance(closure, OSL) and closure.linear and plain):
+    from .secondary import D1, D2, D3
+
+    if not _plain_osl(closure):
         return None
-    name = getattr(secondary, "name", None)
-    if type(secondary).__name__ not in ("D1", "D2", "D3") or name not in ("D1", "D2", "D3"):
+    kinds = {D1: "D1", D2: "D2", D3: "D3"}
+    if type(secondary) not in kinds:
         return None
+    name = kinds[type(secondary)]
     m = closure.material
     c = m.c
     eta, mu = float(closure.eta), float(closure.mu)
@@ -457,6 +474,18 @@ def _osl_cone(closure, secondary, n=400):
         slopes = np.vstack([[(yc[0] - b0) / d, yc[1] / d], dYi])
         inner = CubicHermiteSpline(nodes, vals, slopes, axis=0)
         outer = CubicHermiteSpline(So[::-1], Yo[::-1], dYo[::-1], axis=0)
+        # the cone's weight, int_0^1 S s_zz dS = 1/6, from the nodes (Hermite-exact for
+        # S s_zz): a trajectory through a singular point that LSODA stepped over does not
+        # carry it, and then the general solver decides
+        w = 0.0
+        for x, y, dy, a, b in (
+            (nodes, vals, slopes, 0.0, S0),
+            (So[::-1], Yo[::-1], dYo[::-1], S0, 1.0),
+        ):
+            f = CubicHermiteSpline(x, x * y[:, 0], y[:, 0] + x * dy[:, 0])
+            w += float(f.integrate(a, b))  # over the piece (its ends extrapolated)
+        if not (np.all(np.isfinite(vals)) and abs(w - 1.0 / 6.0) < 1e-8):
+            return None
     except (ConvergenceError, ValueError, ZeroDivisionError, OverflowError):
         return None
 

@@ -451,3 +451,27 @@ def test_stress_of_mismatched_shapes_is_refused():
         cone.stress([0.1, 0.2], [0.1, 0.2, 0.3])
     with pytest.raises(rp.AngleRangeError, match="wall_deg"):
         cone.crater(0.4, 95)
+
+
+def test_an_axis_artefact_is_not_taken_for_tension():
+    """FPA + D3(mu~ = -0.2): the march's first cells next to the axis overshoot below zero
+    by an amount that halves with the grid; carved cones of this pair are marched, not
+    refused for tension, and the normal cone agrees with the RSF."""
+    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(-0.2))
+    part = cone.crater(0.3, 15)
+    assert abs(part.base_force() / part.weight - 1) < 1e-9
+    r = np.linspace(0, cone.polygon.bounds[2], 401)
+    a = cone.base_stress(r, method="rsf").szz
+    b = cone.base_stress(r, method="march").szz
+    assert l1(b, a, r) < 1e-3
+
+
+def test_an_unstable_rsf_is_not_returned_over_the_march():
+    """BCC (phi = 10) + D3(mu~ = 1.5): the hoop source amplifies the normal cone's outward
+    shear at the axis; the march blows up there, and the normal cone is refused whichever
+    solver is asked."""
+    cone = rp.Cone.normal(rp.BCC(rp.Material(10)), rp.D3(1.5))
+    with pytest.raises(rp.AxisFocusingError):
+        cone.base_stress([0.0])
+    with pytest.raises(rp.AxisFocusingError):
+        cone.base_stress([0.0], method="march")

@@ -11,6 +11,7 @@ tests/test_cone.py (test_ife_pairs_fall_back_to_the_direct_solver); repeating it
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
@@ -131,3 +132,55 @@ def test_fpa_cone_takes_the_fast_path_and_the_cache_keeps_exact_parameters():
     pa = rp.cone_profile(a, "D1", [0.0]).szz[0]
     pb = rp.cone_profile(b, "D1", [0.0]).szz[0]
     assert pa != pb
+
+
+def test_user_classes_are_solved_as_themselves_and_cached_apart():
+    """A user's secondary or closure is called as it is (never taken for the built-in of
+    the same name), and the RSF cache keeps their objects apart."""
+    m = rp.Material(30)
+
+    class Quad(rp.Secondary):
+        name = "D1"  # a misleading name must not select the built-in D1
+
+        def __init__(self, a):
+            self.a = a
+
+        def D(self, U, primary):
+            return primary.C(U) + self.a * np.asarray(U) ** 2
+
+    a0 = rp.cone_profile(rp.BCC(m), Quad(0.0), [0.0]).szz[0]
+    a1 = rp.cone_profile(rp.BCC(m), Quad(1.0), [0.0]).szz[0]
+    d1 = rp.cone_profile(rp.BCC(m), "D1", [0.0]).szz[0]
+    assert a0 == pytest.approx(d1, abs=1e-8) and abs(a1 - a0) > 1e-3
+    # the march agrees that the hoop source of Quad(1) changes the cone
+    res = rp.march_cone(rp.BCC(m), Quad(1.0), nr=200)
+    assert abs(res.szz[0] - a1) < 5e-3
+
+    class Stiffer(rp.OSL):
+        linear = False  # it overrides C
+
+        def C(self, U):
+            return self.eta + self.mu * np.asarray(U) + 0.2 * np.asarray(U) ** 2
+
+        def dC(self, U):
+            return self.mu + 0.4 * np.asarray(U)
+
+    s = Stiffer(m, eta=0.6)
+    assert profile._osl_cone(s, rp.D1()) is None
+    assert profile._osl_cone(rp.BCC(m), Quad(0.0)) is None
+    plane = rp.normal_profile(s, [0.0, 0.5]).szz
+    assert not np.allclose(plane, rp.normal_profile(rp.BCC(m), [0.0, 0.5]).szz)
+
+
+def test_the_fast_path_never_returns_what_the_general_solver_refuses():
+    """BCC + D3(mu~ = 5): a trajectory through a singular point; the fast path's weight
+    check hands it to the general solver, which refuses it."""
+    cl = rp.BCC(rp.Material(30))
+    assert profile._osl_cone(cl, rp.D3(5.0)) is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            p = rp.cone_profile(cl, "D3", np.linspace(0, 1, 11), mu_tilde=5.0)
+        except rp.RaypileError:
+            return
+    assert np.all(np.abs(p.szz) < 10)  # if anything comes back, it is the march's
