@@ -37,6 +37,7 @@ from .errors import (
 )
 from .march import (
     _LEAK_CELLS,
+    INNER_CELLS,
     MARCH_WEIGHT_RTOL,
     MAX_CELL_STEPS,
     _Checker,
@@ -416,6 +417,13 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     # material fraction per cell and step, for the checks (r-weighted like the source)
     full_r = _weight_sources(rings, edges, levels, 1)
     full = full_r >= dz * (1.0 - 1e-9)  # all material at that step
+    # the closure's domain is checked only well inside the material: INNER_CELLS cells from
+    # a free surface sideways (the checker's rule) and as far below one (a bench, or the
+    # face above a bench meeting it in a corner), where partly resolved states are noise
+    below = int(np.ceil(INNER_CELLS * dr / dz))
+    deep = full.copy()
+    for k in range(1, below + 1):
+        deep[k:] &= full[:-k]
     void = source <= 0.0
     nonlinear = not getattr(primary, "linear", True)
     sec_D = sec.D
@@ -519,7 +527,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
         for n in range(nz):
             w = source[n]
             if check is not None:
-                check(n, szz, srz, full[n])
+                check(n, szz, srz, deep[n])
             a1, a2 = rhs(szz, srz)
             z1 = szz + dz * a1 + w
             r1 = srz + dz * a2

@@ -475,3 +475,15 @@ def test_an_unstable_rsf_is_not_returned_over_the_march():
         cone.base_stress([0.0])
     with pytest.raises(rp.AxisFocusingError):
         cone.base_stress([0.0], method="march")
+
+
+def test_a_terraced_ife_cone_is_carried():
+    """The faces of a terrace stand at the repose angle, which IFE carries (as in 2D); the
+    march checks IFE's domain only several cells from every free surface, below a bench as
+    well as beside a face (the corner where a bench meets the face above it is not)."""
+    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), "D1")
+    for part in (ife.terraced([0.3], 0.2), ife.terraced([0.3, 0.6], 0.1)):
+        assert abs(part.base_force() / part.weight - 1) < 1e-9
+        assert part.stability().stable
+    two_d = rp.Pile.normal(rp.IFE(rp.Material(30))).terraced([0.3], 0.2)
+    assert abs(two_d.base_force()[0] / two_d.weight - 1) < 1e-6
