@@ -230,8 +230,9 @@ def _unstable_axis(law, primary, sec, sign, rc, y, u0, nr):
         sec,
         sign,
         y,
-        f"shear of U = {u0[k]:.3g} has grown from rounding (the state at the axis is exactly "
-        "at the corner) by more than 1e8",
+        f"shear of U = {u0[k]:.3g} is found in the axis cells (from a characteristic that "
+        "brings it, or grown from rounding by more than 1e3 where the axis state sits at the "
+        "corner), and it only grows",
         nr,
     )
     raise AxisFocusingError(
