@@ -434,6 +434,13 @@ def _base_output(args, pile, points):
             w.writerow([f"{v:.12g}" for v in row])
         text = buf.getvalue()
     figure = _base_figure(pile) if args.figure else None
+    _write(args, text, figure)
+    return table
+
+
+def _write(args, text, figure):
+    """Write the figure and the table (``--figure``, ``--out``; else the table to stdout),
+    all or nothing: what was written is removed if a later write fails."""
     written = []
     try:
         if figure is not None:
@@ -448,7 +455,6 @@ def _base_output(args, pile, points):
         raise
     if not args.out:
         sys.stdout.write(text)
-    return table
 
 
 def _base_figure(pile) -> bytes:
@@ -566,20 +572,7 @@ def cone_command(args) -> dict:
             w.writerow([f"{v:.12g}" for v in row])
         text = buf.getvalue()
     figure = _cone_figure(cone) if args.figure else None
-    written = []
-    try:
-        if figure is not None:
-            Path(args.figure).write_bytes(figure)
-            written.append(Path(args.figure))
-        if args.out:
-            Path(args.out).write_text(text)
-            written.append(Path(args.out))
-    except OSError:
-        for f in written:
-            f.unlink(missing_ok=True)
-        raise
-    if not args.out:
-        sys.stdout.write(text)
+    _write(args, text, figure)
     return table
 
 
