@@ -455,18 +455,7 @@ def _osl_cone(closure, secondary, n=400):
             Y = run(sys_.centre(b0), Si)
             return Y[-1, 0] + delta * rhs(Y[-1], Si[-1])[0] - p0, Y
 
-        b_a, b_b = 0.9 * p0, 1.1 * p0
-        f_a, _ = shoot(b_a)
-        for _ in range(40):
-            f_b, Yi = shoot(b_b)
-            if abs(f_b) < 1e-11 * max(1.0, abs(p0)):
-                break
-            if f_b == f_a:
-                return None
-            b_a, b_b, f_a = b_b, b_b - f_b * (b_b - b_a) / (f_b - f_a), f_b
-        else:
-            return None
-        b0 = float(b_b)
+        b0, Yi = _secant_match(shoot, p0, 1e-11, 40)
         dYi = derivs(Yi, Si)
         yc = sys_.centre(b0)
         nodes = np.concatenate([[0.0], Si])
@@ -531,6 +520,22 @@ def _ode_solution_uncached(sys_):
     return _shoot_from_centre(sys_, b1)
 
 
+def _secant_match(end, p0, rtol, iters):
+    """``(b0, payload)`` with ``end(b0) = (miss, payload)`` and ``miss`` within ``rtol`` of
+    ``max(1, |p0|)``: a secant iteration on the axis value ``b0`` that matches ``s_zz = p0``
+    at the kink (exact in two steps for linear closures)."""
+    b_a, b_b = 0.9 * p0, 1.1 * p0
+    f_a, _ = end(b_a)
+    for _ in range(iters):
+        f_b, payload = end(b_b)
+        if abs(f_b) < rtol * max(1.0, abs(p0)):
+            return float(b_b), payload
+        if f_b == f_a:
+            raise ConvergenceError("matching the inner RSF solution at the kink stalled.")
+        b_a, b_b, f_a = b_b, b_b - f_b * (b_b - b_a) / (f_b - f_a), f_b
+    raise ConvergenceError("matching the inner RSF solution at the kink did not converge.")
+
+
 def _match_inner(sys_, S0, p0, delta=1e-7):
     """Shoot from the centreline to the kink at ``S0`` and match ``s_zz`` there."""
 
@@ -542,18 +547,7 @@ def _match_inner(sys_, S0, p0, delta=1e-7):
         dy = sys_.rhs(S0 - delta, y)
         return y[0] + delta * dy[0] - p0, sol
 
-    # secant iteration: exact in two steps for linear closures
-    b_a, b_b = 0.9 * p0, 1.1 * p0
-    f_a, _ = end(b_a)
-    for _ in range(60):
-        f_b, sol = end(b_b)
-        if abs(f_b) < 1e-14 * max(1.0, abs(p0)):
-            break
-        if f_b == f_a:
-            raise ConvergenceError("matching the inner RSF solution at the kink stalled.")
-        b_a, b_b, f_a = b_b, b_b - f_b * (b_b - b_a) / (f_b - f_a), f_b
-    else:
-        raise ConvergenceError("matching the inner RSF solution at the kink did not converge.")
+    b_b, sol = _secant_match(end, p0, 1e-14, 60)
 
     S_end = S0 - delta
 
