@@ -27,19 +27,68 @@ __all__ = [
 
 
 class RaypileError(Exception):
-    """Base class of every error raised by raypile."""
+    """Base class of every error raised by raypile.
+
+    Examples
+    --------
+    Catch anything raypile refuses, whatever the reason:
+
+    >>> import raypile as rp
+    >>> try:
+    ...     rp.Material(120)
+    ... except rp.RaypileError as exc:
+    ...     print(type(exc).__name__, isinstance(exc, ValueError))
+    AngleRangeError True
+    """
 
 
 class InvalidInputError(RaypileError, ValueError):
-    """A value has the right type but is not acceptable."""
+    """A value has the right type but is not acceptable.
+
+    Examples
+    --------
+    OSL needs ``eta`` or ``mu`` to place the closure on the IFS line:
+
+    >>> import raypile as rp
+    >>> rp.OSL(rp.Material(30))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.InvalidInputError: OSL needs exactly one of eta or mu; ...
+    >>> issubclass(rp.InvalidInputError, ValueError)
+    True
+    """
 
 
 class InputTypeError(RaypileError, TypeError):
-    """A value has the wrong type (e.g. a LineString where a polygon is needed)."""
+    """A value has the wrong type (e.g. a LineString where a polygon is needed).
+
+    Examples
+    --------
+    A closure takes a :class:`~raypile.Material`, not the angle of repose itself:
+
+    >>> import raypile as rp
+    >>> rp.FPA(30)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.InputTypeError: material must be a raypile.Material, got int; ...
+    >>> issubclass(rp.InputTypeError, TypeError)
+    True
+    """
 
 
 class NonFiniteInputError(InvalidInputError):
-    """A NaN or infinite number was given."""
+    """A NaN or infinite number was given.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> rp.Material(float("nan"))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.NonFiniteInputError: phi_deg (angle of repose) must be finite, got nan.
+    >>> issubclass(rp.NonFiniteInputError, ValueError)
+    True
+    """
 
 
 class SupportedRangeError(InvalidInputError):
@@ -47,11 +96,34 @@ class SupportedRangeError(InvalidInputError):
 
     The ranges (angles of repose, pile sizes, offsets from the origin) are listed in the
     README under "Supported ranges" and in :mod:`raypile._validate`.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> rp.Pile.normal(rp.FPA(rp.Material(30)), 1e150)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.SupportedRangeError: height = 1e+150 is outside the supported range ...
+    >>> issubclass(rp.SupportedRangeError, ValueError)
+    True
     """
 
 
 class AngleRangeError(SupportedRangeError):
-    """An angle lies outside the range the model accepts."""
+    """An angle lies outside the range the model accepts.
+
+    Examples
+    --------
+    An angle of repose steeper than vertical:
+
+    >>> import raypile as rp
+    >>> rp.Material(95)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.AngleRangeError: phi_deg (angle of repose) = 95.0 degrees is outside ...
+    >>> issubclass(rp.AngleRangeError, (rp.SupportedRangeError, ValueError))
+    True
+    """
 
 
 class CoulombBoundsError(InvalidInputError):
@@ -59,19 +131,73 @@ class CoulombBoundsError(InvalidInputError):
 
     OSL parameters must lie on the segment of the IFS line bounded by Rankine's
     coefficients, ``eta_min <= eta <= eta_max`` (paper, eq. (limits), Fig. 4).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> sand = rp.Material(30)
+    >>> round(sand.eta_min, 6), round(sand.eta_max, 6)  # Rankine's coefficients
+    (0.333333, 3.0)
+    >>> rp.OSL(sand, eta=5)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.CoulombBoundsError: OSL eta = 5 (mu = -12.7017) violates the Coulomb ...
+    >>> issubclass(rp.CoulombBoundsError, ValueError)
+    True
     """
 
 
 class InvalidGeometryError(InvalidInputError):
-    """A polygon that is empty or invalid (the message carries ``shapely.is_valid_reason``)."""
+    """A polygon that is empty or invalid (the message carries ``shapely.is_valid_reason``).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> from shapely.geometry import Polygon
+    >>> history = rp.History.normal(rp.FPA(rp.Material(30)))
+    >>> bowtie = Polygon([(0, 0), (1, 1), (1, 0), (0, 1)])
+    >>> rp.Pile(bowtie, history)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.InvalidGeometryError: polygon is not a valid polygon: Self-intersection...
+    >>> issubclass(rp.InvalidGeometryError, ValueError)
+    True
+    """
 
 
 class OutsideMaterialError(InvalidInputError):
-    """A polygon or point that is not inside the material the history contains."""
+    """A polygon or point that is not inside the material the history contains.
+
+    Examples
+    --------
+    A point weight in the air above the pile (whose apex is at ``(0, 1)``):
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> pile.green(5, 5)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.OutsideMaterialError: the point (5, 5) is not inside the pile's material.
+    >>> issubclass(rp.OutsideMaterialError, ValueError)
+    True
+    """
 
 
 class HistoryError(InvalidInputError):
-    """A construction history that the engine cannot represent or evaluate."""
+    """A construction history that the engine cannot represent or evaluate.
+
+    Examples
+    --------
+    IFE is not linear, so no band history of straight rays can hold it:
+
+    >>> import raypile as rp
+    >>> rp.History.normal(rp.IFE(rp.Material(30)))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.HistoryError: IFE is not a linear closure, so stress does not travel ...
+    >>> issubclass(rp.HistoryError, ValueError)
+    True
+    """
 
 
 class IllPosedInterfaceError(HistoryError):
@@ -80,6 +206,26 @@ class IllPosedInterfaceError(HistoryError):
     Force balance fixes how a characteristic splits at an interface only when exactly two
     characteristics leave it downwards (:mod:`raypile.interface`); the message names the
     point and the slopes of the media either side.
+
+    Examples
+    --------
+    Two media whose ``v_plus`` lie either side of the slope of the boundary between them
+    (``dx/dz = 1``): three characteristics leave it downwards.
+
+    >>> import raypile as rp
+    >>> from shapely.geometry import Polygon
+    >>> left, right = rp.Medium(1.0, -1.0), rp.Medium(1.0, 1.0)
+    >>> round(left.v_plus, 6), round(right.v_plus, 6)
+    (0.618034, 1.618034)
+    >>> tri = Polygon([(-3, 0), (3, 0), (0, 1)])
+    >>> a = tri.intersection(Polygon([(-5, 0), (1, 0), (0, 1), (-5, 1)]))
+    >>> regions = [(a, left), (tri.difference(a), right)]
+    >>> rp.Pile.from_regions(regions, material=rp.Material(30))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.IllPosedInterfaceError: the interface at (0.5, 0.5) ... has 3 outgoing ...
+    >>> issubclass(rp.IllPosedInterfaceError, (rp.HistoryError, ValueError))
+    True
     """
 
 
@@ -101,6 +247,26 @@ class InadmissibleShapeError(InvalidInputError):
     where : tuple or None
         For the march (non-linear closures): the point ``(x, y)`` where it met a state the
         closure cannot carry.
+
+    Examples
+    --------
+    A vertical cut through the left flank of an FPA pile: the left medium's ray of slope
+    ``dx/dz = -tan(psi)`` would carry weight out through the new face.
+
+    >>> import raypile as rp
+    >>> import shapely
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> try:
+    ...     pile.carve(shapely.box(-1, 0, 0.5, 0.3))
+    ... except rp.InadmissibleShapeError as exc:
+    ...     print(exc.side, round(exc.slope, 6), [tuple(map(float, p)) for p in exc.edge])
+    left -0.57735 [(-1.0, 0.3), (-1.0, 0.0)]
+    >>> pile.carve(shapely.box(-1, 0, 0.5, 0.3))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.InadmissibleShapeError: the free surface from (-1, 0.3) to (-1, 0) ...
+    >>> issubclass(rp.InadmissibleShapeError, ValueError)
+    True
     """
 
     def __init__(self, message, *, edge=None, slope=None, side=None, where=None):
@@ -131,6 +297,26 @@ class AxisFocusingError(InadmissibleShapeError):
         The largest stress found, in units of the lithostatic ``rho_g * height``.
     nr : int
         Cells of the march that found it.
+
+    Examples
+    --------
+    A crater opened in an FPA + D2 cone brings inward shear to the axis at its tip:
+
+    >>> import math
+    >>> import raypile as rp
+    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2").crater(0.3, 15)
+    >>> try:
+    ...     rp.march_axisym(crater, nr=32)
+    ... except rp.AxisFocusingError as exc:
+    ...     K = exc.K
+    >>> round(K, 6), round(math.tan(math.radians(30)) + 1 / math.cos(math.radians(30)), 6)
+    (1.732051, 1.732051)
+    >>> rp.march_axisym(crater, nr=32)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.AxisFocusingError: FPA + D2 has no regular stress field in this cone: ...
+    >>> issubclass(rp.AxisFocusingError, (rp.InadmissibleShapeError, ValueError))
+    True
     """
 
     def __init__(self, message, *, where=None, K=None, amplification=None, nr=None):
@@ -145,6 +331,21 @@ class ConvergenceError(RaypileError, ValueError, ArithmeticError):
 
     Also a ``ValueError``: the inputs (closure, angle, grid) are ones the solver cannot
     handle, and the message says which and what to try instead.
+
+    Examples
+    --------
+    At Rankine's active bound the centre of the pile is already at yield, so the search
+    for the steepest stable face finds none:
+
+    >>> import raypile as rp
+    >>> sand = rp.Material(30)
+    >>> at_limit = rp.OSL(sand, eta=sand.eta_min)
+    >>> rp.beta_max(30, method="engine", closure=at_limit)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    raypile.errors.ConvergenceError: under OSL(...) even a face at 1 deg yields, so no ...
+    >>> issubclass(rp.ConvergenceError, (ValueError, ArithmeticError))
+    True
     """
 
 
@@ -154,4 +355,17 @@ class WeightBalanceError(RaypileError, ValueError, ArithmeticError):
     Every pile is checked when it is built, so a wrong answer is never returned. This
     error means the shape defeats the engine's geometry (please report it with the
     polygon's WKT); the message gives the mismatch.
+
+    Examples
+    --------
+    The check that raises it is passed by every admissible pile: the base carries the
+    weight and no net shear.
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> fz, fx = pile.base_force()
+    >>> round(fz / pile.weight, 9), round(fx, 9)
+    (1.0, 0.0)
+    >>> issubclass(rp.WeightBalanceError, (ValueError, ArithmeticError))
+    True
     """
