@@ -46,7 +46,27 @@ def _reduced_shear(U):
 
 
 class Closure:
-    """Base class: a primary constitutive relation ``s_rr/s_zz = C(U)``."""
+    """Base class: a primary constitutive relation ``s_rr/s_zz = C(U)``.
+
+    Subclass it and define ``C(U)`` and ``dC(U)`` (and ``U_max`` if ``C`` is defined only
+    for ``|U| <= U_max``) for a closure of your own; its piles are solved by the march.
+
+    Parameters
+    ----------
+    material : Material
+
+    Examples
+    --------
+    Every closure of raypile is one; on the centreline (``U = 0``) ``C`` is ``eta``, and
+    FPA's stress there is isotropic, far from yield:
+
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> isinstance(fpa, rp.Closure), fpa.linear
+    (True, True)
+    >>> round(float(fpa.C(0.0)), 6), round(float(fpa.upsilon(0.0)), 6)
+    (1.0, 0.0)
+    """
 
     name = "closure"
     linear = False
@@ -82,6 +102,23 @@ class IFE(Closure):
     corresponding to downward incipient slip. Defined for ``|U| <= tan phi``; beyond it
     ``C`` is held at its boundary value (the square root clipped at 0) so that solvers
     stepping just past the edge stay finite, and ``dC`` is infinite.
+
+    Parameters
+    ----------
+    material : Material
+        Its angle of repose must lie in :attr:`PHI_RANGE` (6 to 80 degrees).
+
+    Examples
+    --------
+    On the centreline IFE is Rankine's active state, ``(1 - sin phi)/(1 + sin phi)``, and
+    the yield function is 1 for every admissible ``U``:
+
+    >>> import raypile as rp
+    >>> ife = rp.IFE(rp.Material(30))
+    >>> round(float(ife.C(0.0)), 6)
+    0.333333
+    >>> [round(float(u), 6) for u in ife.upsilon([0.0, 0.2, 0.5])]
+    [1.0, 1.0, 1.0]
     """
 
     name = "IFE"
@@ -138,6 +175,20 @@ class OSL(Closure):
         Amplitudes of the outward and inward rays.
     R, T : float
         Reflection and transmission coefficients at the centreline (eq. (reftrans)).
+
+    Examples
+    --------
+    Give ``eta``; ``mu`` follows from the IFS line, and force balance holds at the
+    centreline (``R + T = 1``) and for each point weight (``A1 + A2 = 1``):
+
+    >>> import raypile as rp
+    >>> osl = rp.OSL(rp.Material(30), eta=0.8)
+    >>> round(osl.mu, 6)  # -(eta/eta0 - 1) cot(phi) with eta0 = 0.6: a dip
+    -0.57735
+    >>> round(osl.R + osl.T, 12), round(osl.A1 + osl.A2, 12)
+    (1.0, 1.0)
+    >>> round(osl.c1, 6), round(osl.c2, 6)
+    (0.651183, -1.228533)
     """
 
     name = "OSL"
@@ -224,7 +275,24 @@ class OSL(Closure):
 
 
 class BCC(OSL):
-    """Bouchaud-Cates-Claudin: ``s_rr = eta0 s_zz`` (eq. (bccclos)); ``mu = 0``."""
+    """Bouchaud-Cates-Claudin: ``s_rr = eta0 s_zz`` (eq. (bccclos)); ``mu = 0``.
+
+    Parameters
+    ----------
+    material : Material
+
+    Examples
+    --------
+    The two characteristics are symmetric, ``c1 = -c2 = sqrt(eta0)``, so the centreline
+    transmits every ray (``R = 0``):
+
+    >>> import raypile as rp
+    >>> bcc = rp.BCC(rp.Material(30))
+    >>> round(bcc.eta, 6), bcc.mu  # eta0 = 1/(1 + 2 tan^2 phi) = 0.6
+    (0.6, 0.0)
+    >>> round(bcc.c1, 6), round(bcc.c2, 6), round(bcc.R, 6), round(bcc.T, 6)
+    (0.774597, -0.774597, 0.0, 1.0)
+    """
 
     name = "BCC"
 
@@ -250,6 +318,23 @@ class FPA(OSL):
         which knows nothing of the history: the medium follows the sign of the shear. The
         two agree on every symmetric pile; on asymmetric ones they differ, and the |U| form
         is non-linear, so its piles are solved by the march (:func:`raypile.march`).
+
+    Examples
+    --------
+    The characteristics are the principal axes, at ``psi = 30`` degrees for
+    ``phi = 30``; the base of the normal pile carries its weight with no net shear:
+
+    >>> import math
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> fpa.eta, round(fpa.mu, 6)
+    (1.0, -1.154701)
+    >>> round(fpa.c1, 6), round(math.tan(math.radians(30)), 6), round(fpa.c2, 6)
+    (0.57735, 0.57735, -1.732051)
+    >>> pile = rp.Pile.normal(fpa)
+    >>> fz, fx = pile.base_force()
+    >>> round(fz / pile.weight, 9), abs(fx) < 1e-9
+    (1.0, True)
     """
 
     name = "FPA"

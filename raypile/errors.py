@@ -364,8 +364,8 @@ class WeightBalanceError(RaypileError, ValueError, ArithmeticError):
     >>> import raypile as rp
     >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
     >>> fz, fx = pile.base_force()
-    >>> round(fz / pile.weight, 9), round(fx, 9)
-    (1.0, 0.0)
+    >>> round(fz / pile.weight, 9), abs(fx) < 1e-9
+    (1.0, True)
     >>> issubclass(rp.WeightBalanceError, (ValueError, ArithmeticError))
     True
     """

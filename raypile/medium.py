@@ -52,6 +52,23 @@ class Medium:
         normal pile): ``a_plus + a_minus = 1`` (weight) and
         ``a_plus v_plus + a_minus v_minus = 0`` (no net shear), so
         ``a_plus/a_minus = |v_minus/v_plus|``.
+
+    Examples
+    --------
+    The FPA medium on the right of a normal pile of ``phi = 30`` degrees: its
+    characteristics are the principal axes, at ``psi = 30`` degrees to the vertical, and a
+    point weight splits between them without net shear:
+
+    >>> import raypile as rp
+    >>> m = rp.Medium.principal_axis(30)
+    >>> m.eta, round(m.mu, 6), round(rp.FPA(rp.Material(30)).mu, 6)
+    (1.0, -1.154701, -1.154701)
+    >>> round(m.v_plus, 6), round(m.v_minus, 6)  # tan(psi), -cot(psi)
+    (0.57735, -1.732051)
+    >>> round(m.a_plus, 6), round(m.a_minus, 6)
+    (0.75, 0.25)
+    >>> abs(m.a_plus * m.v_plus + m.a_minus * m.v_minus) < 1e-12
+    True
     """
 
     eta: float
@@ -181,6 +198,25 @@ class Interface:
 
     For the centreline of a normal OSL pile this is eq. (reftrans):
     ``R = (1 - |c2/c1|)/2`` and ``T = (1 + |c2/c1|)/2``.
+
+    Parameters
+    ----------
+    x : float
+        Position of the interface.
+    left, right : Medium
+        The media on either side.
+
+    Examples
+    --------
+    The centreline of a normal FPA pile at ``phi = 30`` degrees, where ``|c2/c1| = 3``:
+    the reflected ray carries a negative weight, the transmitted one twice the incident.
+
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> iface = rp.Interface(0.0, fpa.left_medium, fpa.right_medium)
+    >>> R, T = iface.coefficients("right")
+    >>> round(R, 6), round(T, 6), round(R + T, 12)
+    (-1.0, 2.0, 1.0)
     """
 
     x: float
