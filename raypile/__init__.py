@@ -44,6 +44,7 @@ from .errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
+from .fit import FitResult, FitWarning, ModelComparison, compare_models, fit_profile
 from .green import Rays
 from .history import History, NonlinearHistory
 from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
@@ -99,6 +100,11 @@ __all__ = [
     "CoulombWarning",
     "FallbackWarning",
     "load_measurements",
+    "fit_profile",
+    "FitResult",
+    "FitWarning",
+    "compare_models",
+    "ModelComparison",
     "trollope_profile",
     "edwards_oakeshott_profile",
     "ComparisonProfile",
