@@ -46,6 +46,23 @@ class Support:
         material this fixes its amplitude (a reflection law, like R at the centreline);
         where both enter the wall (a roof) it absorbs. ``mu_w = 0`` is a smooth wall; a
         rough vertical contact is the law with ``mu_w = 1/|v_in|``.
+
+    Examples
+    --------
+    A rough culvert under the centre of an FPA pile: the material inside it is removed,
+    and the base and the culvert together carry the rest of the weight. The culvert
+    carries less than the column above its roof (0.364): the pile arches over it.
+
+    >>> import raypile as rp
+    >>> import shapely
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> culvert = rp.Support(shapely.box(-0.25, 0, 0.25, 0.2))
+    >>> buried = pile.with_supports(culvert)
+    >>> fx, fz = buried.support_force(0)
+    >>> round(fz, 6), abs(fx) < 1e-12
+    (0.301527, True)
+    >>> round((buried.base_force()[0] + fz) / buried.weight, 9)
+    1.0
     """
 
     geometry: object
@@ -82,6 +99,22 @@ class Traction:
         The unit normal ``n`` at each point (``x``, ``y`` components).
     resultant : tuple
         ``(Fx, Fz)``: the exact integral of ``(fx, fz)`` over the contact or cut.
+
+    Examples
+    --------
+    A horizontal cut at mid-height of a normal FPA pile (``phi = 30`` degrees, height 1):
+    the material above weighs ``cot(phi)/4``, and at the centre ``fz = s_zz`` is 0.5 times
+    the depth 0.5.
+
+    >>> import raypile as rp
+    >>> import shapely
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> half = 0.5 * pile.material.c  # half-width of the pile at mid-height
+    >>> cut = pile.traction(shapely.LineString([(-half, 0.5), (half, 0.5)]), n=5)
+    >>> [round(float(f), 6) for f in cut.fz[1:-1]]  # the ends are on the free surface
+    [0.3125, 0.25, 0.3125]
+    >>> round(cut.resultant[1], 6), round(pile.material.c / 4, 6)
+    (0.433013, 0.433013)
     """
 
     s: np.ndarray

@@ -39,6 +39,17 @@ class TunnelLoad:
         over the tunnel's width, above its top): the naive design load.
     weight : float
         The weight of the pile.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> import shapely
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> load = rp.tunnel_load(pile, shapely.box(-0.25, 0, 0.25, 0.2))  # one history
+    >>> list(load.by_history)
+    ['normal pile, FPA(Material(phi_deg=30.0)), poured at x = 0']
+    >>> round(load.vertical[0], 6), round(load.overburden, 6)  # arching: below overburden
+    (0.301527, 0.363916)
     """
 
     by_history: dict
@@ -60,10 +71,40 @@ def tunnel_load(pile_or_material, tunnel, *, height=1.0, apex_x=0.0, n_eta=7, rh
         Coulomb range of ``eta`` (the ends excluded by 0.1%).
     tunnel : shapely Polygon or Support
         The rigid, rough body (for example ``shapely.box(-0.25, 0, 0.25, 0.2)``).
+    height : float
+        Height of the normal piles built for a ``Material``.
+    apex_x : float
+        Position of their apex (the centreline they were poured along).
+    n_eta : int
+        Number of OSL fabrics, from 2 to 1000.
+    rho_g : float
+        Weight per unit volume of the material.
 
     Returns
     -------
     TunnelLoad
+
+    Examples
+    --------
+    A culvert of width 0.5 and height 0.2 under the centre of a pile of height 1 at
+    ``phi = 30`` degrees. The vertical load ranges over the histories on both sides of
+    the naive overburden; the symmetric culvert takes no net horizontal force.
+
+    >>> import raypile as rp
+    >>> import shapely
+    >>> culvert = shapely.box(-0.25, 0, 0.25, 0.2)
+    >>> load = rp.tunnel_load(rp.Material(30), culvert, n_eta=3)
+    >>> for name, (fx, fz) in load.by_history.items():
+    ...     print(f"{name}: {fz:.4f}")
+    FPA (poured from a point): 0.3015
+    BCC (rained): 0.3573
+    OSL eta = 0.3337: 0.3792
+    OSL eta = 1.665: 0.2500
+    OSL eta = 2.997: 0.2156
+    >>> [round(f, 6) for f in load.vertical], round(load.overburden, 6)
+    ([0.215563, 0.379201], 0.363916)
+    >>> max(abs(f) for f in load.horizontal) < 1e-12
+    True
     """
     from .pile import Pile
 
