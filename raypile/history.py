@@ -36,6 +36,24 @@ class History:
         Sets the friction angle used by the yield function.
     description : str
         Human-readable account of how the pile was built.
+
+    Examples
+    --------
+    A normal pile has two bands, one each side of the centreline it was poured along.
+    BCC's two media are the same (``mu = 0``), so a single medium filling the whole pile
+    gives the same base stress, ``s_zz(0) = 0.690983`` for ``phi = 30`` degrees:
+
+    >>> import raypile as rp
+    >>> sand = rp.Material(30)
+    >>> poured = rp.History.normal(rp.BCC(sand))
+    >>> poured.interfaces, len(poured.media)
+    ((0.0,), 2)
+    >>> [int(b) for b in poured.band([-1.0, 0.0, 1.0])]  # the centreline is in the right band
+    [0, 1, 1]
+    >>> uniform = rp.History.uniform(rp.Medium(sand.eta0, 0.0), sand, "filled in a bin")
+    >>> triangle = rp.Pile.normal(rp.BCC(sand)).polygon
+    >>> [round(float(rp.Pile(triangle, h).base_stress([0.0]).szz[0]), 6) for h in (poured, uniform)]
+    [0.690983, 0.690983]
     """
 
     media: tuple
@@ -154,6 +172,23 @@ class NonlinearHistory:
     apex_x : float
         The centreline of the pile as it was poured.
     description : str
+        Human-readable account of how the pile was built (made up from the closure and
+        ``apex_x`` if empty).
+
+    Examples
+    --------
+    :meth:`Pile.normal` gives a non-linear closure this history; its piles are solved by
+    the march, whose base carries the weight to the march's accuracy:
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.IFE(rp.Material(30)))
+    >>> type(pile.history).__name__, pile.history.interfaces
+    ('NonlinearHistory', (0.0,))
+    >>> pile.history.description
+    'normal pile, IFE(Material(phi_deg=30.0)), poured at x = 0'
+    >>> result = pile.march_solution(nx=64)
+    >>> result.law, round(result.force()[0] / pile.weight, 4)
+    ('IFE', 1.0)
     """
 
     closure: Closure

@@ -99,11 +99,36 @@ class Pile:
     outline : shapely Polygon, optional
         Region inside which the history defines the material (the parent pile). Defaults
         to ``polygon``.
+    parent : tuple, optional
+        ``(apex_x, height, c)`` of the normal pile this one was carved from, if any (set by
+        :meth:`normal` and kept by carving).
+    supports : sequence of Support, optional
+        Rigid bodies the material rests on or against besides the base (see
+        :meth:`with_supports`); the material inside them is removed.
 
     Raises
     ------
     InadmissibleShapeError
         If a characteristic ray of the material would leave it through a free surface.
+
+    Examples
+    --------
+    The normal FPA pile of height 1 at ``phi = 30`` degrees: the base carries its weight,
+    and the vertical stress under the apex is half the lithostatic ``rho_g z``
+    (``s_zz(0) = 0.5``, the paper's dip):
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> round(pile.weight, 6), round(pile.base_force()[0] / pile.weight, 9)
+    (1.732051, 1.0)
+    >>> [round(float(v), 6) for v in pile.base_stress([0.0, 0.5]).szz]
+    [0.5, 0.788675]
+
+    Carving the top off keeps the fabric of the parent pile:
+
+    >>> top = pile.truncate(0.5)
+    >>> round(top.base_force()[0] / top.weight, 9), top.parent == pile.parent
+    (1.0, True)
     """
 
     def __init__(
