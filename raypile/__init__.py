@@ -50,6 +50,7 @@ from .history import History, NonlinearHistory
 from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .march import ConeMarchResult, MarchResult, march, march_cone
 from .material import Material
+from .measured import Quantity, Reference, reference_data
 from .medium import Interface, Medium
 from .pile import Pile
 from .profile import Profile, closed_form, normal_profile
@@ -105,6 +106,9 @@ __all__ = [
     "FitWarning",
     "compare_models",
     "ModelComparison",
+    "reference_data",
+    "Reference",
+    "Quantity",
     "trollope_profile",
     "edwards_oakeshott_profile",
     "ComparisonProfile",
