@@ -56,6 +56,23 @@ class Profile:
         The kink (characteristic through the apex), if any.
     b0 : float
         ``s_zz(0)``.
+
+    Examples
+    --------
+    The FPA pile at ``phi = 30`` degrees: a dip ``s_zz(0) = 0.5`` under the apex, the
+    kink at ``S0 = tan(psi)/cot(phi) = 1/3``, principal axes fixed at ``psi = 30`` degrees
+    off the centreline and incipient failure outside the kink:
+
+    >>> import raypile as rp
+    >>> prof = rp.normal_profile(rp.FPA(rp.Material(30)), [0.0, 1 / 6, 1 / 3, 2 / 3])
+    >>> round(prof.b0, 6), round(prof.S0, 6)
+    (0.5, 0.333333)
+    >>> [round(float(v), 6) for v in prof.szz]
+    [0.5, 0.666667, 0.833333, 0.416667]
+    >>> [round(float(a), 6) for a in prof.psi[1:]]
+    [30.0, 30.0, 30.0]
+    >>> [round(float(u), 6) for u in prof.upsilon[2:]]
+    [1.0, 1.0]
     """
 
     S: np.ndarray
@@ -120,6 +137,35 @@ def closed_form(closure: OSL, S) -> Profile:
     Outer region ``S0 <= S <= 1``: ``szz = s* (c - mu)(1 - S)``, ``szr = s* eta (1 - S)``.
     Inner region: ``szz = s* (c - c1)(c1 - mu S)/c1``, ``szr = s* eta (c - c1) S/c1``, with
     ``s* = c/(c^2 - mu c - eta)`` and ``S0 = c1/c``.
+
+    Parameters
+    ----------
+    closure : OSL
+        OSL, BCC or FPA.
+    S : array_like
+        Points ``S >= 0``; for ``S > 1`` (outside the pile) stresses are 0.
+
+    Returns
+    -------
+    Profile
+
+    Examples
+    --------
+    BCC at ``phi = 30`` degrees: ``s_zz`` is flat inside the kink ``S0 = 1/sqrt(5)`` and
+    linear outside, so the trapezoid rule on ``[0, S0, 1]`` is exact and gives the weight
+    of the half pile, 1/2. The RSF ODE agrees:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> bcc = rp.BCC(rp.Material(30))
+    >>> prof = rp.closed_form(bcc, [0.0, bcc.S0, 1.0])
+    >>> [round(float(v), 6) for v in prof.szz], round(prof.S0, 6)
+    ([0.690983, 0.690983, 0.0], 0.447214)
+    >>> round(float(np.trapezoid(prof.szz, prof.S)), 9)
+    0.5
+    >>> ode = rp.normal_profile(bcc, prof.S)
+    >>> bool(np.allclose(ode.szz, prof.szz, atol=1e-8))
+    True
     """
     S = check_args(closure, S)
     if not isinstance(closure, OSL):
