@@ -480,6 +480,87 @@ def _base_figure(pile) -> bytes:
     return buf.getvalue()
 
 
+def fit_command(args):
+    """Run ``raypile fit``: fit a closure (or rank them all) to a measured base profile."""
+    import json
+
+    from .cone import load_measurements
+    from .fit import compare_models, fit_profile
+
+    x, p = load_measurements(args.data)
+    kw = dict(phi=args.phi, sigma=args.sigma, weight=args.weight)
+    if args.geometry == "plane" and args.secondary is not None:
+        from .errors import InvalidInputError
+
+        raise InvalidInputError("--secondary goes with --geometry cone.")
+    if args.compare:
+        cmp = compare_models(
+            x,
+            p,
+            geometry=args.geometry,
+            secondaries=[args.secondary] if args.secondary else ("D1", "D2"),
+            **kw,
+        )
+        res = cmp.best
+        text = cmp.table() + "\n"
+    else:
+        sec = args.secondary or ("D1" if args.geometry == "cone" else None)
+        res = fit_profile(
+            x,
+            p,
+            geometry=args.geometry,
+            family=args.family,
+            secondary=sec,
+            intervals=args.intervals,
+            **kw,
+        )
+        text = res.summary() + "\n"
+    fmt = args.format or ("json" if args.out and args.out.endswith(".json") else "text")
+    if fmt == "json":
+        results = cmp.results if args.compare else [res]
+
+        def one(r):
+            return {
+                "model": r.label,
+                "geometry": r.geometry,
+                "params": r.params,
+                "stderr": {k: (v if v == v else None) for k, v in r.stderr.items()},
+                "vary": r.vary,
+                "correl": r.correl,
+                "redchi": r.redchi,
+                "chisqr": r.chisqr,
+                "aic": r.aic,
+                "bic": r.bic,
+                "at_bound": r.at_bound,
+                "intervals": r.intervals,
+                "ndata": r.ndata,
+            }
+
+        text = json.dumps([one(r) for r in results], indent=2) + "\n"
+    figure = _fit_figure(res) if args.figure else None
+    _write(args, text, figure)
+    return res
+
+
+def _fit_figure(res) -> bytes:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_fit
+
+    ax, _ = plot_fit(res)
+    buf = io.BytesIO()
+    try:
+        ax.figure.savefig(buf, format="png", dpi=110)
+    finally:
+        plt.close(ax.figure)
+    return buf.getvalue()
+
+
 def cone_command(args) -> dict:
     """Run ``raypile cone``: the base stress of a normal or carved cone; returns the table.
 
@@ -735,12 +816,34 @@ def main(argv=None) -> int:
     c.add_argument("--out", default=None, help="output file (.csv or .json); default stdout")
     c.add_argument("--format", choices=["csv", "json"], default=None)
     c.add_argument("--figure", default=None, help="also write a PNG figure")
+    f = sub.add_parser(
+        "fit",
+        help="fit a closure to a measured base-pressure profile",
+        description="Fit eta (OSL) or the scale (FPA, BCC), and phi unless --phi is given, to "
+        "a two-column CSV of x/R (or r/R) and base pressure in any unit; print the fitted "
+        "parameters with standard errors (or, with --compare, rank every family and secondary "
+        "closure by AIC).",
+    )
+    f.add_argument("data", help="CSV file: x/R, pressure (header and # lines allowed)")
+    f.add_argument("--geometry", choices=["plane", "cone"], default="plane")
+    f.add_argument("--family", choices=["OSL", "FPA", "BCC"], default="OSL")
+    f.add_argument("--secondary", choices=["D1", "D2", "D3"], default=None, help="for cones")
+    f.add_argument("--phi", type=float, default=None, help="angle of repose (default: fitted)")
+    f.add_argument("--sigma", type=float, default=None, help="measurement error of a point")
+    f.add_argument("--weight", type=float, default=None, help="the pile's weight: fixes the scale")
+    f.add_argument("--intervals", choices=["profile", "emcee"], default=None)
+    f.add_argument("--compare", action="store_true", help="fit and rank every model")
+    f.add_argument("--out", default=None, help="output file (.json or text); default stdout")
+    f.add_argument("--format", choices=["text", "json"], default=None)
+    f.add_argument("--figure", default=None, help="also write a PNG of data, fit and residuals")
     args = parser.parse_args(argv)
     try:
         if args.command == "base":
             base_command(args)
         elif args.command == "cone":
             cone_command(args)
+        elif args.command == "fit":
+            fit_command(args)
         elif args.command == "gallery":
             files = render_gallery(args.out, args.only, args.dpi)
             print(f"{len(files)} figure(s) in {args.out}")

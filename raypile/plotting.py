@@ -13,6 +13,7 @@ __all__ = [
     "draw_centreline",
     "draw_cone",
     "plot_base_map",
+    "plot_fit",
 ]
 
 
@@ -148,3 +149,59 @@ def plot_base_map(ax, cone, n=201, *, cmap="viridis", ring=True, **kw):
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     return im
+
+
+def plot_fit(res, axes=None, *, n=401, title=None):
+    """Data, fitted profile and residuals of a :class:`~raypile.fit.FitResult`.
+
+    ``axes`` is a pair ``(ax_fit, ax_residuals)`` (made, sharing x, if not given). The
+    fitted curve is labelled with its parameters and their standard errors; error bars show
+    ``sigma`` when the fit was given one.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, raypile as rp
+    >>> x = np.linspace(0, 0.95, 12)
+    >>> res = rp.fit_profile(x, rp.closed_form(rp.BCC(rp.Material(30)), x).szz,
+    ...                      family="BCC", phi=30.0, sigma=0.01)
+    >>> ax_fit, ax_res = rp.plotting.plot_fit(res)
+    >>> ax_res.get_ylabel()
+    'data - fit'
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        fig, axes = plt.subplots(
+            2, 1, figsize=(7, 5.2), sharex=True, height_ratios=(3, 1), constrained_layout=True
+        )
+    ax, axr = axes
+    lo = min(0.0, float(res.x.min()))
+    hi = max(1.0, float(res.x.max()))
+    xs = np.linspace(lo, hi, n)
+    pars = ", ".join(
+        f"{k} = {v:.4g}" + (f" ± {res.stderr[k]:.2g}" if np.isfinite(res.stderr[k]) else "")
+        for k, v in res.params.items()
+        if res.vary[k] or k == "eta"
+    )
+    if res.sigma is not None:
+        ax.errorbar(res.x, res.pressure, yerr=res.sigma, fmt="o", ms=4, color="k", label="data")
+        axr.errorbar(res.x, res.residuals, yerr=res.sigma, fmt="o", ms=4, color="k")
+    else:
+        ax.plot(res.x, res.pressure, "o", ms=4, color="k", label="data")
+        axr.plot(res.x, res.residuals, "o", ms=4, color="k")
+    ax.plot(xs, res.predict(xs), "-", color="C3", lw=1.8, label=f"{res.label}: {pars}")
+    axr.axhline(0.0, color="C3", lw=1.0)
+    ax.set_ylabel("base pressure")
+    axr.set_ylabel("data - fit")
+    axr.set_xlabel("x / R" if res.geometry == "plane" else "r / R")
+    ax.set_ylim(bottom=0.0)
+    ax.legend(fontsize=8, loc="lower center")
+    ax.set_title(
+        title
+        or f"{res.label} fitted to {res.ndata} points ({res.geometry}): "
+        f"reduced χ² = {res.redchi:.3g}",
+        fontsize=10,
+    )
+    return ax, axr
