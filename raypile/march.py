@@ -119,6 +119,18 @@ class MarchResult:
         hold no material at their level: stress leaving through a free surface. Numerical
         diffusion puts a little there (a fraction of about ``dx`` over the width); a face
         that cannot stand puts much more.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> res = rp.march(pile, nx=64)
+    >>> len(res.x), len(res.edges), res.law
+    (64, 65, 'linear media')
+    >>> res.field_szz.shape == (len(res.levels), len(res.x))
+    True
+    >>> bool(res.leaked < 1e-3)  # numerical diffusion only: the faces stand
+    True
     """
 
     x: np.ndarray
@@ -531,12 +543,32 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
     keep : bool
         Store the interior fields (at most 1500 levels) for :meth:`MarchResult.stress`.
 
+    Returns
+    -------
+    MarchResult
+
     Raises
     ------
     InadmissibleShapeError
         For a non-linear closure, if the march meets a state outside the closure's domain
         (IFE beyond incipient failure), loses hyperbolicity, or sends stress out of the
         material through a free surface. The message names the place.
+
+    Examples
+    --------
+    The march conserves the weight on any grid, and converges to the exact rays (here
+    ``s_zz = 0.5`` under the apex of the FPA pile, smoothed by the coarse grid, and
+    ``0.528312`` at ``x = 1``):
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> res = rp.march(pile, nx=200)
+    >>> round(res.force()[0] / pile.weight, 9)
+    1.0
+    >>> [round(float(v), 2) for v in res.base_stress([0.0, 1.0]).szz]
+    [0.51, 0.53]
+    >>> [round(float(v), 6) for v in pile.base_stress([0.0, 1.0]).szz]  # the rays
+    [0.5, 0.528312]
     """
     if not (hasattr(pile, "history") and hasattr(pile, "polygon")):
         raise InputTypeError(f"march needs a raypile.Pile, got {type(pile).__name__}.")
@@ -742,6 +774,19 @@ class ConeMarchResult:
     szz, srz : ndarray
         Base stresses per unit ``rho g`` (``sigma_zz``, ``sigma_rz`` at ``z = 1``).
     nz : int
+        Number of steps in z.
+
+    Examples
+    --------
+    The base of the FPA + D1 cone at ``phi = 30`` degrees (base radius ``sqrt(3)``)
+    carries its weight ``pi c^2 / 3 = pi``:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> res = rp.march_cone(rp.FPA(rp.Material(30)), "D1", nr=50)
+    >>> dr = res.r[1] - res.r[0]
+    >>> round(float(2 * np.pi * np.sum(res.r * res.szz) * dr), 6), round(np.pi, 6)
+    (3.141593, 3.141593)
     """
 
     r: np.ndarray
@@ -756,10 +801,38 @@ def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: fl
     ``rp.Cone.normal(primary, secondary)`` (second order where the stress is smooth; about
     2e-5 (L1) on 400 cells for FPA + D1).
 
+    Parameters
+    ----------
+    primary : Closure
+        IFE, BCC, FPA or OSL.
+    secondary : {'D1', 'D2', 'D3'} or Secondary
+        The hoop closure (:mod:`raypile.secondary`).
+    nr : int
+        Cells across the base.
+    mu_tilde : float, optional
+        For ``D3``; defaults to the primary's ``mu`` (OSL) or 0 (IFE).
+    cfl : float
+        Courant number ``dz max|v| / dr`` in ``(0, 0.5]``.
+
     Returns
     -------
     ConeMarchResult
         Base cell averages; ``r`` in units of the height (base radius ``c = cot phi``).
+
+    Examples
+    --------
+    On a coarse grid the march is already within 0.005 of the RSF solution of the
+    FPA + D1 cone, dip included (the peak of ``s_zz`` is off the axis, Fig. 7):
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> res = rp.march_cone(fpa, "D1", nr=50)
+    >>> rsf = rp.cone_profile(fpa, "D1", S=res.r / fpa.material.c)
+    >>> bool(np.max(np.abs(res.szz - rsf.szz)) < 0.005)
+    True
+    >>> bool(res.szz[0] < res.szz.max()), bool(rsf.szz[0] < rsf.szz.max())
+    (True, True)
     """
     from .axisym import march_axisym
     from .conepile import Cone
