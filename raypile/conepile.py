@@ -68,7 +68,24 @@ AXIS_CONVERGENCE = 0.02
 
 class AxisWarning(UserWarning):
     """The march resolves the stress next to a cone's axis poorly (its two grids differ by
-    more than 2% of the largest stress there; ``.error`` holds the estimate)."""
+    more than 2% of the largest stress there; ``.error`` holds the estimate).
+
+    Examples
+    --------
+    The tip of a crater converges slowly; on a very coarse grid the march says so:
+
+    >>> import warnings
+    >>> import raypile as rp
+    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").crater(0.3, 15)
+    >>> crater.march_nr = 32
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     st = crater.base_stress([0.0])
+    >>> [w.category.__name__ for w in caught], st.method
+    (['AxisWarning'], 'march')
+    >>> issubclass(rp.AxisWarning, UserWarning)
+    True
+    """
 
 
 @dataclass(frozen=True)
@@ -85,6 +102,23 @@ class ConeStress:
     error : ndarray or None
         For the march: the estimated error of ``szz``, twice the difference from the march
         on half as many cells.
+
+    Examples
+    --------
+    On the base of the normal FPA + D1 cone (``phi = 30`` degrees, height 1) the hoop
+    stress equals the radial one (D1), and the axis carries ``s_zz = 0.384378``, the dip
+    of Fig. 7:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> st = cone.base_stress([0.0, 0.5])
+    >>> st.method, [round(float(v), 6) for v in st.szz]
+    ('rsf', [0.384378, 0.562093])
+    >>> bool(np.allclose(st.scc, st.srr))
+    True
+    >>> [round(float(u), 6) for u in st.upsilon(30)]  # isotropic on the axis
+    [0.0, 0.751062]
     """
 
     szz: np.ndarray
@@ -141,6 +175,19 @@ class ConeStability:
     r, y, upsilon : ndarray
         The sample grid (NaN outside the material and where unresolved).
     verdict : str
+        One sentence for a report.
+
+    Examples
+    --------
+    The normal FPA + D1 cone is stable, at incipient failure along its surface:
+
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> report = cone.stability(n=20)
+    >>> report.stable, round(report.max_upsilon, 3)
+    (True, 1.0)
+    >>> report.verdict.split(":")[0]
+    'stable'
     """
 
     stable: bool
@@ -793,6 +840,16 @@ class CraterRepose:
     resolution : float
         Degrees: the bisection tolerance (the march resolves Upsilon to 0.03 plus its
         error estimate, outside four cells of every free face).
+
+    Examples
+    --------
+    Under FPA + D1 the interior of the crater is stable up to the plane limit of the
+    wall, :func:`~raypile.beta_max` (``tan(psi - beta) = tan^3 psi``):
+
+    >>> import raypile as rp
+    >>> res = rp.crater_repose(rp.FPA(rp.Material(30)), "D1", nr=50, full=True)
+    >>> round(res.angle, 6), round(rp.beta_max(30), 6), res.interior, res.depth
+    (19.106605, 19.106605, None, 0.5)
     """
 
     angle: float
@@ -840,6 +897,11 @@ def crater_repose(
         Bisection tolerance (degrees) for an interior limit.
     full : bool
         Return a :class:`CraterRepose` (both limits) instead of the angle.
+
+    Returns
+    -------
+    float or CraterRepose
+        The crater's inner repose angle in degrees, or (``full=True``) both limits.
 
     Raises
     ------
