@@ -84,6 +84,19 @@ class AxisymMarch:
     leaked : float
         Fraction of the vertical stress found in cells with no material at their level.
     law : str
+        The closure pair marched (e.g. ``"FPA + D1"``).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> res = rp.march_axisym(cone, nr=50)
+    >>> res.law, len(res.r), len(res.edges), float(res.edges[0])
+    ('FPA + D1', 50, 51, 0.0)
+    >>> res.field_szz.shape == (len(res.levels), len(res.r))
+    True
+    >>> bool(res.leaked < 1e-4)  # numerical diffusion only: the faces stand
+    True
     """
 
     r: np.ndarray
@@ -378,6 +391,20 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     InadmissibleShapeError
         If the march meets a state beyond the closure's domain or its waves, or stress
         leaves the material through a free face (the base must carry the weight to 1e-6).
+
+    Examples
+    --------
+    The base of the normal FPA + D1 cone of height 1 (``phi = 30`` degrees) carries its
+    weight ``pi cot^2(phi) / 3 = pi``, and on 50 cells the axis is already near the RSF
+    value ``s_zz = 0.384378``:
+
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> res = rp.march_axisym(cone, nr=50)
+    >>> round(res.force() / cone.weight, 9)
+    1.0
+    >>> round(float(res.axis_value(res.szz)), 2)
+    0.39
     """
     if not (hasattr(cone, "polygon") and hasattr(cone, "secondary")):
         raise InputTypeError(f"march_axisym needs a raypile.Cone, got {type(cone).__name__}.")

@@ -18,7 +18,22 @@ __all__ = ["Secondary", "D1", "D2", "D3", "as_secondary"]
 
 
 class Secondary:
-    """Secondary closure ``s_cc / s_zz = D(U)`` for a cone."""
+    """Secondary closure ``s_cc / s_zz = D(U)`` for a cone.
+
+    Subclass it and define ``D(U, primary)`` (and ``dD``, by default a central difference)
+    for a hoop closure of your own. Axial symmetry needs ``D(0) = C(0)``: on the axis the
+    hoop and radial stresses are the same.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> pairs = (rp.D1(), rp.D2(), rp.D3(0.0))
+    >>> [isinstance(d, rp.Secondary) for d in pairs]
+    [True, True, True]
+    >>> [round(float(d.D(0.0, fpa)), 6) for d in pairs]  # all equal C(0) = eta = 1
+    [1.0, 1.0, 1.0]
+    """
 
     name = "D"
 
@@ -34,7 +49,17 @@ class Secondary:
 
 
 class D1(Secondary):
-    """``s_cc = s_rr``: ``D(U) = C(U)`` (eq. (Closure1))."""
+    """``s_cc = s_rr``: ``D(U) = C(U)`` (eq. (Closure1)).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> round(float(rp.D1().D(0.2, fpa)), 6), round(float(fpa.C(0.2)), 6)
+    (0.76906, 0.76906)
+    >>> rp.Cone.normal(fpa, "D1").secondary  # a cone takes the name or the instance
+    D1
+    """
 
     name = "D1"
 
@@ -47,7 +72,20 @@ class D1(Secondary):
 
 class D2(Secondary):
     """Haar-von Karman: ``s_cc = P - R``, the minor principal stress of the r-z plane
-    (eq. (Closure2))."""
+    (eq. (Closure2)).
+
+    Examples
+    --------
+    The hoop stress is the minor principal stress of the r-z plane, here of
+    ``(s_zz, s_zr, s_rr) = (1, 0.2, C(0.2))`` under FPA:
+
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> U = 0.2
+    >>> st = rp.Stress(1.0, U, fpa.C(U))
+    >>> round(float(rp.D2().D(U, fpa)), 6), round(float(st.P - st.R), 6)
+    (0.65359, 0.65359)
+    """
 
     name = "D2"
 
@@ -73,6 +111,17 @@ class D3(Secondary):
     Parameters
     ----------
     mu_tilde : float
+        Coefficient of ``U`` in the hoop closure.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> bcc = rp.BCC(rp.Material(30))
+    >>> round(float(rp.D3(0.5).D(0.2, bcc)), 6)  # eta0 + 0.5 * 0.2 with eta0 = 0.6
+    0.7
+    >>> fpa = rp.FPA(rp.Material(30))  # with mu_tilde = mu, D3 is D1 for an OSL primary
+    >>> round(float(rp.D3(fpa.mu).D(0.2, fpa)), 6), round(float(fpa.C(0.2)), 6)
+    (0.76906, 0.76906)
     """
 
     name = "D3"
