@@ -43,7 +43,25 @@ __all__ = [
 
 
 class CoulombWarning(UserWarning):
-    """A closure pair that puts part of the pile beyond the Coulomb threshold."""
+    """A closure pair that puts part of the pile beyond the Coulomb threshold.
+
+    Examples
+    --------
+    A D3 hoop closure far from the primary's ``mu`` makes part of the cone yield;
+    :func:`cone_profile` says where, and records it in ``yield_ranges``:
+
+    >>> import warnings
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> osl = rp.OSL(rp.Material(33), eta=0.6)
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     prof = rp.cone_profile(osl, "D3", np.linspace(0, 1, 5), mu_tilde=osl.mu + 0.5)
+    >>> [w.category.__name__ for w in caught], prof.yield_ranges
+    (['CoulombWarning'], ((0.5, 0.75),))
+    >>> issubclass(rp.CoulombWarning, UserWarning)
+    True
+    """
 
 
 @dataclass(frozen=True)
@@ -68,6 +86,24 @@ class ConeProfile:
         Closure pair (and solver, if not the RSF ODE).
     c : float
         ``cot(phi)`` of the material: the base radius of a cone of unit height.
+
+    Examples
+    --------
+    The FPA + D1 cone at ``phi = 30`` degrees: a dip ``s_zz(0) = 0.384378`` below the
+    mean base pressure 1/3, the kink at ``S0 = 1/3``, and the weight
+    ``int 2 S s_zz dS = 1/3`` (trapezoid rule, accurate to 1e-5 on 201 points):
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> S = np.linspace(0, 1, 201)
+    >>> prof = rp.cone_profile(rp.FPA(rp.Material(30)), "D1", S)
+    >>> prof.label, round(prof.b0, 6), round(prof.S0, 6), prof.yield_ranges
+    ('FPA + D1', 0.384378, 0.333333, ())
+    >>> round(float(np.trapezoid(2 * S * prof.szz, S)), 4)
+    0.3333
+    >>> r, p = prof.base_pressure(10.0, 1600.0)  # a 10 m cone of 1600 kg/m^3
+    >>> round(float(r[-1]), 3), round(float(p[0]))  # base radius (m), axis pressure (Pa)
+    (17.321, 60311)
     """
 
     S: np.ndarray
@@ -114,7 +150,25 @@ def _yield_ranges(S, ups, tol=1e-6):
 
 
 class FallbackWarning(UserWarning):
-    """A cone profile computed by the direct finite-volume march instead of the RSF ODE."""
+    """A cone profile computed by the direct finite-volume march instead of the RSF ODE.
+
+    Examples
+    --------
+    IFE + D2 has no radial stress field the RSF shooter can reach, so
+    ``method='auto'`` marches instead, and says so:
+
+    >>> import warnings
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> ife = rp.IFE(rp.Material(30))
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     prof = rp.cone_profile(ife, "D2", np.linspace(0, 1, 5), nr=32)
+    >>> [w.category.__name__ for w in caught], prof.label
+    (['FallbackWarning'], 'IFE + D2 (finite-volume march)')
+    >>> issubclass(rp.FallbackWarning, UserWarning)
+    True
+    """
 
 
 def rsf_expected(primary, sec) -> bool:
@@ -162,6 +216,10 @@ def cone_profile(
         IFE + D3 go to the march directly, see :func:`rsf_expected`).
     nr : int
         Cells across the base for the march.
+
+    Returns
+    -------
+    ConeProfile
 
     Examples
     --------
@@ -251,9 +309,31 @@ def cone_profile(
 def load_measurements(path):
     """Read a two-column CSV of ``r/R`` and base pressure (header and ``#`` lines allowed).
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file. Radii must be non-negative and pressures non-negative
+        (compression positive).
+
     Returns
     -------
     (r_over_R, pressure) : tuple of ndarray
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> import raypile as rp
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "base.csv")
+    ...     with open(path, "w") as f:
+    ...         for line in ["r/R,pressure", "# a measured dip", "0,0.9", "0.3,1.2", "1,0"]:
+    ...             print(line, file=f)
+    ...     r, p = rp.load_measurements(path)
+    >>> r.tolist(), p.tolist()
+    ([0.0, 0.3, 1.0], [0.9, 1.2, 0.0])
+    >>> bool(p[0] < p.max())  # less pressure under the apex than around it
+    True
     """
     if not isinstance(path, (str, os.PathLike)):
         raise InputTypeError(
