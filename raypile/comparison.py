@@ -31,7 +31,24 @@ __all__ = ["ComparisonProfile", "trollope_profile", "edwards_oakeshott_profile"]
 
 @dataclass(frozen=True)
 class ComparisonProfile:
-    """Base stress of a comparison model: ``szz`` against ``S = r/R``."""
+    """Base stress of a comparison model: ``szz`` against ``S = r/R``.
+
+    Attributes
+    ----------
+    S : ndarray
+        ``r/R`` with ``R`` the half-width (or radius) of the pile.
+    szz : ndarray
+        Base stress in units of ``rho g H`` (zero for ``S > 1``).
+    label : str
+        The model and its parameters.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> arches = rp.edwards_oakeshott_profile([0.0, 0.5, 1.0])
+    >>> arches.label, arches.szz.tolist()  # nothing under the apex: full arching
+    ('Edwards-Oakeshott arches (plane)', [0.0, 0.5, 1.0])
+    """
 
     S: np.ndarray
     szz: np.ndarray
@@ -52,12 +69,36 @@ def trollope_profile(material: Material, k: float, S, *, c0: float | None = None
         Slope ``|dx/dz|`` of the two rays; Trollope took it from the packing, not from the
         repose angle. Defaults to the BCC value ``sqrt(eta0)``.
 
+    Returns
+    -------
+    ComparisonProfile
+
     Notes
     -----
     The base stress at ``x > 0`` collects the outward rays of the sources on the right on
     the backward line of slope ``+c0``, the inward rays of the sources on the left on the
     same line, and the inward rays of the right-hand sources on the line of slope ``-c0``.
     The vertical extents are the exact chord tables of :mod:`raypile.strips`.
+
+    Examples
+    --------
+    With ``k = 1`` and the default ``c0`` Trollope's rays are those of BCC, and so is the
+    base stress; with ``k = 0`` (full arching) nothing reaches the base under the apex.
+    Either way the half base carries half the weight, ``int s_zz dS = 1/2``:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> sand = rp.Material(30)
+    >>> S = [0.0, 0.25, 0.5, 0.75]
+    >>> [round(float(v), 6) for v in rp.trollope_profile(sand, 1.0, S).szz]
+    [0.690983, 0.690983, 0.625, 0.3125]
+    >>> [round(float(v), 6) for v in rp.closed_form(rp.BCC(sand), S).szz]
+    [0.690983, 0.690983, 0.625, 0.3125]
+    >>> float(rp.trollope_profile(sand, 0.0, [0.0]).szz[0])
+    0.0
+    >>> fine = np.linspace(0, 1, 2001)
+    >>> round(float(np.trapezoid(rp.trollope_profile(sand, 0.5, fine).szz, fine)), 6)
+    0.5
     """
     if not isinstance(material, Material):
         raise InputTypeError(f"material must be a raypile.Material, got {type(material).__name__}.")
@@ -94,6 +135,26 @@ def edwards_oakeshott_profile(S, geometry: str = "plane"):
     S : array_like
         ``r/R``.
     geometry : {'plane', 'cone'}
+        A 2D wedge (``szz = S``) or a cone (``szz = S/2``).
+
+    Returns
+    -------
+    ComparisonProfile
+
+    Examples
+    --------
+    Both carry the weight of the pile, ``int s_zz dS = 1/2`` for the wedge and
+    ``int 2 S s_zz dS = 1/3`` for the cone:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> S = np.linspace(0, 1, 1001)
+    >>> plane = rp.edwards_oakeshott_profile(S)
+    >>> cone = rp.edwards_oakeshott_profile(S, "cone")
+    >>> round(float(np.trapezoid(plane.szz, S)), 6)
+    0.5
+    >>> round(float(np.trapezoid(2 * S * cone.szz, S)), 6)  # 1/3 + dS^2/6
+    0.333334
     """
     choice(geometry, "geometry", {"plane", "cone"})
     S = real_array(S, "S")

@@ -63,7 +63,32 @@ def as_loads(loads):
 
 @dataclass(frozen=True)
 class PointLoad:
-    """A vertical force ``weight`` applied at ``(x, y)`` inside or on the pile."""
+    """A vertical force ``weight`` applied at ``(x, y)`` inside or on the pile.
+
+    Parameters
+    ----------
+    x, y : float
+        Where the force acts (``y`` up).
+    weight : float
+        The force, ``>= 0`` (pushing down).
+
+    Examples
+    --------
+    In an FPA pile at ``phi = 30`` degrees the point load sends 3/4 of itself down the
+    outward ray and 1/4 down the inward one, which splits at the centreline with
+    ``R = -1``, ``T = 2``: three delta forces on the base, one of them a pull, that add up
+    to the load.
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> resp = pile.load_response(rp.PointLoad(0.2, 0.5, 1.0))
+    >>> [round(float(f), 6) for f in resp.delta_force]
+    [0.75, -0.25, 0.5]
+    >>> [round(float(x), 6) for x in resp.delta_x]
+    [0.488675, 0.222008, -0.222008]
+    >>> round(resp.force(), 9)
+    1.0
+    """
 
     x: float
     y: float
@@ -76,7 +101,26 @@ class PointLoad:
 @dataclass(frozen=True)
 class SurfaceLoad:
     """A uniform vertical load ``q`` per unit horizontal length on the top surface,
-    between ``x0`` and ``x1`` (e.g. a strip footing or a stored vehicle)."""
+    between ``x0`` and ``x1`` (e.g. a strip footing or a stored vehicle).
+
+    Parameters
+    ----------
+    x0, x1 : float
+        Ends of the loaded stretch, ``x0 < x1``.
+    q : float
+        Load per unit horizontal length, ``>= 0``.
+
+    Examples
+    --------
+    A footing of width 0.2 carrying 2 per unit length on the apex of an FPA pile: the base
+    takes the whole load, 0.4, besides the pile's own weight.
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> footing = rp.SurfaceLoad(-0.1, 0.1, 2.0)
+    >>> round(footing.weight, 9), round(pile.load_response(footing).force(), 9)
+    (0.4, 0.4)
+    """
 
     x0: float
     x1: float
@@ -94,7 +138,24 @@ class SurfaceLoad:
 
 @dataclass(frozen=True)
 class AreaLoad:
-    """Extra weight ``density`` per unit area inside ``region`` (must lie in the pile)."""
+    """Extra weight ``density`` per unit area inside ``region`` (must lie in the pile).
+
+    Parameters
+    ----------
+    region : shapely Polygon or MultiPolygon
+        Where the extra weight is (inside the pile's material).
+    density : float
+        Extra weight per unit area, ``>= 0``.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> import shapely
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> block = rp.AreaLoad(shapely.box(-0.2, 0.1, 0.2, 0.3), 3.0)  # 3 times 0.08
+    >>> round(pile.load_response(block).force(), 9)
+    0.24
+    """
 
     region: object
     density: float
@@ -120,6 +181,21 @@ class LoadResponse:
     support_forces : tuple
         ``(Fx, Fz)`` of the loads on each support of the pile (in order), exactly; with
         the base force they balance the loads.
+
+    Examples
+    --------
+    The loads' base forces balance them exactly, with no net shear:
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> resp = pile.load_response(rp.PointLoad(0.2, 0.5, 1.0), rp.SurfaceLoad(-0.1, 0.1, 2.0))
+    >>> round(resp.weight, 9)
+    1.4
+    >>> fz, fx = resp.net_force()
+    >>> round(fz, 9), abs(fx) < 1e-9
+    (1.4, True)
+    >>> round(resp.force(0.0, 10.0), 6)  # the right half of the base, deltas included
+    0.7
     """
 
     delta_x: np.ndarray
