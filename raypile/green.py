@@ -37,6 +37,23 @@ class Rays:
         it arrived from, ``'transmitted'`` for one leaving on the other side.
     reaches_base : ndarray of bool
         ``False`` for an incident ray that ends on the interface.
+
+    Examples
+    --------
+    The Green function of a unit weight at ``(0.2, 0.5)`` in an FPA pile (Fig. 5a): the
+    outward ray carries 3/4 to the base; the inward one (1/4) ends on the centreline and
+    splits into a reflected ray (``R = -1``) and a transmitted one (``T = 2``). What
+    reaches the base is the whole weight.
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> rays = pile.green(0.2, 0.5)
+    >>> rays.kind.tolist(), rays.reaches_base.tolist()
+    (['plus', 'minus', 'reflected', 'transmitted'], [True, False, True, True])
+    >>> [round(float(a), 6) for a in rays.amplitude]
+    [0.75, 0.25, -0.25, 0.5]
+    >>> round(float(rays.base_amplitude.sum()), 12)
+    1.0
     """
 
     x_start: np.ndarray

@@ -50,6 +50,17 @@ class Stability:
         The interior grid (NaN outside the material) used for plots.
     verdict : str
         One sentence for a report.
+
+    Examples
+    --------
+    The normal FPA pile is at incipient failure along its flanks and stable inside:
+
+    >>> import raypile as rp
+    >>> report = rp.stability(rp.Pile.normal(rp.FPA(rp.Material(30))), n=20)
+    >>> report.stable, round(report.max_upsilon, 6), report.yield_fraction
+    (True, 1.0, 0.0)
+    >>> report.upsilon.shape == report.x.shape == (20, 20)
+    True
     """
 
     stable: bool
@@ -90,6 +101,33 @@ def stability(pile, n=150, *, method="auto") -> Stability:
     ``n`` (an integer from 2 to 5000) sets the grid; the free surfaces are sampled in
     any case, so even a coarse grid finds yield that starts at the surface. ``method`` is
     passed to :meth:`Pile.stress` (``"auto"``: rays for a linear closure, else the march).
+
+    Parameters
+    ----------
+    pile : Pile
+    n : int
+        Grid points per direction, from 2 to 5000.
+    method : {"auto", "rays", "march"}
+        As for :meth:`Pile.stress`.
+
+    Returns
+    -------
+    Stability
+
+    Examples
+    --------
+    A one-sided FPA pile whose face is steeper than ``beta_max = 19.1`` degrees
+    (Fig. 10b) yields:
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> rp.stability(pile.one_sided(15), n=20).stable
+    True
+    >>> report = rp.stability(pile.one_sided(25), n=20)
+    >>> report.stable, bool(report.max_upsilon > 1)
+    (False, True)
+    >>> report.verdict.split(":")[0]
+    'yields'
     """
     if not (hasattr(pile, "stress") and hasattr(pile, "polygon")):
         raise InputTypeError(f"stability needs a raypile.Pile, got {type(pile).__name__}.")
