@@ -73,6 +73,25 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
         throughout the carved pile (any OSL closure).
     closure : OSL, optional
         For ``method='engine'``; FPA of the material by default.
+
+    Returns
+    -------
+    float
+        ``beta_max`` in degrees.
+
+    Examples
+    --------
+    For ``phi = 30`` degrees (``psi = 30`` degrees) a face carved from a normal FPA pile
+    stands only up to about 19 degrees, well below the angle of repose:
+
+    >>> import math
+    >>> import raypile as rp
+    >>> beta = rp.beta_max(30)
+    >>> round(beta, 6)
+    19.106605
+    >>> psi = math.radians(30)
+    >>> round(math.tan(psi - math.radians(beta)), 9), round(math.tan(psi) ** 3, 9)
+    (0.19245009, 0.19245009)
     """
     choice(method, "method", {"closed", "engine"})
     m = _material(phi_deg, closure)
@@ -112,6 +131,36 @@ def tilted_repose(phi_deg, t_deg, *, closure=None) -> float:
     axes) turns by ``t`` relative to gravity (:meth:`Pile.tilted`). The engine finds the
     largest ``alpha <= phi`` for which ``Upsilon <= 1`` throughout, and returns
     ``alpha + t``.
+
+    Parameters
+    ----------
+    phi_deg : float or Material
+        Angle of repose of the normal pile, degrees.
+    t_deg : float
+        Tilt in degrees, from 0 to ``90 - phi_deg``.
+    closure : OSL, optional
+        The linear closure of the pile; FPA of the material by default.
+
+    Returns
+    -------
+    float
+        The final repose angle ``alpha + t_max`` in degrees.
+
+    Raises
+    ------
+    ConvergenceError
+        If no slope is stable at that tilt.
+
+    Examples
+    --------
+    Without tilt the pile stands at its angle of repose; tilted by 10 degrees its fabric
+    no longer fits the flanks, and the steepest stable flank is below the repose angle:
+
+    >>> import raypile as rp
+    >>> rp.tilted_repose(30, 0)
+    30.0
+    >>> round(rp.tilted_repose(30, 10), 4)
+    27.5157
     """
     m = _material(phi_deg, closure)
     t = angle_deg(t_deg, "t_deg", 0.0, 90.0 - m.phi_deg, lo_open=False)

@@ -53,6 +53,31 @@ def upsilon(szz, sxz, sxx, phi_deg):
     A cohesionless material cannot carry tension: where the mean stress ``P`` is negative,
     or zero with a non-zero Mohr radius, the result is ``inf``. Where the stress vanishes
     altogether (a free surface, outside the material) it is NaN.
+
+    Parameters
+    ----------
+    szz, sxz, sxx : array_like
+        Stress components (compression positive; broadcast together).
+    phi_deg : float
+        Angle of repose (friction angle) in degrees.
+
+    Returns
+    -------
+    ndarray
+        ``Upsilon`` at each point.
+
+    Examples
+    --------
+    Rankine's active state ``sxx = szz (1 - sin phi)/(1 + sin phi)`` is exactly at yield;
+    an isotropic stress is far from it; tension cannot be carried:
+
+    >>> import raypile as rp
+    >>> round(float(rp.upsilon(1.0, 0.0, 1 / 3, 30)), 12)
+    1.0
+    >>> float(rp.upsilon(1.0, 0.0, 1.0, 30))
+    0.0
+    >>> float(rp.upsilon(-1.0, 0.0, -1.0, 30)), float(rp.upsilon(0.0, 0.0, 0.0, 30))
+    (inf, nan)
     """
     phi_deg = angle_deg(phi_deg, "phi_deg", 0.0, 90.0)
     p, r = mohr(szz, sxz, sxx)
@@ -63,7 +88,29 @@ def upsilon(szz, sxz, sxx, phi_deg):
 
 
 def psi(szz, sxz, sxx):
-    """Angle (degrees) of the major principal axis to the downward vertical."""
+    """Angle (degrees) of the major principal axis to the downward vertical.
+
+    Parameters
+    ----------
+    szz, sxz, sxx : array_like
+        Stress components (compression positive, ``z`` down; broadcast together).
+
+    Returns
+    -------
+    ndarray
+        The angle in degrees, in ``(-90, 90]``; positive when the axis leans towards +x
+        (``sxz > 0``).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> float(rp.psi(1.0, 0.0, 0.5))  # vertical compression is the major one
+    0.0
+    >>> float(rp.psi(0.5, 0.0, 1.0))  # horizontal
+    90.0
+    >>> float(rp.psi(1.0, 0.5, 1.0)), float(rp.psi(1.0, -0.5, 1.0))  # pure shear
+    (45.0, -45.0)
+    """
     szz, sxz, sxx = _components(szz, sxz, sxx)
     with np.errstate(over="ignore", invalid="ignore"):
         ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
@@ -87,6 +134,21 @@ class Stress:
         the difference from the same march on a grid half as fine (an upper bound wherever
         the march converges at least like ``dx**0.6``; where it converges at second order,
         about six times the actual error). ``None`` for the rays.
+
+    Examples
+    --------
+    At ``x = 0.5`` on the base of the normal FPA pile (``phi = 30`` degrees) the major
+    principal axis is at the fixed ``psi = 30`` degrees, below yield:
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> st = pile.base_stress([0.5])
+    >>> st.method, st.error is None
+    ('rays', True)
+    >>> [round(float(v[0]), 6) for v in (st.szz, st.sxz, st.sxx)]
+    [0.788675, 0.25, 0.5]
+    >>> round(float(st.psi[0]), 6), round(float(st.upsilon(30)[0]), 6)
+    (30.0, 0.896037)
     """
 
     szz: np.ndarray
