@@ -843,13 +843,14 @@ class CraterRepose:
 
     Examples
     --------
-    Under FPA + D1 the interior of the crater is stable up to the plane limit of the
-    wall, :func:`~raypile.beta_max` (``tan(psi - beta) = tan^3 psi``):
+    Under BCC + D1 the wall of a crater can stand at the angle of repose, and the
+    interior does not lower that (FPA's walls stand only to its plane ``beta_max``, 19.1
+    degrees: :func:`crater_repose`):
 
     >>> import raypile as rp
-    >>> res = rp.crater_repose(rp.FPA(rp.Material(30)), "D1", nr=50, full=True)
-    >>> round(res.angle, 6), round(rp.beta_max(30), 6), res.interior, res.depth
-    (19.106605, 19.106605, None, 0.5)
+    >>> res = rp.crater_repose(rp.BCC(rp.Material(30)), "D1", nr=32, full=True)
+    >>> round(res.angle, 6), round(res.face, 6), res.interior, res.depth
+    (30.0, 30.0, None, 0.5)
     """
 
     angle: float
