@@ -107,7 +107,16 @@ class Reference:
 
 
 class _ReferenceData(Mapping):
-    """Read-only mapping ``key -> Reference`` (``rp.reference_data``)."""
+    """Read-only mapping ``key -> Reference`` (``rp.reference_data``).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> [ref.key for ref in rp.reference_data.values()]
+    ['smid_novosad_1981', 'vanel_1999']
+    >>> rp.reference_data["vanel_1999"].findings[0]
+    'a localized source gives a dip of the base pressure under the apex'
+    """
 
     def __init__(self, refs):
         self._refs = {r.key: r for r in refs}
