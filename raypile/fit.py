@@ -922,7 +922,9 @@ class ModelComparison:
         ]
         for r, d, w in zip(self.results, delta, wts):
             pars = ", ".join(
-                f"{k}={v:.4g}" + (f"+/-{r.stderr[k]:.2g}" if r.vary[k] else "")
+                f"{k}={v:.4g}"
+                + (" (at bound)" if k in r.at_bound else "")
+                + (f"+/-{r.stderr[k]:.2g}" if r.vary[k] and k not in r.at_bound else "")
                 for k, v in r.params.items()
                 if r.vary[k] or k == "eta"
             )
