@@ -81,8 +81,24 @@ class FitWarning(UserWarning):
     """
 
 
+_ETA_RANGES: dict = {}
+
+
 def _admissible_eta(phi, geometry, secondary, mu_tilde):
-    """``(lo, hi, lo_why, hi_why)``: the ``eta`` range of OSL at ``phi`` for this model."""
+    """``(lo, hi, lo_why, hi_why)``: the ``eta`` range of OSL at ``phi`` for this model
+    (cached: a D2 cone bisects for its lower end)."""
+    key = (float(phi), geometry, secondary if isinstance(secondary, str) else id(secondary))
+    if key not in _ETA_RANGES:
+        if len(_ETA_RANGES) > 256:
+            _ETA_RANGES.clear()
+        _ETA_RANGES[key] = _admissible_eta_uncached(phi, geometry, secondary)
+    return _ETA_RANGES[key]
+
+
+def _admissible_eta_uncached(phi, geometry, secondary):
+    from .profile import _osl_cone
+    from .secondary import D2
+
     m = Material(phi)
     lo, hi = m.eta_min, m.eta_max
     lo_why = f"lower Coulomb bound eta_min(phi = {phi:g}) = {lo:.6g} (active Rankine state)"
@@ -92,15 +108,13 @@ def _admissible_eta(phi, geometry, secondary, mu_tilde):
             hi, hi_why = 1.0, "eta = 1: D2 needs s_rr = s_cc <= s_zz on the axis"
 
         def works(e):
-            try:
-                _shape("cone", OSL(m, eta=e), "D2", None, np.array([0.0, 0.5]))
-                return True
-            except RaypileError:
-                return False
+            # the fast OSL cone solver (5-20 ms) fails where the general one (which takes
+            # up to seconds to give up) does: checked at phi = 25-50 deg
+            return _osl_cone(OSL(m, eta=e), D2()) is not None
 
         if not works(lo):
             a, b = lo, 1.0
-            while b - a > 1e-7:
+            while b - a > 1e-8:
                 mid = 0.5 * (a + b)
                 a, b = (a, mid) if works(mid) else (mid, b)
             lo = b
