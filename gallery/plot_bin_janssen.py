@@ -1,4 +1,5 @@
 """Beyond the paper: a tall 2D bin with its walls in place, against Janssen.
+=========================================================================
 
 Sand (phi = 30 deg) filled uniformly into a bin 1 wide, walls with friction mu_w = 0.3
 left in place (``Pile.bin(..., walls=0.3)``). Filling leaves the BCC fabric: principal

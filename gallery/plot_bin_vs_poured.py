@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 4, last paragraphs): same shape, different history.
+==========================================================================
 
 Two piles of exactly the same triangular shape (phi = 30 degrees). One was poured from a
 point source (FPA fabric, centreline). The other was filled into a bin whose walls were

@@ -1,4 +1,5 @@
 """Beyond the paper (Secs. 1.1, 2.10): Trollope and Edwards-Oakeshott beside the closures.
+=======================================================================================
 
 Base stress of a 2D pile (phi = 30 degrees) in five models:
 

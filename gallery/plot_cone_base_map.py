@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 3): the base pressure of a heap over the plane, and its ring.
+====================================================================================
 
 What a load-cell mat under a conical heap would show. The base pressure of a normal FPA cone
 (phi = 33 degrees, D1) and of the same heap truncated at half its height, mapped over the

@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 3 and 4 in 3D): truncated, cratered and terraced cones.
+==============================================================================
 
 A conical FPA heap (phi = 33 degrees, secondary closure D1) is carved grain by grain after it
 was built, keeping its fabric, as Sec. 4 does in 2D. Carved cones have no radial scaling, so

@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 4 in 3D): the volcano crater's inner repose angle.
+=========================================================================
 
 The paper proposes a crater under the apex of a conical heap as the 3D test of its one-sided
 result: the inner walls may stand at an angle different from the outer one. Left: the

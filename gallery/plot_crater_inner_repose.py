@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 4, volcano crater): the inner repose angle of a crater.
+==============================================================================
 
 The paper suggests that opening a hole under the apex leaves a "volcano crater" whose inner
 slope may stand at an angle different from the outer one. raypile carves V-shaped craters

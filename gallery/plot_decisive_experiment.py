@@ -1,10 +1,11 @@
 """Beyond the paper: the experiment that would decide between the two forms of FPA (Sec. 4).
+=========================================================================================
 
 The paper writes fixed principal axes as ``s_xx/s_zz = 1 - 2 sign(x) tan(phi) U``, with
 ``x`` measured from the centreline of the pile as it was built, and notes that the compact
 form ``1 - 2 tan(phi) |U|`` is equivalent for a symmetric pile only. On asymmetric piles
 they differ: the fixed-axes form remembers the history (the exact ray engine solves it),
-the |U| form lets the sign of the shear choose the medium (a non-linear closure, solved by
+the ``|U|`` form lets the sign of the shear choose the medium (a non-linear closure, solved by
 the finite-volume march). Top: the one-sided pile of Fig. 10 (beta = 15 degrees). Bottom:
 the apex-fixed asymmetric pile of Fig. 11 (slopes 30 and 12 degrees). Left: base stress
 under both forms; middle and right: the yield function Upsilon under each. "Experiments on

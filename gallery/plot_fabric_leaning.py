@@ -1,4 +1,5 @@
 """Beyond the paper: a pile whose centreline leans (the source drifted as the pile rose).
+======================================================================================
 
 When the point source drifts sideways while the pile grows, the boundary between grains
 that rolled left and grains that rolled right is no longer vertical: it runs from where

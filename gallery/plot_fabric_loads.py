@@ -1,9 +1,10 @@
 """Beyond the paper: a surface load on a windrow stockpile, inside the pile and on its base.
+=========================================================================================
 
 A uniform strip load (a stacker's track, a parked loader: q = 1 per unit length over
 0.6 wide) on the upper left flank of the six-pour windrow pile. The ray engine carries it
 exactly like the self-weight: a backward ray that leaves through the loaded face picks up
-A q / |1 + m v|, and at every interface the rays split. Left: the fabric map and the
+``A q / |1 + m v|``, and at every interface the rays split. Left: the fabric map and the
 extra vertical stress the load causes inside the pile. It runs down the two ray families
 of each region and splits wherever it crosses an interface. FPA's reflections (R = -1)
 leave regions of slight relief (negative values) beside the bundles. Right: the base

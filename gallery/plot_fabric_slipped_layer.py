@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 4, one-sided pile): a surface layer that slipped.
+========================================================================
 
 Carving the right half off a normal FPA pile (phi = 30 degrees) leaves a face that stands
 up to beta_max = 19.1 degrees (Fig. 10b), if the grains that remain keep their fabric. The

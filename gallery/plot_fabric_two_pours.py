@@ -1,4 +1,5 @@
 """Beyond the paper (Sec. 4): a second pour onto an existing pile, as a fabric map.
+================================================================================
 
 A normal FPA pile (phi = 30 degrees, height 1) gets a second pour from a point source at
 x = 0.9 up to a new apex at height 0.8. The new grains rest on the old flank with the

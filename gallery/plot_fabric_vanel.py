@@ -1,4 +1,5 @@
 """Beyond the paper (Vanel et al., PRE 60, R5040, 1999): localized pour vs raining.
+================================================================================
 
 The same final outline (a 30-degree pile of height 1), built three ways. Poured from a
 point source: FPA fabric either side of the centreline, the paper's normal pile. A poured

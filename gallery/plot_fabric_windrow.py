@@ -1,4 +1,5 @@
 """Beyond the paper: windrow vs cone-shell stacking of the same final outline.
+===========================================================================
 
 Stockpiles are stacked in layers. Cone-shell (chevron) stacking pours again and again at
 one point: every layer takes the same fabric as a single pour, so the pile is the normal

@@ -1,4 +1,5 @@
 """Fig. 10 (a, b): a pile carved from one half of a normal pile, and its steepest face.
+====================================================================================
 
 Reproduces Fig. 10 (a, b) of the paper. All the material of the new pile comes from the left
 half of a normal FPA pile, so the fabric is the same throughout and the parent's

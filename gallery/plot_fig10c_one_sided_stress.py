@@ -1,4 +1,5 @@
 """Fig. 10 (c): base stress and yield function of the one-sided pile (beta = 15 degrees).
+======================================================================================
 
 Reproduces Fig. 10 (c) of the paper. The pile carved from the left half of a normal FPA pile
 (phi = 30 degrees) with a right face at 15 degrees has no dip but a lopsided hump. Its

@@ -1,4 +1,5 @@
 """Fig. 11: an asymmetric pile carved from both halves with the apex kept on the centreline.
+=========================================================================================
 
 Reproduces Fig. 11 of the paper: left slope 30 degrees (the repose angle), right slope 12
 degrees. Reflection and transmission at the centreline make szz, and with it Upsilon,

@@ -1,4 +1,5 @@
 """Fig. 12: cutting the top off a normal pile removes the dip.
+===========================================================
 
 Reproduces Fig. 12 of the paper: the base stress of a normal FPA pile (phi = 30 degrees,
 height H) from which an upper pile of height z_c has been removed. The dip shrinks and

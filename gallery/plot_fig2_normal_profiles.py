@@ -1,4 +1,5 @@
 """Fig. 2: stresses, yield function and principal angle of the normal 2D pile.
+===========================================================================
 
 Reproduces Fig. 2 (a-c) of Wittmer, Cates & Claudin for phi = 30 degrees: the reduced
 stresses s_zz and s_zr against S = r/(c z) for IFE (solved numerically by shooting), BCC

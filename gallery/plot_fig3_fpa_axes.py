@@ -1,4 +1,5 @@
 """Fig. 3: the FPA pile -- fixed principal axes and the characteristics that carry stress.
+=======================================================================================
 
 Reproduces Fig. 3 of the paper for phi = 30 degrees. Stress ellipses (axes = principal
 stresses, computed by the ray engine) are inclined at the fixed angle psi to the vertical:

@@ -1,4 +1,5 @@
 """Fig. 4: the (mu, eta) plane of OSL closures, with IFS lines and Coulomb bounds.
+===============================================================================
 
 Reproduces Fig. 4 of the paper. A normal pile must satisfy incipient failure at its surface,
 which puts the OSL parameters on the IFS line eta = eta0 (1 - mu tan phi) (full line for

@@ -1,4 +1,5 @@
 """Fig. 5: light rays of a point weight, and the strip construction of the base stress.
+====================================================================================
 
 Reproduces Fig. 5 of the paper for an FPA pile at phi = 30 degrees (R = -1, T = 2).
 (a) A unit weight sends A1 = 3/4 down the outward ray and A2 = 1/4 down the inward one;

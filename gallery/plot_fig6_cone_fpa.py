@@ -1,4 +1,5 @@
 """Fig. 6: base pressure under a conical FPA pile, secondary closures D1 and D2.
+=============================================================================
 
 Reproduces Fig. 6 of the paper: the vertical stress on the base of a cone, normalised by the
 mean base pressure (the pile's weight over its base area), against r/R. FPA has no

@@ -1,4 +1,5 @@
 """Fig. 7: cones with different primary closures, all with secondary closure D1.
+=============================================================================
 
 Reproduces Fig. 7 of the paper: IFE and BCC give no dip, FPA (eta = 1) a clear one, and OSL
 with eta = 0.8 and 1.2 brackets FPA. Normalised as in Fig. 6 (pressure over mean base

@@ -1,4 +1,5 @@
 """Fig. 8: the yield function Upsilon(S) in a conical pile for FPA, IFE and BCC (D1).
+==================================================================================
 
 Reproduces Fig. 8 of the paper. IFE is at yield everywhere by definition. For FPA and BCC
 in 3D, Upsilon reaches 1 only at the free surface. The paper's caption calls the cusps on

@@ -1,4 +1,5 @@
 """Fig. 9 (a, b): a pile flattened by carving keeps the fabric of the steeper pile.
+================================================================================
 
 Reproduces Fig. 9 (a, b) of the paper. A normal FPA pile with phi = 30 degrees is cut down
 grain by grain to a symmetric pile of slope 20 degrees. Its principal axes stay at

@@ -1,4 +1,5 @@
 """Fig. 9 (c, d): the repose angle of a flattened pile that is then tilted.
+========================================================================
 
 Reproduces Fig. 9 (d) of the paper. A normal FPA pile is flattened to slope alpha and tilted
 symmetrically by t, so its flanks steepen to alpha + t while its fabric turns by t

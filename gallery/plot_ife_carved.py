@@ -1,4 +1,5 @@
 """Beyond the paper: carved IFE piles next to FPA (non-linear closure on the march).
+=================================================================================
 
 Incipient failure everywhere (IFE, Sec. 2.5) is non-linear, so stress does not run along
 straight rays; raypile solves IFE piles of any shape by the finite-volume march. A normal,

@@ -1,4 +1,5 @@
 """Beyond the paper: stress fields inside a carved pile (the Fig. 11 pile).
+========================================================================
 
 ``Pile.stress`` evaluates the exact strip integral at any interior point. Here are
 sigma_zz, sigma_xz, the yield function Upsilon and the principal angle Psi inside the

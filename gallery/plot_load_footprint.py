@@ -1,4 +1,5 @@
 """Beyond the paper: the footprint of a small surface load in FPA, BCC and OSL piles.
+==================================================================================
 
 A narrow strip load is placed on the right flank of a normal pile (phi = 30 degrees). Its
 base response is the Green function of Sec. 2.9 spread over the load. BCC (no centreline

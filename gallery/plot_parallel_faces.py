@@ -1,4 +1,5 @@
 """Beyond the paper: faces parallel to a characteristic carry the weight exactly.
+==============================================================================
 
 A free surface parallel to one of the light rays (Sec. 2.9) is the limit of what can stand:
 no ray leaves through it, but the ray along it carries stress right up to the face. Three

@@ -1,11 +1,12 @@
 """Beyond the paper: a stockpile against a push wall, with the wall's traction.
+============================================================================
 
 A normal FPA pile (phi = 30 deg) whose right flank is held by a vertical push wall at
 x = 0.8: a smooth wall, wall friction mu_w = 0.3 and 1.0, and a perfectly rough wall. The
 curves are the normal (solid) and shear (dashed) traction the grains put on the wall,
 against height; the legend gives the resultant (Fx, Fz). At a frictional wall
-|shear| = mu_w normal holds all along it: the reflection law fixes the amplitude of the
-ray that leaves the wall. A rough wall mobilises |shear|/normal = 1.73, the slope of the
+``|shear| = mu_w normal`` holds all along it: the reflection law fixes the amplitude of the
+ray that leaves the wall. A rough wall mobilises ``|shear|/normal = 1.73``, the slope of the
 ray that arrives, and is the same as mu_w = 1.73. The smooth wall takes the largest thrust
 and no weight; more friction hangs more of the weight on the wall and lowers the thrust.
 """

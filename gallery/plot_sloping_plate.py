@@ -1,4 +1,5 @@
 """Beyond the paper, testing Sec. 4: a pile on a sloping plate feels the inscribed plane.
+======================================================================================
 
 The paper notes that a pile poured onto a sloping base plate presses on it exactly as the
 stress on the inclined plane inscribed through a normal pile. Here an FPA pile

@@ -1,11 +1,12 @@
 """Beyond the paper: the steepest stable face of a one-sided pile under the two forms of FPA.
+==========================================================================================
 
 Sec. 4 of the paper: a pile built from the left half of a normal pile (Fig. 10) can keep a
 right-hand face no steeper than beta_max = 19.1 degrees (at phi = 30) if the principal
 axes are fixed at burial. Written as ``s_xx/s_zz = 1 - 2 tan(phi) |U|`` instead, FPA
 allows beta = phi: the one-sided pile is then just a normal pile about its own apex. The
 largest yield function in the pile against the face angle beta, from the exact ray engine
-(fixed axes) and the finite-volume march (|U| form, shaded: its error estimate). Beyond
+(fixed axes) and the finite-volume march (``|U|`` form, shaded: its error estimate). Beyond
 about 31.5 degrees the fixed-axes pile cannot stand at all (a ray leaves through the face).
 """
 

@@ -1,4 +1,5 @@
 """Beyond the paper: a terraced stockpile, and what the terraces do to the base.
+=============================================================================
 
 A normal FPA pile (phi = 30 degrees) has two benches cut into each flank. The faces
 between benches are parallel to the original flanks, so they stay at the repose angle. The

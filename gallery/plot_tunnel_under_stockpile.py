@@ -1,4 +1,5 @@
 """Beyond the paper: a reclaim tunnel under a stockpile, and the load on its roof.
+===============================================================================
 
 A box culvert 0.5 wide and 0.2 tall on the base under the apex of a 2D stockpile (height 1,
 repose 30 degrees). The tunnel is a rigid, perfectly rough support: the rays that reach it

@@ -1,4 +1,5 @@
 """Beyond the paper: a carved pile that cannot hold, with the yielding region shaded.
+==================================================================================
 
 The right half of a normal FPA pile (phi = 30 degrees) is carved into a face at 24 degrees,
 steeper than beta_max = 19.1 degrees. The face is admissible (no ray leaves through it) but
