@@ -117,6 +117,7 @@ API_GROUPS: list[tuple[str, str, list[str]]] = [
         "Stability and repose angles",
         ["stability", "Stability", "beta_max", "tilted_repose"],
     ),
+    ("fitting", "Fitting measured profiles", []),
     ("errors", "Errors and warnings", []),
     ("other", "Other", []),
 ]
@@ -149,6 +150,7 @@ def _group_of(name: str) -> str:
         "raypile.history": "histories",
         "raypile.profile": "profiles",
         "raypile.comparison": "profiles",
+        "raypile.fit": "fitting",
     }
     return by_module.get(module, "other")
 
