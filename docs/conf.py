@@ -192,7 +192,6 @@ write_api_index(DOCS / "api" / "index.rst")
 
 autosummary_generate = True
 autosummary_imported_members = True
-autodoc_default_options = {"members": False}
 autodoc_typehints = "none"
 autodoc_member_order = "bysource"
 
