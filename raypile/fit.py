@@ -23,8 +23,10 @@ Parameters and bounds
 ``eta`` (OSL only) lies between the Rankine bounds ``eta_min(phi) <= eta <= eta_max(phi)``
 (Coulomb, eq. (limits)); for the cone with ``D2`` also ``eta <= 1`` (the axis condition)
 and above the smallest ``eta`` for which the RSF has a solution, found by bisection. With
-``phi`` free in ``phi_bounds``, ``eta`` is held to the values admissible for every ``phi`` in
-that range (the model stays smooth, and the bound is reported). A parameter that ends on a
+``phi`` free, ``eta = eta_min(phi) + t (eta_max(phi) - eta_min(phi))`` with ``t`` in
+``[0, 1]`` is fitted (the bounds at the fitted ``phi``, smoothly); for a D2 cone, whose
+bisected lower end is not smooth in ``phi``, ``eta`` is held to the values admissible for
+every ``phi`` in ``phi_bounds``. A parameter that ends on a
 bound is reported in ``at_bound`` with the bound's meaning, its standard error is NaN (the
 curvature there says nothing about a one-sided interval), and a :class:`FitWarning` is
 issued: nothing is clipped silently. ``psi`` (FPA's principal-axis angle to the vertical,
@@ -53,7 +55,13 @@ import numpy as np
 from ._validate import choice, integer, positive_scalar, real_array
 from ._validate import phi_deg as _phi_deg
 from .closure import BCC, FPA, OSL
-from .errors import ConvergenceError, InputTypeError, InvalidInputError, RaypileError
+from .errors import (
+    ConvergenceError,
+    InputTypeError,
+    InvalidInputError,
+    RaypileError,
+    SupportedRangeError,
+)
 from .material import Material
 
 __all__ = ["FitResult", "FitWarning", "ModelComparison", "compare_models", "fit_profile"]
@@ -177,6 +185,9 @@ class FitResult:
     geometry, family : str
     at_bound : dict
         ``name -> meaning of the bound`` for parameters that ended on one.
+    near_bound : dict
+        ``name -> meaning of the bound`` for parameters within one standard error of one
+        (the error bar is then one-sided; a :class:`FitWarning` says so).
     intervals : dict or None
         ``name -> (lo, hi)``, the 68.3 % interval of ``interval_method``.
     interval_method : str or None
@@ -213,6 +224,7 @@ class FitResult:
     geometry: str
     family: str
     at_bound: dict
+    near_bound: dict
     intervals: dict | None
     interval_method: str | None
     lmfit_result: object = field(repr=False, default=None)
@@ -283,9 +295,13 @@ class _Problem:
     """The data, the model family and its parametrisation, shared by every sub-fit."""
 
     def __init__(self, x, p, sigma, geometry, family, secondary, mu_tilde, phi, phi_bounds, weight):
-        self.x, self.p, self.sigma = x, p, sigma
+        # the pressure in units of its largest value: the fit is the same in any unit
+        # (lmfit's bounded transform and its step sizes are not scale-free)
+        self.ref = float(np.max(np.abs(p)))
+        self.x, self.p = x, p / self.ref
+        self.sigma = sigma / self.ref if sigma is not None else None
         self.S = np.abs(x)
-        self.w = 1.0 / sigma if sigma is not None else np.ones_like(x)
+        self.w = 1.0 / self.sigma if self.sigma is not None else np.ones_like(x)
         self.geometry, self.family = geometry, family
         self.secondary, self.mu_tilde = secondary, mu_tilde
         self.phi_fixed = phi
@@ -293,11 +309,21 @@ class _Problem:
         self.weight = weight
         self.scale_fixed = None
         if weight is not None:
-            self.scale_fixed = weight if geometry == "plane" else 3.0 * weight / math.pi
+            w = weight / self.ref
+            self.scale_fixed = w if geometry == "plane" else 3.0 * w / math.pi
         self.eta_range = None
+        # with phi free, eta = eta_min(phi) + t (eta_max(phi) - eta_min(phi)), t in [0, 1]:
+        # the Coulomb bounds at the fitted phi, smoothly. A D2 cone's lower end is bisected
+        # (not smooth in phi), so there eta is held to the range admissible for every phi.
+        self.use_t = (
+            family == "OSL" and phi is None and not (geometry == "cone" and secondary == "D2")
+        )
         if family == "OSL":
             if phi is not None:
                 self.eta_range = _admissible_eta(phi, geometry, secondary, mu_tilde)
+            elif self.use_t:
+                m = Material(phi_bounds[1])  # the widest range, for profiling eta
+                self.eta_range = (m.eta_min, m.eta_max, "", "")
             else:
                 self.eta_range = self._joint_eta_range()
 
@@ -340,7 +366,7 @@ class _Problem:
     def free_names(self):
         names = []
         if self.family == "OSL":
-            names.append("eta")
+            names.append("t" if self.use_t else "eta")
         if self.phi_fixed is None:
             names.append("phi")
         if self.scale_fixed is None:
@@ -348,6 +374,13 @@ class _Problem:
         return names
 
     def bounds(self, name):
+        if name == "t":
+            return (
+                0.0,
+                1.0,
+                "lower Coulomb bound eta_min(phi) at the fitted phi (active Rankine state)",
+                "upper Coulomb bound eta_max(phi) at the fitted phi (passive Rankine state)",
+            )
         if name == "eta":
             lo, hi, wl, wh = self.eta_range
             return lo, hi, wl, wh
@@ -360,6 +393,9 @@ class _Problem:
         """All physical parameters from the free ones in ``values``."""
         phys = dict(values)
         phys.setdefault("phi", self.phi_fixed)
+        if "t" in phys:
+            m = Material(phys["phi"])
+            phys["eta"] = m.eta_min + phys.pop("t") * (m.eta_max - m.eta_min)
         if self.scale_fixed is not None:
             phys.setdefault("scale", self.scale_fixed)
         if self.family == "FPA":
@@ -398,13 +434,17 @@ def _initial(prob):
     phi0 = prob.phi_fixed if prob.phi_fixed is not None else 0.5 * sum(prob.phi_bounds)
     init = {"phi": phi0}
     if prob.family == "OSL":
-        lo, hi, _, _ = prob.eta_range
+        if prob.use_t:
+            m0 = Material(phi0)
+            lo, hi = m0.eta_min, m0.eta_max
+        else:
+            lo, hi, _, _ = prob.eta_range
         best = None
         for e in np.linspace(lo, hi, 9)[1:-1]:
             phys = prob.physical({"eta": float(e), "phi": phi0, "scale": 1.0})
             try:
                 m = prob.model(phys) * prob.w
-            except RaypileError:
+            except (ConvergenceError, SupportedRangeError):  # no solution there: next eta
                 continue
             a = prob.scale_fixed or float(m @ (prob.p * prob.w)) / max(float(m @ m), 1e-300)
             r = float(np.sum((prob.p * prob.w - a * m) ** 2))
@@ -413,6 +453,7 @@ def _initial(prob):
         if best is None:
             raise ConvergenceError("no eta in the admissible range gives a profile to start from.")
         init["eta"], init["scale"] = best[1], best[2]
+        init["t"] = (best[1] - lo) / (hi - lo)
     else:
         m = prob.model(prob.physical({"phi": phi0, "scale": 1.0})) * prob.w
         init["scale"] = float(m @ (prob.p * prob.w)) / max(float(m @ m), 1e-300)
@@ -422,6 +463,12 @@ def _initial(prob):
 
 
 def _check_data(x, pressure, sigma):
+    for a, nm in ((x, "x"), (pressure, "pressure"), (sigma, "sigma")):
+        if isinstance(a, np.ma.MaskedArray):
+            raise InputTypeError(
+                f"{nm} is a masked array: pass the unmasked points only (e.g. x[~mask]), "
+                "raypile does not guess what a mask means."
+            )
     x = real_array(x, "x")
     p = real_array(pressure, "pressure")
     if x.ndim != 1 or p.ndim != 1:
@@ -439,8 +486,9 @@ def _check_data(x, pressure, sigma):
             i = int(bad[0])
             what = "duplicated" if d[i] == 0 else "unsorted"
             raise InvalidInputError(
-                f"x must be strictly increasing: x[{i + 1}] = {x[i + 1]!r} follows x[{i}] = "
-                f"{x[i]!r} ({what}). Sort the data by x and average repeated points."
+                f"x must be strictly increasing: x[{i + 1}] = {float(x[i + 1])!r} follows "
+                f"x[{i}] = {float(x[i])!r} ({what}). Sort the data by x and average "
+                "repeated points."
             )
         if np.max(np.abs(x)) > X_MAX:
             raise InvalidInputError(
@@ -554,8 +602,12 @@ def fit_profile(
             raise InvalidInputError(
                 f"secondary must be 'D1', 'D2', 'D3' or a Secondary, got {secondary!r}."
             )
-    if mu_tilde is not None and secondary != "D3":
-        raise InvalidInputError("mu_tilde applies to secondary='D3' only.")
+    if mu_tilde is not None:
+        if secondary != "D3":
+            raise InvalidInputError("mu_tilde applies to secondary='D3' only.")
+        from ._validate import real_scalar
+
+        mu_tilde = real_scalar(mu_tilde, "mu_tilde")
     if phi is not None:
         phi = _phi_deg(phi, "phi")
     if not (isinstance(phi_bounds, (tuple, list)) and len(phi_bounds) == 2):
@@ -569,18 +621,23 @@ def fit_profile(
         choice(intervals, "intervals", {"profile", "emcee"})
     emcee_steps = integer(emcee_steps, "emcee_steps", 40)
     emcee_walkers = integer(emcee_walkers, "emcee_walkers", 4)
-    seed = integer(seed, "seed", 0)
+    seed = integer(seed, "seed", 0, 2**32 - 1)
 
+    if np.all(p <= 0):
+        raise InvalidInputError("every pressure is zero or negative: nothing to fit.")
     prob = _Problem(x, p, sigma, geometry, family, secondary, mu_tilde, phi, pb, weight)
     free = prob.free_names()
+    if intervals is not None and not free:
+        raise InvalidInputError(
+            f"intervals={intervals!r} but nothing is fitted: phi and the scale are fixed and "
+            f"{family} has no shape parameter. Leave phi (or the weight) free."
+        )
     inside = int(np.count_nonzero(prob.S < 1.0))
     if inside < len(free) + 2:
         raise InvalidInputError(
             f"too few points: {inside} under the pile (|x| < 1) for {len(free)} free "
             f"parameter(s) ({', '.join(free) or 'none'}); need at least {len(free) + 2}."
         )
-    if np.all(p <= 0):
-        raise InvalidInputError("every pressure is zero or negative: nothing to fit.")
     return _fit(prob, free, intervals, emcee_steps, emcee_walkers, seed)
 
 
@@ -612,6 +669,10 @@ def _fit(prob, free, intervals, steps, walkers, seed):
                 vals, chisqr, at_bound[name] = trial, float(r @ r), why
                 phys = prob.physical(vals)
                 break
+    at_bound = {("eta" if k == "t" else k): w for k, w in at_bound.items()}
+    if "phi" in at_bound:  # what follows from phi alone is on a bound too
+        for nm in ("psi",) if prob.family == "FPA" else ("eta",) if prob.family == "BCC" else ():
+            at_bound[nm] = "follows phi, which is on a bound"
 
     resid_w = prob.residual(phys)
     n, k = prob.x.size, len(free)
@@ -645,7 +706,7 @@ def _fit(prob, free, intervals, steps, walkers, seed):
             G[:, j] = [(r_up[nm] - r_dn[nm]) / (2 * h) for nm in names]
         cov = G @ C @ G.T
     stderr, correl = {}, {}
-    vary = {nm: nm in free for nm in names}
+    vary = {nm: nm in free or (nm == "eta" and "t" in free) for nm in names}
     for i, nm in enumerate(names):
         if cov is None:
             stderr[nm] = math.nan if (vary[nm] or _derived_varies(prob, nm, free)) else 0.0
@@ -660,10 +721,24 @@ def _fit(prob, free, intervals, steps, walkers, seed):
             for j, b in enumerate(names):
                 if i != j and d[i] > 0 and d[j] > 0:
                     correl[a][b] = float(cov[i, j] / (d[i] * d[j]))
+    # an error bar that reaches a bound is one-sided: the quadratic estimate says little
+    near_bound = {}
+    for nm in free:
+        key = "eta" if nm == "t" else nm
+        if key in at_bound or not math.isfinite(stderr.get(key, math.nan)):
+            continue
+        lo, hi, wl, wh = prob.bounds(nm)
+        if nm == "t":
+            m = Material(phys["phi"])
+            lo, hi = m.eta_min, m.eta_max
+        v, e = report[key], stderr[key]
+        for edge, why in ((lo, wl), (hi, wh)):
+            if math.isfinite(edge) and abs(v - edge) < e:
+                near_bound[key] = why
     if at_bound:
         warnings.warn(
             "the fit ended on a bound: "
-            + "; ".join(f"{k} = {vals[k]:.6g} at the {w}" for k, w in at_bound.items())
+            + "; ".join(f"{k} = {report[k]:.6g} at the {w}" for k, w in at_bound.items())
             + ". Its standard error is not reported (NaN); intervals='profile' gives the "
             "one-sided interval, or the model family may be the wrong one.",
             FitWarning,
@@ -683,11 +758,32 @@ def _fit(prob, free, intervals, steps, walkers, seed):
             stacklevel=3,
         )
 
+    if near_bound:
+        warnings.warn(
+            "within one standard error of a bound: "
+            + "; ".join(f"{k} = {report[k]:.6g} near the {w}" for k, w in near_bound.items())
+            + ". The error bar is one-sided there; intervals='profile' gives an honest one.",
+            FitWarning,
+            stacklevel=3,
+        )
+
     iv = None
-    if intervals == "profile" and free:
-        iv = _profile_intervals(prob, free, vals, chisqr, redchi, stderr)
-    elif intervals == "emcee" and free:
+    if intervals == "profile":
+        iv = _profile_intervals(prob, free, vals, report, chisqr, redchi, stderr)
+    elif intervals == "emcee":
         iv = _emcee_intervals(prob, free, mini, res, names, steps, walkers, seed)
+
+    # back to the user's unit of pressure
+    ref = prob.ref
+    report["scale"] *= ref
+    stderr["scale"] *= ref
+    if iv and "scale" in iv:
+        iv["scale"] = (iv["scale"][0] * ref, iv["scale"][1] * ref)
+    if prob.sigma is None:  # chi^2 is in (pressure unit)^2
+        # (in logs for aic and bic: a pressure of 1e200 squares beyond a float)
+        ll = n * (math.log(max(chisqr, 1e-300) / n) + 2.0 * math.log(ref))
+        aic, bic = ll + 2 * k, ll + k * math.log(n)
+        chisqr, redchi = chisqr * ref * ref, redchi * ref * ref
 
     cl = _closure(prob.family, phys["phi"], phys.get("eta"))
     sec = None
@@ -706,15 +802,16 @@ def _fit(prob, free, intervals, steps, walkers, seed):
         bic=bic,
         ndata=n,
         nvarys=k,
-        residuals=prob.p - prob.model(phys),
+        residuals=(prob.p - prob.model(phys)) * ref,
         x=prob.x,
-        pressure=prob.p,
-        sigma=prob.sigma,
+        pressure=prob.p * ref,
+        sigma=prob.sigma * ref if prob.sigma is not None else None,
         closure=cl,
         secondary=sec,
         geometry=prob.geometry,
         family=prob.family,
         at_bound=at_bound,
+        near_bound=near_bound,
         intervals=iv,
         interval_method=intervals if iv is not None else None,
         lmfit_result=res,
@@ -732,7 +829,7 @@ def _report(prob, phys):
     return out
 
 
-def _profile_intervals(prob, free, vals, chi_min, redchi, stderr):
+def _profile_intervals(prob, free, vals, report, chi_min, redchi, stderr):
     """68.3 % profile-likelihood intervals: where ``chi^2``, minimised over the other
     parameters, rises by ``s^2`` (1 with ``sigma``, else the reduced chi-square). An end
     that reaches the parameter's bound is the bound."""
@@ -740,16 +837,21 @@ def _profile_intervals(prob, free, vals, chi_min, redchi, stderr):
 
     thresh = 1.0 if prob.sigma is not None else redchi
     out = {}
-    for name in free:
-        others = [f for f in free if f != name]
+    start = {**report, **vals}
+    for name in ("eta" if f == "t" else f for f in free):
+        # eta is profiled as itself (phi then moves where eta is admissible); with phi
+        # fixed, eta has its own bounds at that phi
+        others = [f for f in free if f not in (name, "t" if name == "eta" else "")]
+        if name == "phi":
+            others = ["eta" if f == "t" else f for f in others]
         lo_b, hi_b, _, _ = prob.bounds(name)
-        best = vals[name]
+        best = report[name]
 
         def rise(v, name=name, others=others):
             fixed = {name: v}
             if others:
                 sub = _SubProblem(prob, name, v)
-                o, _, _ = _lmfit_fit(sub, others, fixed, dict(vals))
+                o, _, _ = _lmfit_fit(sub, others, fixed, start)
                 chi = sub.chisq({**o, **fixed})
             else:
                 r = prob.residual(prob.physical(fixed))
@@ -998,6 +1100,19 @@ def compare_models(
     """
     choice(criterion, "criterion", {"aic", "bic"})
     choice(geometry, "geometry", set(GEOMETRIES))
+    for bad in ("family", "secondary"):
+        if bad in kwargs:
+            plural = "families" if bad == "family" else "secondaries"
+            raise InvalidInputError(
+                f"compare_models fits every {bad}: pass {plural}=[...] (a list) instead of "
+                f"{bad}=..."
+            )
+    if isinstance(families, str):
+        families = [families]
+    if isinstance(secondaries, str):
+        secondaries = [secondaries]
+    if families is None or secondaries is None:
+        raise InputTypeError("families and secondaries must be lists of names, not None.")
     families = list(families)
     if not families:
         raise InvalidInputError("families is empty: name at least one of OSL, FPA, BCC.")

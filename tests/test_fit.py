@@ -342,3 +342,85 @@ def test_reference_data_has_provenance_for_every_fact():
     assert sn.facts["central_dip"].value == 0.30 and sn.facts["central_dip"].uncertainty is None
     with pytest.raises(rp.InvalidInputError, match="available"):
         rp.reference_data["jotaki"]
+
+
+@pytest.mark.parametrize("unit", [1e-300, 1e-20, 1e-12, 1.0, 1e154, 1e200, 1e300])
+def test_the_fit_is_the_same_in_any_unit_of_pressure(unit):
+    x, p, sigma = plane_data(30.0, 1.2, 3.0, 20, 0.01, 12)
+    ref = rp.fit_profile(x, p, family="OSL", phi=30.0, sigma=sigma)
+    for s in (sigma * unit, None):
+        res = rp.fit_profile(x, p * unit, family="OSL", phi=30.0, sigma=s)
+        assert not res.at_bound
+        assert_allclose(res.params["eta"], ref.params["eta"], rtol=1e-6)
+        assert_allclose(res.params["scale"] / unit, ref.params["scale"], rtol=1e-6)
+        if s is not None:
+            assert_allclose(res.stderr["eta"], ref.stderr["eta"], rtol=1e-4)
+            assert_allclose(res.chisqr, ref.chisqr, rtol=1e-6)
+        assert_allclose(res.residuals / unit, ref.residuals, rtol=1e-4, atol=1e-9)
+
+
+def test_with_phi_free_eta_reaches_the_coulomb_bounds_at_the_fitted_phi():
+    """eta = 3.0 is beyond eta_max(20 deg) = 2.04 but admissible at 40 deg: with phi free
+    in (20, 50) the fit must still reach it."""
+    x, p, sigma = plane_data(40.0, 3.0, 1.0, 40, 0.003, 21)
+    res = rp.fit_profile(x, p, family="OSL", sigma=sigma)
+    assert not res.at_bound and res.vary["eta"]
+    assert abs(res.params["eta"] - 3.0) < 5 * res.stderr["eta"]
+    assert abs(res.params["phi"] - 40.0) < 5 * res.stderr["phi"]
+    assert res.redchi < 2.0
+    prof = rp.fit_profile(x, p, family="OSL", sigma=sigma, intervals="profile")
+    lo, hi = prof.intervals["eta"]
+    assert lo < res.params["eta"] < hi
+    assert_allclose(0.5 * (hi - lo), res.stderr["eta"], rtol=0.2)
+
+
+def test_derived_parameters_of_a_bounded_phi_are_flagged():
+    x = np.linspace(0, 0.95, 25)
+    p = rp.closed_form(rp.FPA(rp.Material(25.0)), x).szz
+    with pytest.warns(rp.FitWarning, match="bound"):
+        res = rp.fit_profile(x, p, family="FPA", sigma=0.01, phi_bounds=(30.0, 50.0))
+    assert res.params["phi"] == 30.0 and {"phi", "psi"} <= set(res.at_bound)
+    assert math.isnan(res.stderr["psi"]) and math.isnan(res.stderr["phi"])
+
+
+def test_an_error_bar_that_reaches_a_bound_is_called_one_sided():
+    m = rp.Material(33.0)
+    r = np.linspace(0, 0.95, 18)
+    p = rp.cone_profile(rp.OSL(m, eta=1.3), "D1", r).szz  # D2 wants eta at its bound 1
+    with pytest.warns(rp.FitWarning, match="one-sided"):
+        res = rp.fit_profile(r, p, geometry="cone", secondary="D2", phi=33.0)
+    assert res.params["eta"] <= 1.0
+    assert "eta" in res.near_bound or "eta" in res.at_bound
+
+
+def test_more_bad_input_is_refused_clearly():
+    x, p, sigma = plane_data(33.0, 0.9, 1.0, 20, 0.01, 3)
+    cases = [
+        (dict(intervals="emcee", seed=2**40), rp.InvalidInputError, "seed"),
+        (dict(mu_tilde=0.1), rp.InvalidInputError, "D3"),
+        (dict(geometry="cone", secondary="D3", mu_tilde="a"), rp.InputTypeError, "mu_tilde"),
+        (
+            dict(geometry="cone", secondary="D3", mu_tilde=math.nan),
+            rp.NonFiniteInputError,
+            "mu_tilde",
+        ),
+        (
+            dict(family="FPA", weight=1.0, intervals="profile"),
+            rp.InvalidInputError,
+            "nothing is fitted",
+        ),
+    ]
+    for kw, exc, words in cases:
+        args = dict(family="OSL", phi=33.0, sigma=sigma)
+        args.update(kw)
+        with pytest.raises(exc, match=words):
+            rp.fit_profile(x, p, **args)
+    with pytest.raises(rp.InputTypeError, match="masked"):
+        rp.fit_profile(np.ma.masked_array(x, mask=x > 0.5), p, phi=33.0)
+    for kw, words in ((dict(family="OSL"), "families"), (dict(secondary="D1"), "secondaries")):
+        with pytest.raises(rp.InvalidInputError, match=words):
+            rp.compare_models(x, p, phi=33.0, **kw)
+    with pytest.raises(rp.InputTypeError, match="lists"):
+        rp.compare_models(x, p, phi=33.0, families=None)
+    one = rp.compare_models(x, p, phi=33.0, sigma=sigma, families="OSL")
+    assert [r.family for r in one.results] == ["OSL"]
