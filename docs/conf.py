@@ -12,6 +12,8 @@ import os
 import sys
 from pathlib import Path
 
+import sphinx.ext.autosummary as _autosummary
+
 DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
 # Document the raypile of this checkout, not whatever version is installed.
@@ -192,6 +194,19 @@ write_api_index(DOCS / "api" / "index.rst")
 
 autosummary_generate = True
 autosummary_imported_members = True
+# the API tables show each docstring's first sentence; the paper's abbreviations ("eq. (5)",
+# "Sec. 3", "Fig. 6") do not end it
+_autosummary.WELL_KNOWN_ABBREVIATIONS = (
+    *_autosummary.WELL_KNOWN_ABBREVIATIONS,
+    "eq.",
+    "eqs.",
+    "Eq.",
+    "Sec.",
+    "Secs.",
+    "Fig.",
+    "Figs.",
+    "cf.",
+)
 autodoc_typehints = "none"
 autodoc_member_order = "bysource"
 
