@@ -107,7 +107,8 @@ def real_array(values, name):
     if not np.all(np.isfinite(arr)):
         bad = int(np.count_nonzero(~np.isfinite(arr)))
         raise NonFiniteInputError(
-            f"{name} contains {bad} NaN or infinite value(s); pass finite coordinates."
+            f"{name} contains {bad} NaN or infinite value(s); pass finite numbers (drop or "
+            "repair the missing points)."
         )
     return arr
 
