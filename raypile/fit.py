@@ -92,7 +92,7 @@ class FitWarning(UserWarning):
 _ETA_RANGES: dict = {}
 
 
-def _admissible_eta(phi, geometry, secondary, mu_tilde):
+def _admissible_eta(phi, geometry, secondary):
     """``(lo, hi, lo_why, hi_why)``: the ``eta`` range of OSL at ``phi`` for this model
     (cached: a D2 cone bisects for its lower end)."""
     key = (float(phi), geometry, secondary if isinstance(secondary, str) else id(secondary))
@@ -306,7 +306,6 @@ class _Problem:
         self.secondary, self.mu_tilde = secondary, mu_tilde
         self.phi_fixed = phi
         self.phi_bounds = phi_bounds
-        self.weight = weight
         self.scale_fixed = None
         if weight is not None:
             w = weight / self.ref
@@ -320,7 +319,7 @@ class _Problem:
         )
         if family == "OSL":
             if phi is not None:
-                self.eta_range = _admissible_eta(phi, geometry, secondary, mu_tilde)
+                self.eta_range = _admissible_eta(phi, geometry, secondary)
             elif self.use_t:
                 m = Material(phi_bounds[1])  # the widest range, for profiling eta
                 self.eta_range = (m.eta_min, m.eta_max, "", "")
@@ -338,7 +337,7 @@ class _Problem:
         )
         lo, hi, lo_why, hi_why = -math.inf, math.inf, "", ""
         for f in phis:
-            a, b, wa, wb = _admissible_eta(float(f), self.geometry, self.secondary, None)
+            a, b, wa, wb = _admissible_eta(float(f), self.geometry, self.secondary)
             if a > lo:
                 lo, lo_why = a, wa
             if b < hi:
@@ -909,7 +908,7 @@ class _SubProblem:
 
     def bounds(self, nm):
         if nm == "eta" and self.name == "phi":
-            return _admissible_eta(self.value, self.prob.geometry, self.prob.secondary, None)
+            return _admissible_eta(self.value, self.prob.geometry, self.prob.secondary)
         if nm == "phi" and self.name == "eta" and self.prob.family == "OSL":
             lo, hi = self.prob.phi_bounds
             # phi where this eta is admissible: eta_min(phi) decreases, eta_max increases
