@@ -66,6 +66,36 @@ def main():
     for _ in range(100):
         rp.cone_profile(rp.FPA(m), "D1", S)
     print(f"cached FPA + D1 call: {1e3 * (time.perf_counter() - t) / 100:.2f} ms")
+    # IFE by collocation (raypile.bvp) over the angles, plane and cone: cold time and the
+    # weight error (1/2 and 1/6), by adaptive quadrature of the dense solution
+    print(
+        f"\n{'IFE, cold':17s} {'plane ms':>9s} {'weight err':>11s} {'cone ms':>9s} {'w. err':>9s}"
+    )
+    for phi in (10, 20, 33, 45, 60, 80):
+        ife = rp.IFE(rp.Material(phi))
+        row = []
+        for kappa in (0.0, 1.0):
+            best = np.inf
+            for _ in range(3):
+                profile._CACHE.clear()
+                t = time.perf_counter()
+                if kappa:
+                    rp.cone_profile(ife, "D1", S, warn=False)
+                else:
+                    rp.normal_profile(ife, S)
+                best = min(best, time.perf_counter() - t)
+            pieces, _, _ = profile.ode_solution(
+                ife, kappa, as_secondary("D1", ife) if kappa else None
+            )
+
+            def f(s, kappa=kappa, pieces=pieces):
+                return s**kappa * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
+
+            w = quad(f, 0.0, 1.0, limit=400, epsabs=1e-14)[0] - (1 / 6 if kappa else 1 / 2)
+            row += [1e3 * best, w]
+        print(
+            f"phi = {phi:4.0f} deg{'':5s} {row[0]:9.1f} {row[1]:11.1e} {row[2]:9.1f} {row[3]:9.1e}"
+        )
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 ===========================================================================
 
 Reproduces Fig. 2 (a-c) of Wittmer, Cates & Claudin for phi = 30 degrees: the reduced
-stresses s_zz and s_zr against S = r/(c z) for IFE (solved numerically by shooting), BCC
+stresses s_zz and s_zr against S = r/(c z) for IFE (solved numerically, by collocation), BCC
 and FPA (radial-stress-field ODEs; they agree with the closed forms to 1e-9), then the
 yield function Upsilon and the angle Psi of the major principal axis. FPA has a dip at the
 centre, BCC a plateau, IFE a hump.

@@ -4,7 +4,7 @@
 Incipient failure everywhere (IFE, Sec. 2.5) is non-linear, so stress does not run along
 straight rays; raypile solves IFE piles of any shape by the finite-volume march. A normal,
 a truncated and a cratered pile (inner walls at 20 degrees) at phi = 30 degrees: base
-pressure under IFE (march; the normal pile against its shooting solution, dots) and FPA
+pressure under IFE (march; the normal pile against its RSF solution, dots) and FPA
 (exact rays), and the vertical stress inside the cratered IFE pile.
 """
 
@@ -35,7 +35,7 @@ for (name, carve), ax in zip(carvings.items(), axes.ravel()):
             np.concatenate([-S[::-1], S]),
             np.concatenate([prof.szz[::-1], prof.szz]),
             "k.",
-            label="IFE shooting solution",
+            label="IFE radial stress field",
         )
     ax.set(title=name, xlabel="x", ylabel=r"base $\sigma_{zz}$ / $\rho g H$")
     ax.legend(fontsize=8)

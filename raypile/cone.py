@@ -172,13 +172,14 @@ class FallbackWarning(UserWarning):
 
 
 def rsf_expected(primary, sec) -> bool:
-    """Whether the RSF shooter is expected to solve the cone of ``primary`` + ``sec``.
+    """Whether the RSF solvers are expected to solve the cone of ``primary`` + ``sec``.
 
-    IFE + D2 and IFE + D3 are not: at phi = 20-45 deg the critical shot from the axis ends
-    at an interior singular point where det = 0 and the compatibility condition both hold
-    (a characteristic through the apex, S0 = 0.829 for D2 at 33 deg), and no continuation
-    past it tried so far reaches the singular IFE surface (notes of Dec 2026). For them
-    ``method='auto'`` goes straight to the march instead of spending ~10 s failing.
+    IFE + D2 and IFE + D3 are not: their stress field crosses a characteristic through the
+    apex (``det A`` changes sign at ``S = 0.711`` and 0.679 at 33 deg in the direct march;
+    on the surface ``U`` departs from its IFS value like ``t^(1/2)``, see
+    :mod:`raypile.bvp`), where it kinks; neither the collocation nor the centre shooter
+    represents that. For them ``method='auto'`` goes straight to the march instead of
+    spending ~10 s failing.
     """
     return not (primary.name == "IFE" and sec.name != "D1")
 

@@ -13,9 +13,12 @@ closure (eq. (eqRK)). Two singular points matter:
   where the solution has a kink. The outer solution is integrated in from the IFS surface
   up to that point; the inner one is shot from the centreline (``s_zr(0) = 0``) and matched
   to it there, never stepping across.
-* the free surface itself for IFE (a slip line, so a characteristic). Then the solution is
-  shot from the centre, bisecting ``s_zz(0)`` between trajectories that reach the edge of the
-  closure's domain and trajectories that hit ``det = 0``, until it reaches the surface.
+* the free surface itself for IFE (a slip line, so a characteristic). Then the axis and the
+  surface conditions are imposed together: :mod:`raypile.bvp` solves the ODEs as a
+  boundary-value problem by collocation (about 10 ms). If it cannot vouch for its result
+  the solution is shot from the centre instead, bisecting ``s_zz(0)`` between trajectories
+  that reach the edge of the closure's domain and trajectories that hit ``det = 0``, until
+  it reaches the surface (2-3 s, and less accurate above 50 degrees).
 
 :func:`closed_form` gives the exact piecewise-linear OSL solution (ERRATA item 1).
 """
@@ -29,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from . import bvp
 from ._validate import choice, real_array
 from .closure import FPA, OSL, Closure
 from .errors import ConvergenceError, InputTypeError, InvalidInputError
@@ -388,6 +392,8 @@ def ode_solution(closure, kappa=0.0, secondary=None):
         if len(_CACHE) > 64:
             _CACHE.clear()
         sol = _osl_cone(closure, secondary) if kappa == 1.0 else None
+        if sol is None:  # IFE (plane, cone with D1): collocation, about 10 ms
+            sol = bvp.ife_solution(closure, kappa, secondary)
         if sol is None:
             sol = _ode_solution_uncached(_RSF(closure, kappa, secondary))
         _CACHE[key] = sol

@@ -397,13 +397,26 @@ def test_a_pair_that_puts_the_cone_in_tension_is_refused():
     assert main(["cone", "--phi", "30", "--secondary", "D3", "--mu-tilde", "0", "--r", "0"]) == 2
 
 
-def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight():
+def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
+    """At 55 degrees the collocation (raypile.bvp) carries the weight and is used; if only
+    the centre shooter answers (it loses 1e-5 of the weight there), the cone marches, and
+    method='rsf' is refused."""
+    from raypile import bvp, profile
+
     cone = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
-    b = cone.base_stress([0.0, 0.3])
-    assert b.method == "march"
+    r = np.linspace(0.0, cone.polygon.bounds[2], 201)
+    b = cone.base_stress(r)
+    assert b.method == "rsf"
     assert abs(cone.base_force() / cone.weight - 1) < 1e-9
+    assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 1e-4
+    profile._CACHE.clear()
+    monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
+    shot = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
+    assert shot.base_stress([0.0, 0.3]).method == "march"
+    assert abs(shot.base_force() / shot.weight - 1) < 1e-9
     with pytest.raises(rp.WeightBalanceError, match="carries the weight only"):
-        cone.base_stress([0.0], method="rsf")
+        shot.base_stress([0.0], method="rsf")
+    profile._CACHE.clear()
 
 
 def test_a_strongly_damping_hoop_source_is_marched_not_refused():

@@ -1,11 +1,11 @@
 """IFE cones by the RSF ODE: weight, closure, Upsilon = 1, agreement with the direct march.
 
-What is tested here is the behaviour as it stands (see /work/notes/ife_cone_rsf.md): IFE + D1
-is solved by the RSF ODE (centre shooting into the surface singular point); IFE + D2 and
-IFE + D3 have no solution reachable by that shooting (it ends in an interior singular point)
-and fall back to the direct march with a FallbackWarning. That fallback is already tested in
-tests/test_cone.py (test_ife_pairs_fall_back_to_the_direct_solver); repeating it here costs ~40 s
-(the failing shooter runs to its end), so it is not repeated.
+What is tested here is the behaviour as it stands: IFE + D1 is solved by the RSF ODE (by
+collocation, raypile.bvp; tests/test_ife_bvp.py compares it with the centre shooter it
+replaced); IFE + D2 and IFE + D3 have no smooth radial stress field (a characteristic
+through the apex) and fall back to the direct march with a FallbackWarning. That fallback
+is already tested in tests/test_cone.py (test_ife_pairs_fall_back_to_the_direct_solver);
+repeating it here costs ~40 s (the failing shooter runs to its end), so it is not repeated.
 """
 
 import warnings

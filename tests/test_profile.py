@@ -94,11 +94,20 @@ def test_profile_matches_ray_engine(phi):
 @pytest.mark.parametrize("phi", [12.0, 43.0, 53.0])
 def test_ife_shooting_survives_a_ragged_trajectory(phi):
     """At these angles one bisection step used to trip scipy's event root finder and the
-    whole IFE profile was refused; it must solve, carry its weight and match the march."""
+    whole IFE profile was refused. The shooter is now the fallback of the collocation
+    (raypile.bvp), so it is called directly: it must solve, carry its weight and match the
+    march and the collocation."""
+    from raypile import profile
+
     sand = rp.Material(phi)
-    prof = rp.normal_profile(rp.IFE(sand), np.linspace(0.0, 1.0, 20001))
+    S = np.linspace(0.0, 1.0, 20001)
+    pieces, _, _ = profile._ode_solution_uncached(profile._RSF(rp.IFE(sand)))
+    szz = profile.evaluate_pieces(pieces, S)[0]
     # above phi ~ 52 deg the shooting carries the weight to only ~3e-5 (its surface end)
-    assert abs(np.trapezoid(prof.szz, prof.S) - 0.5) < (1e-6 if phi < 50 else 3e-5)
+    assert abs(np.trapezoid(szz, S) - 0.5) < (1e-6 if phi < 50 else 3e-5)
     r = rp.march(rp.Pile.normal(rp.IFE(sand)), nx=400)
-    exact = np.interp(np.abs(r.x) / sand.c, prof.S, prof.szz, right=0.0)
+    exact = np.interp(np.abs(r.x) / sand.c, S, szz, right=0.0)
     assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 5e-4
+    fast = rp.normal_profile(rp.IFE(sand), S)  # the collocation
+    # the shooter near its end: 1.1e-8 at 12 deg, 1e-5 above 50 (see tests/test_ife_bvp.py)
+    assert np.max(np.abs(fast.szz - szz)[S < 0.98]) < (3e-8 if phi < 50 else 1e-4)

@@ -1,0 +1,460 @@
+"""The RSF ODE of an IFE pile solved as a boundary-value problem (issue 9, item 4).
+
+The IFE free surface is itself a characteristic (``det A = 0`` there), so the radial
+stress field cannot be integrated in from the surface; shooting from the axis for the one
+trajectory that reaches it (:func:`raypile.profile._shoot_from_centre`) takes some 40
+bisected integrations (2-3 s) and loses accuracy above 50 degrees. Here the axis and the
+surface conditions are imposed at once, in about 10 ms.
+
+**Variables.** Every IFE state is at incipient failure, so it is written by its mean
+stress and principal angle, ``(s_zz, s_zr, s_rr) = t P (1 + s cos 2psi, s sin 2psi,
+1 - s cos 2psi)`` with ``s = sin phi`` and ``t = 1 - S = x^2`` (see :class:`_Model` for
+the two equations). The closure then has no edge (``|U| <= tan phi`` in ``(s_zz, s_zr)``)
+that Newton's iterates could cross, and the surface ``x = 0`` is a regular point of the
+equations in ``x``: they reduce there to the incipient-failure surface state of
+:func:`raypile.profile._surface`, and no boundary condition is approximated.
+
+**Discretisation.** Hermite-Simpson collocation in ``x`` (fourth order; unknowns
+``(P, psi)`` and their ``x``-derivatives at every node; the equations hold at every node
+and at every interval's midpoint, where the unknowns are the cubic Hermite interpolant of
+its ends). On the surface node one equation has the surface state as a double root (the
+surface line touches the yield locus), so it is replaced by ``psi = psi_s`` and by the
+``x``-derivative of the other equation there. On the axis, the regular series of
+:meth:`raypile.profile._RSF.centre` at ``S = 1e-6`` (``S = 0`` for the plane pile), with
+``b0 = s_zz(0)`` an unknown. Newton's method on the block-banded system
+(``scipy.linalg.solve_banded``, analytic Jacobian), damped, from :func:`_guess`.
+
+**What fixes the solution, and why the start matters.** Near the surface the solutions
+regular there form a one-parameter family that differs in the slope ``dU/dt`` of
+``U = s_zr/s_zz`` on the surface; the axis condition picks one, but weakly (a unit change
+of that slope moves ``s_zz(0)`` by about 1e-7), so the discrete equations have other
+solutions along that family, which cross a characteristic (``det A < 0``) in a layer at
+the surface. They are refused, and the start keeps Newton's method away from them:
+``det A/t`` on the surface is ``1 - slope/slope_c`` with ``slope_c = -c^2/(C''(U_s)
+(c - U_s))``; the solutions have 2/3 (plane pile) and 0.774 (cone) of ``slope_c`` at
+every angle from 8 to 80 degrees (so the slope is presumably fixed locally, by a
+higher-order condition not derived here), and the start three quarters.
+
+**Where it applies.** The plane pile and the cone with D1 (``s_cc = s_rr``). With D2 and D3
+the O(t) solvability condition on the surface (where the first row of ``A`` vanishes),
+``(3/2) sigma^2 b1 C''(U_s) = kappa b1 (C - D)`` for ``U = U_s - sigma t^(1/2)``, forces a
+square-root layer in which ``det A`` changes sign: their stress field crosses a
+characteristic through the apex (the direct march shows ``det A`` changing sign at
+``S = 0.711`` for D2 and 0.679 for D3 at 33 degrees), which a single smooth collocation
+cannot represent.
+
+The result is refused (``None``: the caller then falls back to the shooter) unless Newton
+converged, the solution stays on the closure's branch (``psi < 45 + phi/2`` degrees),
+crosses no characteristic (``det A > 0`` inside) and carries the weight to 1e-9.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+from scipy.linalg import solve_banded
+
+__all__: list[str] = []
+
+_DEBUG = False
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(5)
+
+
+def applies(closure, kappa, secondary) -> bool:
+    """Whether :func:`ife_solution` handles this closure pair."""
+    from .closure import IFE
+    from .secondary import D1
+
+    if type(closure) is not IFE:
+        return False
+    return kappa == 0.0 or (kappa == 1.0 and type(secondary) is D1)
+
+
+class _Model:
+    """Pointwise residual of the scaled ODE in the IFE variables and its derivatives.
+
+    Unknowns ``(P, psi)``: ``s_zz = t P (1 + s cos 2psi)``, ``s_zr = t P s sin 2psi``,
+    ``s_rr = t P (1 - s cos 2psi)`` (``s = sin phi``; every such state is at incipient
+    failure, and ``psi`` is the major principal axis' angle to the vertical). With
+    ``(Z, W, R) = (s_zz, s_zr, s_rr)/t`` the two equations of :class:`raypile.profile._RSF`
+    read, using ``S + t = 1``::
+
+        E1 = W - R/c + x/2 (S W_x - R_x/c)
+        E2 = Z - W/c + kappa t W/(c S) + x/2 (S Z_x - W_x/c) - 1
+
+    (the hoop source of E1, ``kappa t (R - s_cc/t)/(c S)``, vanishes with D1).
+    """
+
+    def __init__(self, closure, kappa):
+        m = closure.material
+        self.s, self.c = m.sin_phi, m.c
+        self.kappa = float(kappa)
+        self.psi_star = 0.25 * math.pi + 0.5 * m.phi  # the largest U: the branch's edge
+
+    def fields(self, P, psi):
+        """``(Z, W, R)`` and their derivatives by ``P`` and ``psi``."""
+        s = self.s
+        c2, s2 = np.cos(2.0 * psi), np.sin(2.0 * psi)
+        Z, W, R = P * (1.0 + s * c2), P * s * s2, P * (1.0 - s * c2)
+        dP = (1.0 + s * c2, s * s2, 1.0 - s * c2)
+        dpsi = (-2.0 * s * P * s2, 2.0 * s * P * c2, 2.0 * s * P * s2)
+        return (Z, W, R), dP, dpsi, (c2, s2)
+
+    def __call__(self, x, P, psi, Px, psix):
+        """``(E, dE/d(P, psi), dE/d(P_x, psi_x))``: ``(2, n)``, ``(2, 2, n)``, ``(2, 2, n)``."""
+        s, c, k = self.s, self.c, self.kappa
+        S = 1.0 - x * x
+        t = x * x
+        (Z, W, R), dP, dpsi, (c2, s2) = self.fields(P, psi)
+        # x-derivatives and their derivatives by P and psi
+        Zx, Wx, Rx = (dP[i] * Px + dpsi[i] * psix for i in range(3))
+        Zx_P, Zx_psi = -2 * s * s2 * psix, -2 * s * s2 * Px - 4 * s * P * c2 * psix
+        Wx_P, Wx_psi = 2 * s * c2 * psix, 2 * s * c2 * Px - 4 * s * P * s2 * psix
+        Rx_P, Rx_psi = 2 * s * s2 * psix, 2 * s * s2 * Px + 4 * s * P * c2 * psix
+        h = 0.5 * x
+        ks = k * t / (c * S) if k else 0.0 * x
+        E1 = W - R / c + h * (S * Wx - Rx / c)
+        E2 = Z - W / c + ks * W + h * (S * Zx - Wx / c) - 1.0
+        J = np.array(
+            [
+                [
+                    dP[1] - dP[2] / c + h * (S * Wx_P - Rx_P / c),
+                    dpsi[1] - dpsi[2] / c + h * (S * Wx_psi - Rx_psi / c),
+                ],
+                [
+                    dP[0] - dP[1] / c + ks * dP[1] + h * (S * Zx_P - Wx_P / c),
+                    dpsi[0] - dpsi[1] / c + ks * dpsi[1] + h * (S * Zx_psi - Wx_psi / c),
+                ],
+            ]
+        )
+        Jd = np.array(
+            [
+                [h * (S * dP[1] - dP[2] / c), h * (S * dpsi[1] - dpsi[2] / c)],
+                [h * (S * dP[0] - dP[1] / c), h * (S * dpsi[0] - dpsi[1] / c)],
+            ]
+        )
+        return np.array([E1, E2]), J, Jd
+
+    def stresses(self, P, psi):
+        """``(s_zz, s_zr, s_rr)/t``."""
+        return self.fields(P, psi)[0]
+
+    def det(self, x, P, psi):
+        """``det A`` of the ODE in ``(s_zz, s_zr)`` at these states (physical branch)."""
+        Z, W, R = self.stresses(P, psi)
+        S = 1.0 - x * x
+        U = W / Z
+        s, c = self.s, self.c
+        w = np.sqrt(np.maximum(1.0 - (c * U) ** 2, 0.0))
+        C = R / Z
+        Cp = 2.0 * U / (s * np.where(w > 0, w, np.nan))
+        return (C - U * Cp) / c**2 + S * (Cp / c - S)
+
+
+def _mesh(n, s_a):
+    """Nodes in ``x = (1 - S)^(1/2)`` from the surface (0) to the axis: even in ``x``,
+    then geometric in ``S`` towards the axis (cone: the ODE's ``1/S`` terms)."""
+    if s_a == 0.0:
+        return np.linspace(0.0, 1.0, n)
+    n_ax = n // 6
+    x_mid = math.sqrt(1.0 - 0.05)
+    xs = np.linspace(0.0, x_mid, n - n_ax)
+    x_ax = np.sqrt(1.0 - np.geomspace(0.05, s_a, n_ax + 1)[1:])
+    return np.concatenate([xs, x_ax])
+
+
+def ife_solution(closure, kappa, secondary=None, *, n=320):
+    """``(pieces, None, b0)`` of the IFE radial stress field, or ``None`` if the
+    collocation does not give a solution it can vouch for.
+
+    Newton's method starts from :func:`_guess`; below 20 degrees, where that start is not
+    close enough, from the solution at 20 degrees, continued down in steps of at most 2.5
+    degrees (each start mapped by :func:`_rescale`)."""
+    if not applies(closure, kappa, secondary):
+        return None
+    phi = closure.material.phi_deg
+    k = float(kappa)
+    out = _solve(closure, k, secondary, n) if phi >= 20.0 else None
+    if out is None and phi < 20.0:
+        from .closure import IFE
+        from .material import Material
+        from .secondary import as_secondary
+
+        def pair(angle):
+            ife = IFE(Material(angle))
+            sec = as_secondary("D1", ife) if k else None
+            return ife, sec
+
+        steps = np.linspace(20.0, phi, int(math.ceil((20.0 - phi) / 2.5)) + 1)
+        prev = None
+        for i, angle in enumerate(steps):
+            cl, sec = (closure, secondary) if i == len(steps) - 1 else pair(angle)
+            start = None if prev is None else _rescale(prev, cl, k, n)
+            out = _solve(cl, k, sec, n, start=start)
+            if out is None:
+                return None
+            prev = (cl, out[0], out[1])
+    if out is None:
+        return None
+    return _pieces(*out[2])
+
+
+def _solve(closure, k, secondary, n, start=None):
+    """``(Y, b0, pieces_args)`` on the mesh of ``n`` nodes, or ``None``."""
+    from .profile import _RSF, _surface
+
+    m = closure.material
+    model = _Model(closure, k)
+    a1, b1, d1 = _surface(m)
+    sys_ = _RSF(closure, k, secondary)
+    s_a = sys_.s_start
+    x = _mesh(n, s_a)
+    # the axis series is linear in b0: (s_zz, s_zr)/t = e0 + b0 e1 at S = s_a
+    t_a = 1.0 - s_a
+    e0 = np.asarray(sys_.centre(0.0), dtype=float) / t_a
+    e1 = np.asarray(sys_.centre(1.0), dtype=float) / t_a - e0
+    psi_s = 0.5 * math.atan2(2.0 * d1, b1 - a1)  # the surface state (incipient failure)
+    b0, Y = _guess(closure, k, x) if start is None else start
+    out = _newton(model, x, Y, b0, e0, e1, psi_s)
+    if out is None:
+        return None
+    Y, b0 = out
+    return Y, b0, (model, x, Y, b0, k, s_a, sys_)
+
+
+def _rescale(prev, closure, k, n):
+    """A start for ``closure`` from the solution ``(closure_old, Y, b0)`` of a nearby angle:
+    ``U`` scaled to the new surface value, its surface slope kept at the same fraction of
+    the critical slope (see :func:`_guess`), ``s_zz/t`` shifted to the new surface value."""
+    from .profile import _surface
+
+    old, Y, b0 = prev
+    mo, m = old.material, closure.material
+    x = _mesh(n, 1e-6 if k else 0.0)
+    so, s = mo.sin_phi, m.sin_phi
+    Zo = Y[:, 0] * (1.0 + so * np.cos(2.0 * Y[:, 1]))
+    Uo = Y[:, 0] * so * np.sin(2.0 * Y[:, 1]) / Zo
+
+    def surface(mat, cl):
+        _, b1, d1 = _surface(mat)
+        u_s = d1 / b1
+        h = 1e-6
+        cpp = (float(cl.dC(u_s + h)) - float(cl.dC(u_s - h))) / (2.0 * h)
+        return b1, u_s, -(mat.c**2) / (cpp * (mat.c - u_s))
+
+    b1o, uo, crit_o = surface(mo, old)
+    b1n, un, crit_n = surface(m, closure)
+    S = 1.0 - x * x
+    t = x * x
+    slope_o = (Uo[1] - uo) / t[1]
+    rho = un / uo
+    U = rho * Uo + (slope_o * crit_n / crit_o - rho * slope_o) * t * S * S
+    Z = Zo + (b1n - b1o) * S
+    psi = _psi_of_u(U, s)
+    P = Z / (1.0 + s * np.cos(2.0 * psi))
+    return b0, np.stack([P, psi, np.gradient(P, x), np.gradient(psi, x)], axis=1)
+
+
+def _guess(closure, k, x):
+    """``(b0, Y)``: a start for Newton's method.
+
+    ``U = s_zr/s_zz`` quadratic in ``S``: 0 on the axis, ``U_s`` on the surface, with the
+    surface slope ``dU/dt`` three quarters of ``-c^2/(C''(U_s) (c - U_s))``, the slope at
+    which ``det A`` would change sign just inside the surface (from a start that crosses a
+    characteristic there Newton's method finds no solution; the solutions have 2/3 of it
+    for the plane pile and 0.774 for the cone). ``s_zz/t`` is
+    linear in ``S`` from ``b0`` to ``b1``, and ``b0`` gives the axis series the guessed
+    slope of ``U``."""
+    from .profile import _surface
+
+    m = closure.material
+    c, s = m.c, m.sin_phi
+    _, b1, d1 = _surface(m)
+    u_s = d1 / b1
+    h = 1e-6
+    cpp = (float(closure.dC(u_s + h)) - float(closure.dC(u_s - h))) / (2.0 * h)
+    slope = -0.75 * c * c / (cpp * (c - u_s))  # dU/dt on the surface
+    B = -(u_s + slope)
+    A = u_s - B  # U = A S + B S^2
+    b0 = c / (c + (1.0 + k) * A)
+    S = 1.0 - x * x
+    U = A * S + B * S * S
+    Z = b0 + (b1 - b0) * S
+    psi = _psi_of_u(U, s)
+    P = Z / (1.0 + s * np.cos(2.0 * psi))
+    Y = np.stack([P, psi, np.gradient(P, x), np.gradient(psi, x)], axis=1)
+    return b0, Y
+
+
+def _psi_of_u(U, s):
+    """The principal angle of an incipient-failure state with ``s_zr/s_zz = U`` (the
+    branch of the IFE closure: ``psi < 45 + phi/2`` degrees)."""
+    return 0.5 * (np.arctan(U) + np.arcsin(np.clip(U / (s * np.sqrt(1.0 + U * U)), -1.0, 1.0)))
+
+
+def _system(model, x, e0, e1, psi_s):
+    """``(residual, admissible)`` of the collocation equations on the nodes ``x``.
+
+    Rows: 0 the surface's O(x) condition (the x-derivative of ``E2`` there,
+    ``Z_x = W_x/c``); node ``i``: ``1 + 4i``, ``2 + 4i``; interval ``i``: ``3 + 4i``,
+    ``4 + 4i``; the axis series: ``4N - 1``, ``4N``. On the surface node ``E1`` has the
+    surface state as a double root (the surface line touches the yield locus), so its
+    Jacobian vanishes there: it is replaced by ``psi = psi_s``.
+    Columns: ``(P, psi, P_x, psi_x)`` of node ``i`` at ``4i``...; ``b0`` last.
+    """
+    N = x.size
+    h = np.diff(x)
+    nunk = 4 * N + 1
+    xm = 0.5 * (x[:-1] + x[1:])
+    node = 4 * np.arange(N)
+    c = model.c
+
+    def midpoints(Y):
+        ym = 0.5 * (Y[:-1, :2] + Y[1:, :2]) + (h / 8.0)[:, None] * (Y[:-1, 2:] - Y[1:, 2:])
+        dym = (1.5 / h)[:, None] * (Y[1:, :2] - Y[:-1, :2]) - 0.25 * (Y[:-1, 2:] + Y[1:, 2:])
+        return ym, dym
+
+    def residual(Y, b0, jac):
+        ym, dym = midpoints(Y)
+        Rn, Jyn, Jdn = model(x, Y[:, 0], Y[:, 1], Y[:, 2], Y[:, 3])
+        Rm, Jym, Jdm = model(xm, ym[:, 0], ym[:, 1], dym[:, 0], dym[:, 1])
+        # the midpoint rows are scaled by h (their Jacobian has 1/h terms): the residual's
+        # rounding floor stays near 1e-15 on any mesh, so it can serve as a merit function
+        Rm, Jym, Jdm = Rm * h, Jym * h, Jdm * h
+        (Z0, W0, _), dP0, dpsi0, _ = model.fields(Y[0, 0], Y[0, 1])
+        (Za, Wa, _), dPa, dpsia, _ = model.fields(Y[-1, 0], Y[-1, 1])
+        F = np.empty(nunk)
+        F[1 : 4 * N : 4], F[2 : 4 * N : 4] = Rn
+        F[3 : 4 * N - 2 : 4], F[4 : 4 * N - 2 : 4] = Rm
+        # the surface: Z_x - W_x/c = 0 and psi = psi_s
+        Px, psix = Y[0, 2], Y[0, 3]
+        F[0] = (dP0[0] - dP0[1] / c) * Px + (dpsi0[0] - dpsi0[1] / c) * psix
+        F[1] = Y[0, 1] - psi_s
+        F[4 * N - 1] = Za - e0[0] - b0 * e1[0]
+        F[4 * N] = Wa - e0[1] - b0 * e1[1]
+        if not jac:
+            return F, None
+        ab = np.zeros((9, nunk))  # l = u = 4: ab[4 + i - j, j] = J[i, j]
+
+        def put(rows, cols, vals):
+            ab[4 + rows - cols, cols] = vals
+
+        iv = node[:-1]
+        for i in range(2):
+            for j in range(2):
+                put(node + 1 + i, node + j, Jyn[i, j])
+                put(node + 1 + i, node + 2 + j, Jdn[i, j])
+                put(iv + 3 + i, iv + j, 0.5 * Jym[i, j] - (1.5 / h) * Jdm[i, j])
+                put(iv + 3 + i, iv + 4 + j, 0.5 * Jym[i, j] + (1.5 / h) * Jdm[i, j])
+                put(iv + 3 + i, iv + 2 + j, (h / 8.0) * Jym[i, j] - 0.25 * Jdm[i, j])
+                put(iv + 3 + i, iv + 6 + j, -(h / 8.0) * Jym[i, j] - 0.25 * Jdm[i, j])
+        P0, psi0, s = Y[0, 0], Y[0, 1], model.s
+        c2, s2 = math.cos(2.0 * psi0), math.sin(2.0 * psi0)
+        # d/dP and d/dpsi of (dZ/dP - dW/dP / c) Px + (dZ/dpsi - dW/dpsi / c) psix
+        g_P = (-2 * s * s2 - 2 * s * c2 / c) * psix
+        g_psi = (-2 * s * s2 - 2 * s * c2 / c) * Px + (
+            -4 * s * P0 * c2 + 4 * s * P0 * s2 / c
+        ) * psix
+        put(
+            np.zeros(4, int),
+            np.arange(4),
+            [g_P, g_psi, dP0[0] - dP0[1] / c, dpsi0[0] - dpsi0[1] / c],
+        )
+        put(np.ones(4, int), np.arange(4), [0.0, 1.0, 0.0, 0.0])
+        ra, ca = np.array([4 * N - 1, 4 * N]), node[-1]
+        put(ra, np.array([ca, ca]), [dPa[0], dPa[1]])
+        put(ra, np.array([ca + 1, ca + 1]), [dpsia[0], dpsia[1]])
+        put(ra, np.array([nunk - 1, nunk - 1]), -e1)
+        return F, ab
+
+    def admissible(Y):
+        ym, _ = midpoints(Y)
+        return bool(np.all(Y[:, 0] > 0) and np.all(ym[:, 0] > 0))
+
+    return residual, admissible
+
+
+def _newton(model, x, Y, b0, e0, e1, psi_s, iters=30):
+    """Newton's method on the collocation equations; ``(Y, b0)`` or ``None``."""
+    residual, admissible = _system(model, x, e0, e1, psi_s)
+    N = x.size
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        F, ab = residual(Y, b0, True)
+        f0 = np.linalg.norm(F)
+        for _ in range(iters):
+            if np.max(np.abs(F)) < 1e-12:
+                return Y, b0
+            try:
+                dx = solve_banded((4, 4), ab, -F)
+            except (ValueError, np.linalg.LinAlgError):
+                return None
+            lam = 1.0
+            for _ in range(30):  # damped: keep P > 0 and reduce the residual
+                Yn = Y + lam * dx[:-1].reshape(N, 4)
+                if admissible(Yn):
+                    fn = np.linalg.norm(residual(Yn, b0 + lam * dx[-1], False)[0])
+                    if np.isfinite(fn) and fn <= (1.0 - lam / 4.0) * f0:
+                        break
+                lam *= 0.5
+            else:
+                return None
+            Y, b0 = Yn, b0 + lam * dx[-1]
+            if _DEBUG:
+                print("  newton", f0, lam, float(np.max(np.abs(dx))), b0)
+            F, ab = residual(Y, b0, True)
+            f0 = np.linalg.norm(F)
+    return None
+
+
+def _pieces(model, x, Y, b0, k, s_a, sys_):
+    """Validate the collocation solution; wrap it as a piecewise dense solution of S."""
+    f = CubicHermiteSpline(x, Y[:, :2], Y[:, 2:], axis=0)
+
+    def szz_szr(xs):
+        Pp = f(xs)
+        Z, W, _ = model.stresses(Pp[..., 0], Pp[..., 1])
+        return Z * xs**2, W * xs**2
+
+    # the weight int_0^1 S^k s_zz dS = int_0^1 (1 - x^2)^k s_zz 2x dx: 1/2 or 1/6
+    lo, hi = x[:-1], x[1:]
+    xg = (0.5 * (hi - lo))[:, None] * _GAUSS_X + (0.5 * (hi + lo))[:, None]
+    wg = (0.5 * (hi - lo))[:, None] * _GAUSS_W
+    w = float(np.sum(wg * (1.0 - xg**2) ** k * szz_szr(xg)[0] * 2.0 * xg))
+    w += b0 * s_a ** (k + 1) / (k + 1)  # the sliver S < s_a
+    werr = w - (1.0 / 6.0 if k else 0.5)
+    det = model.det(x[1:], Y[1:, 0], Y[1:, 1])
+    if _DEBUG:
+        print(
+            "weight error",
+            werr,
+            "min det/t",
+            np.min(det / x[1:] ** 2),
+            "max psi/psi*",
+            np.max(Y[:, 1]) / model.psi_star,
+        )
+    ok = (
+        np.all(np.isfinite(Y))
+        and abs(werr) < 1e-9
+        and np.all(Y[:, 1] < model.psi_star * (1 - 1e-9))
+        and np.all(det > 0)
+    )
+    if not ok:
+        return None
+    x_a = x[-1]
+    y_a = np.asarray(sys_.centre(b0), dtype=float)
+
+    def sol(S, _f=szz_szr):
+        S = np.asarray(S, dtype=float)
+        xs = np.sqrt(np.clip(1.0 - S, 0.0, 1.0))
+        y = np.array(_f(np.minimum(xs, x_a)))
+        near = S < s_a  # between the axis and the first node: the series
+        if np.any(near):
+            lin = np.array([b0, 0.0])[:, None] + (y_a - [b0, 0.0])[:, None] * (S / s_a)
+            y = np.where(near, lin, y)
+        return y
+
+    return [(0.0, 1.0, sol)], None, float(b0)

@@ -1,0 +1,145 @@
+"""IFE radial stress fields by collocation (raypile.bvp): checked against the centre
+shooter, the direct march, the weight and the RSF ODE itself.
+
+The collocation is the default for the plane IFE pile and the IFE + D1 cone; the shooter
+(``profile._ode_solution_uncached``) is its fallback and its independent reference below
+50 degrees; above that the shooter loses accuracy (1e-5) and the direct march, converging
+at second order, is the reference.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.integrate import quad
+
+import raypile as rp
+from raypile import bvp, profile
+from raypile.secondary import as_secondary
+
+
+def _pieces(phi, kappa):
+    ife = rp.IFE(rp.Material(phi))
+    sec = as_secondary("D1", ife) if kappa else None
+    return ife, sec, bvp.ife_solution(ife, kappa, sec)
+
+
+def _weight(pieces, kappa):
+    """``int_0^1 S^kappa s_zz dS`` by adaptive quadrature of the dense solution."""
+
+    def f(s):
+        return s**kappa * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
+
+    return quad(f, 0.0, 1.0, limit=400, epsabs=1e-14, epsrel=1e-13)[0]
+
+
+@pytest.mark.parametrize(("phi", "kappa"), [(33.0, 1.0), (25.0, 0.0), (12.0, 1.0)])
+def test_collocation_matches_the_centre_shooter(phi, kappa):
+    """Two independent solvers of the same ODE: Newton on the collocation equations, and
+    bisection of ``s_zz(0)`` on adaptive DOP853 trajectories. 12 degrees is reached by the
+    collocation's continuation from 20 degrees."""
+    ife, sec, fast = _pieces(phi, kappa)
+    assert fast is not None
+    ref = profile._ode_solution_uncached(profile._RSF(ife, kappa, sec))
+    assert abs(fast[2] - ref[2]) < 2e-9  # s_zz(0)
+    S = np.linspace(0.0, 0.98, 981)  # the shooter joins linearly onto the surface beyond
+    a, b = profile.evaluate_pieces(fast[0], S), profile.evaluate_pieces(ref[0], S)
+    assert np.max(np.abs(a[0] - b[0])) < 1e-8
+    assert np.max(np.abs(a[1] - b[1])) < 1e-8
+
+
+def test_collocation_above_50_degrees_is_what_the_march_converges_to():
+    """At 60 degrees the march's mean distance to the collocation shrinks at second order
+    (measured 9.2e-6, 2.7e-6 and 7.8e-7 on 400, 800 and 1600 cells) while its distance to
+    the shooter stays at 1.7e-5: the shooter is the inaccurate one there."""
+    ife, sec, fast = _pieces(60.0, 1.0)
+    errs = []
+    for nr in (200, 400):
+        res = rp.march_cone(ife, "D1", nr=nr)
+        s = res.r / ife.material.c
+        inside = s < 0.98
+        errs.append(np.mean(np.abs(res.szz - profile.evaluate_pieces(fast[0], s)[0])[inside]))
+    assert errs[1] < 1.2e-5
+    assert errs[1] < errs[0] / 3.0
+
+
+@settings(deadline=None, max_examples=12)
+@given(phi=st.floats(8.0, 80.0), kappa=st.sampled_from([0.0, 1.0]))
+def test_collocation_carries_the_weight_and_solves_the_ode(phi, kappa):
+    """Whenever the collocation answers, its profile carries the weight (1/2 for the plane
+    pile, 1/6 for the cone) to 1e-9 and satisfies the RSF ODE ``A y' = r`` of
+    ``profile._RSF`` (derivatives by central differences of the dense solution)."""
+    ife, sec, fast = _pieces(phi, kappa)
+    if fast is None:  # refused (below ~10 degrees for the cone): the shooter takes over
+        assert phi < 10.0 and kappa == 1.0
+        return
+    assert abs(_weight(fast[0], kappa) - (1.0 / 6.0 if kappa else 0.5)) < 1e-9
+    sys_ = profile._RSF(ife, kappa, sec)
+    h = 1e-5
+    for S in (0.05, 0.3, 0.6, 0.9, 0.97):
+        y = profile.evaluate_pieces(fast[0], np.array([S - h, S, S + h]))
+        dy = (np.array([y[0][2], y[1][2]]) - np.array([y[0][0], y[1][0]])) / (2 * h)
+        a11, a12, a21, a22, r1, r2 = sys_.parts(S, [y[0][1], y[1][1]])
+        res = (a11 * dy[0] + a12 * dy[1] - r1, a21 * dy[0] + a22 * dy[1] - r2)
+        assert max(abs(res[0]), abs(res[1])) < 1e-6, (S, res)
+
+
+@pytest.mark.parametrize(("phi", "kappa"), [(15.0, 0.0), (33.0, 1.0), (70.0, 1.0)])
+def test_surface_slope_is_below_the_critical_one(phi, kappa):
+    """``det A/t -> 1 - slope/slope_c`` on the surface; the solutions have 2/3 (plane) and
+    0.774 (cone) of the critical slope ``slope_c = -c^2/(C''(U_s)(c - U_s))`` at every
+    angle (bvp's docstring): ``det A`` stays positive up to the surface, and the start's
+    3/4 is close to it."""
+    ife, sec, fast = _pieces(phi, kappa)
+    m = ife.material
+    _, b1, d1 = profile._surface(m)
+    u_s = d1 / b1
+    cpp = (float(ife.dC(u_s + 1e-6)) - float(ife.dC(u_s - 1e-6))) / 2e-6
+    crit = -(m.c**2) / (cpp * (m.c - u_s))
+    t = np.array([1e-5, 2e-5])
+    y = profile.evaluate_pieces(fast[0], 1.0 - t)
+    slope = np.polyfit(t, y[1] / y[0] - u_s, 1)[0]
+    assert abs(slope / crit - (0.7743 if kappa else 2.0 / 3.0)) < 2e-4
+
+
+def test_profiles_use_the_collocation_and_fall_back_to_the_shooter(monkeypatch):
+    """The public API takes the collocation (fast); if it refuses, the shooter answers."""
+    m = rp.Material(33.0)
+    S = np.linspace(0.0, 1.0, 1001)
+    profile._CACHE.clear()
+    fast = rp.cone_profile(rp.IFE(m), "D1", S)
+    profile._CACHE.clear()
+    monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
+    slow = rp.cone_profile(rp.IFE(m), "D1", S)
+    profile._CACHE.clear()
+    assert fast.label == slow.label == "IFE + D1"
+    assert abs(fast.b0 - slow.b0) < 2e-9
+    assert np.max(np.abs(fast.szz[S < 0.98] - slow.szz[S < 0.98])) < 1e-8
+
+
+def test_a_solution_that_does_not_carry_the_weight_is_refused():
+    """The validation of the collocation result is not decorative: perturb the solution
+    (as a spurious one would be) and it is refused."""
+    ife = rp.IFE(rp.Material(33.0))
+    out = bvp._solve(ife, 0.0, None, 320)
+    model, x, Y, b0, k, s_a, sys_ = out[2]
+    assert bvp._pieces(model, x, Y, b0, k, s_a, sys_) is not None
+    bad = Y.copy()
+    bad[:, 0] *= 1.0 + 1e-6
+    assert bvp._pieces(model, x, bad, b0, k, s_a, sys_) is None
+    wrong = Y.copy()  # a start three times steeper than critical crosses det A = 0
+    wrong[1:40, 1] -= 0.3 * (x[1:40] ** 2) * 40
+    assert bvp._pieces(model, x, wrong, b0, k, s_a, sys_) is None
+
+
+def test_only_the_pairs_it_can_solve():
+    m = rp.Material(33.0)
+    assert bvp.applies(rp.IFE(m), 0.0, None)
+    assert bvp.applies(rp.IFE(m), 1.0, rp.D1())
+    assert not bvp.applies(rp.IFE(m), 1.0, rp.D2())  # a characteristic through the apex
+    assert not bvp.applies(rp.IFE(m), 1.0, rp.D3(0.0))
+    assert not bvp.applies(rp.FPA(m), 0.0, None)
+    assert bvp.ife_solution(rp.FPA(m), 0.0) is None
+    assert math.isfinite(bvp._Model(rp.IFE(m), 1.0).psi_star)
