@@ -10,7 +10,8 @@ principal angle, Newton's method), about 10 ms for the plane pile or the IFE + D
 Left: the base pressure of the plane pile and of the cone at three angles of repose, with
 the direct finite-volume marches (``rp.march``, ``rp.march_cone``, which never use the RSF
 ODE) as dots. Right: ``s_zz`` under the apex against the angle of repose, and what each
-solve cost; below 20 degrees the solver continues from 20 degrees in steps of 2.5.
+solve cost; below 20 degrees the solver continues from 20 degrees in steps of 2.5
+(halved where Newton's method fails).
 """
 
 # %%

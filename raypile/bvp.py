@@ -32,7 +32,7 @@ solutions along that family, which cross a characteristic (``det A < 0``) in a l
 the surface. They are refused, and the start keeps Newton's method away from them:
 ``det A/t`` on the surface is ``1 - slope/slope_c`` with ``slope_c = -c^2/(C''(U_s)
 (c - U_s))``; the solutions have 2/3 (plane pile) and 0.774 (cone) of ``slope_c`` at
-every angle from 8 to 80 degrees (so the slope is presumably fixed locally, by a
+every angle from 6 to 80 degrees (so the slope is presumably fixed locally, by a
 higher-order condition not derived here), and the start three quarters.
 
 **Where it applies.** The plane pile and the cone with D1 (``s_cc = s_rr``). With D2 and D3
@@ -171,35 +171,52 @@ def ife_solution(closure, kappa, secondary=None, *, n=320):
     collocation does not give a solution it can vouch for.
 
     Newton's method starts from :func:`_guess`; below 20 degrees, where that start is not
-    close enough, from the solution at 20 degrees, continued down in steps of at most 2.5
-    degrees (each start mapped by :func:`_rescale`)."""
+    close enough, from the solution at 20 degrees continued down to the angle (steps of
+    2.5 degrees, halved where Newton's method fails, each start mapped by
+    :func:`_rescale`). If the direct start fails at 20 degrees or above, the same
+    continuation runs from 30 degrees."""
     if not applies(closure, kappa, secondary):
         return None
     phi = closure.material.phi_deg
     k = float(kappa)
     out = _solve(closure, k, secondary, n) if phi >= 20.0 else None
-    if out is None and phi < 20.0:
-        from .closure import IFE
-        from .material import Material
-        from .secondary import as_secondary
-
-        def pair(angle):
-            ife = IFE(Material(angle))
-            sec = as_secondary("D1", ife) if k else None
-            return ife, sec
-
-        steps = np.linspace(20.0, phi, int(math.ceil((20.0 - phi) / 2.5)) + 1)
-        prev = None
-        for i, angle in enumerate(steps):
-            cl, sec = (closure, secondary) if i == len(steps) - 1 else pair(angle)
-            start = None if prev is None else _rescale(prev, cl, k, n)
-            out = _solve(cl, k, sec, n, start=start)
-            if out is None:
-                return None
-            prev = (cl, out[0], out[1])
+    if out is None:
+        out = _continue(closure, k, secondary, n, 20.0 if phi < 20.0 else 30.0)
     if out is None:
         return None
     return _pieces(*out[2])
+
+
+def _continue(closure, k, secondary, n, anchor):
+    """Natural continuation in the angle of repose from ``anchor`` to ``closure``'s."""
+    from .closure import IFE
+    from .material import Material
+    from .secondary import as_secondary
+
+    phi = closure.material.phi_deg
+
+    def pair(angle):
+        if angle == phi:
+            return closure, secondary
+        ife = IFE(Material(angle))
+        return ife, (as_secondary("D1", ife) if k else None)
+
+    cl, sec = pair(anchor)
+    out = _solve(cl, k, sec, n)
+    if out is None:
+        return None
+    at, prev, step = anchor, (cl, out[0], out[1]), 2.5
+    while at != phi:
+        nxt = max(phi, at - step) if phi < at else min(phi, at + step)
+        cl, sec = pair(nxt)
+        trial = _solve(cl, k, sec, n, start=_rescale(prev, cl, k, n))
+        if trial is None:
+            step *= 0.5
+            if step < 0.3:
+                return None
+            continue
+        out, at, prev = trial, nxt, (cl, trial[0], trial[1])
+    return out
 
 
 def _solve(closure, k, secondary, n, start=None):

@@ -35,11 +35,11 @@ def _weight(pieces, kappa):
     return quad(f, 0.0, 1.0, limit=400, epsabs=1e-14, epsrel=1e-13)[0]
 
 
-@pytest.mark.parametrize(("phi", "kappa"), [(33.0, 1.0), (25.0, 0.0), (12.0, 1.0)])
+@pytest.mark.parametrize(("phi", "kappa"), [(33.0, 1.0), (25.0, 0.0), (12.0, 1.0), (6.0, 0.0)])
 def test_collocation_matches_the_centre_shooter(phi, kappa):
     """Two independent solvers of the same ODE: Newton on the collocation equations, and
-    bisection of ``s_zz(0)`` on adaptive DOP853 trajectories. 12 degrees is reached by the
-    collocation's continuation from 20 degrees."""
+    bisection of ``s_zz(0)`` on adaptive DOP853 trajectories. 12 and 6 degrees are reached
+    by the collocation's continuation from 20 degrees."""
     ife, sec, fast = _pieces(phi, kappa)
     assert fast is not None
     ref = profile._ode_solution_uncached(profile._RSF(ife, kappa, sec))
@@ -66,15 +66,13 @@ def test_collocation_above_50_degrees_is_what_the_march_converges_to():
 
 
 @settings(deadline=None, max_examples=12)
-@given(phi=st.floats(8.0, 80.0), kappa=st.sampled_from([0.0, 1.0]))
+@given(phi=st.floats(6.0, 80.0), kappa=st.sampled_from([0.0, 1.0]))
 def test_collocation_carries_the_weight_and_solves_the_ode(phi, kappa):
     """Whenever the collocation answers, its profile carries the weight (1/2 for the plane
     pile, 1/6 for the cone) to 1e-9 and satisfies the RSF ODE ``A y' = r`` of
     ``profile._RSF`` (derivatives by central differences of the dense solution)."""
     ife, sec, fast = _pieces(phi, kappa)
-    if fast is None:  # refused (below ~10 degrees for the cone): the shooter takes over
-        assert phi < 10.0 and kappa == 1.0
-        return
+    assert fast is not None  # answered at every supported angle (6-80 degrees)
     assert abs(_weight(fast[0], kappa) - (1.0 / 6.0 if kappa else 0.5)) < 1e-9
     sys_ = profile._RSF(ife, kappa, sec)
     h = 1e-5
