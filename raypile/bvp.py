@@ -45,7 +45,9 @@ cannot represent.
 
 The result is refused (``None``: the caller then falls back to the shooter) unless Newton
 converged, the solution stays on the closure's branch (``psi < 45 + phi/2`` degrees),
-crosses no characteristic (``det A > 0`` inside) and carries the weight to 1e-9.
+crosses no characteristic (``det A > 0`` at every node: this is what rejects the spurious
+solutions, which differ from the true one by about 1e-11 in ``s_zz(0)``) and carries the
+weight to 1e-9 (a check of accuracy: every discrete solution carries it, spurious or not).
 """
 
 from __future__ import annotations
@@ -275,7 +277,7 @@ def _rescale(prev, closure, k, n):
     return b0, np.stack([P, psi, np.gradient(P, x), np.gradient(psi, x)], axis=1)
 
 
-def _guess(closure, k, x):
+def _guess(closure, k, x, fraction=0.75):
     """``(b0, Y)``: a start for Newton's method.
 
     ``U = s_zr/s_zz`` quadratic in ``S``: 0 on the axis, ``U_s`` on the surface, with the
@@ -293,7 +295,7 @@ def _guess(closure, k, x):
     u_s = d1 / b1
     h = 1e-6
     cpp = (float(closure.dC(u_s + h)) - float(closure.dC(u_s - h))) / (2.0 * h)
-    slope = -0.75 * c * c / (cpp * (c - u_s))  # dU/dt on the surface
+    slope = -fraction * c * c / (cpp * (c - u_s))  # dU/dt on the surface
     B = -(u_s + slope)
     A = u_s - B  # U = A S + B S^2
     b0 = c / (c + (1.0 + k) * A)

@@ -117,19 +117,26 @@ def test_profiles_use_the_collocation_and_fall_back_to_the_shooter(monkeypatch):
     assert np.max(np.abs(fast.szz[S < 0.98] - slow.szz[S < 0.98])) < 1e-8
 
 
-def test_a_solution_that_does_not_carry_the_weight_is_refused():
-    """The validation of the collocation result is not decorative: perturb the solution
-    (as a spurious one would be) and it is refused."""
+def test_spurious_and_inaccurate_solutions_are_refused():
+    """The validation is not decorative. From a start with 0.4 of the critical surface
+    slope (instead of 3/4) Newton's method converges to a spurious solution of the discrete
+    equations: it carries the weight like the true one, but crosses a characteristic in a
+    layer at the surface (det A < 0), and is refused. A perturbed solution, which no longer
+    solves the equations, fails the weight."""
     ife = rp.IFE(rp.Material(33.0))
     out = bvp._solve(ife, 0.0, None, 320)
     model, x, Y, b0, k, s_a, sys_ = out[2]
     assert bvp._pieces(model, x, Y, b0, k, s_a, sys_) is not None
+    spurious = bvp._solve(ife, 0.0, None, 320, start=bvp._guess(ife, 0.0, x, fraction=0.4))
+    assert spurious is not None  # Newton converged ...
+    Ys, bs = spurious[0], spurious[1]
+    assert np.max(np.abs(Ys - Y)) > 1e-3  # ... elsewhere
+    det = model.det(x[1:], Ys[1:, 0], Ys[1:, 1])
+    assert det.min() < 0
+    assert bvp._pieces(model, x, Ys, bs, k, s_a, sys_) is None
     bad = Y.copy()
     bad[:, 0] *= 1.0 + 1e-6
     assert bvp._pieces(model, x, bad, b0, k, s_a, sys_) is None
-    wrong = Y.copy()  # a start three times steeper than critical crosses det A = 0
-    wrong[1:40, 1] -= 0.3 * (x[1:40] ** 2) * 40
-    assert bvp._pieces(model, x, wrong, b0, k, s_a, sys_) is None
 
 
 def test_only_the_pairs_it_can_solve():
