@@ -1,5 +1,5 @@
 """Beyond the paper: IFE radial stress fields in milliseconds, by collocation.
-=========================================================================
+===========================================================================
 
 The IFE free surface is a characteristic, so the radial stress field cannot be integrated
 in from it; raypile used to shoot for it from the centreline (some 40 bisected

@@ -17,6 +17,9 @@ def test_gallery_is_there():
         assert doc.startswith('"""') and len(doc.splitlines()[0]) > 15
         head = doc.split('"""')[1]
         assert "Fig" in head or "Beyond the paper" in head  # says what it reproduces
+        title, underline = head.splitlines()[:2]
+        # sphinx-gallery makes the first line a section title (a short underline fails -W)
+        assert set(underline) == {"="} and len(underline) >= len(title), s.name
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.stem for s in SCRIPTS])
