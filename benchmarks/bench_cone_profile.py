@@ -66,36 +66,38 @@ def main():
     for _ in range(100):
         rp.cone_profile(rp.FPA(m), "D1", S)
     print(f"cached FPA + D1 call: {1e3 * (time.perf_counter() - t) / 100:.2f} ms")
-    # IFE by collocation (raypile.bvp) over the angles, plane and cone: cold time and the
+    # IFE by collocation (raypile.bvp) over the angles, plane and cones: cold time and the
     # weight error (1/2 and 1/6), by adaptive quadrature of the dense solution
-    print(
-        f"\n{'IFE, cold':17s} {'plane ms':>9s} {'weight err':>11s} {'cone ms':>9s} {'w. err':>9s}"
-    )
+    print(f"\nIFE, cold: ms / weight error ({'plane':>17s} {'D1':>17s} {'D2':>17s} {'D3':>17s})")
     for phi in (10, 20, 33, 45, 60, 80):
         ife = rp.IFE(rp.Material(phi))
         row = []
-        for kappa in (0.0, 1.0):
+        for kappa, sec in ((0.0, None), (1.0, "D1"), (1.0, "D2"), (1.0, "D3")):
             best = np.inf
             for _ in range(3):
                 profile._CACHE.clear()
                 t = time.perf_counter()
-                if kappa:
-                    rp.cone_profile(ife, "D1", S, warn=False)
-                else:
-                    rp.normal_profile(ife, S)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", rp.FallbackWarning)
+                    prof = (
+                        rp.cone_profile(ife, sec, S, warn=False)
+                        if kappa
+                        else rp.normal_profile(ife, S)
+                    )
                 best = min(best, time.perf_counter() - t)
-            pieces, _, _ = profile.ode_solution(
-                ife, kappa, as_secondary("D1", ife) if kappa else None
-            )
+            if "march" in getattr(prof, "label", ""):
+                row.append(f"{1e3 * best:6.0f} (march)     ")
+                continue
+            s_ = as_secondary(sec, ife) if kappa else None
+            pieces, S0, _ = profile.ode_solution(ife, kappa, s_)
 
-            def f(s, kappa=kappa, pieces=pieces):
-                return s**kappa * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
+            def f(x, kappa=kappa, pieces=pieces):
+                return x**kappa * profile.evaluate_pieces(pieces, np.array([x]))[0][0]
 
-            w = quad(f, 0.0, 1.0, limit=400, epsabs=1e-14)[0] - (1 / 6 if kappa else 1 / 2)
-            row += [1e3 * best, w]
-        print(
-            f"phi = {phi:4.0f} deg{'':5s} {row[0]:9.1f} {row[1]:11.1e} {row[2]:9.1f} {row[3]:9.1e}"
-        )
+            pts = [S0] if S0 else None
+            w = quad(f, 0.0, 1.0, points=pts, limit=400, epsabs=1e-14)[0]
+            row.append(f"{1e3 * best:6.1f} {w - (1 / 6 if kappa else 1 / 2):9.1e}  ")
+        print(f"phi = {phi:4.0f} deg          " + " ".join(row))
 
 
 if __name__ == "__main__":

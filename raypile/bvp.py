@@ -35,13 +35,15 @@ the surface. They are refused, and the start keeps Newton's method away from the
 every angle from 6 to 80 degrees (so the slope is presumably fixed locally, by a
 higher-order condition not derived here), and the start three quarters.
 
-**Where it applies.** The plane pile and the cone with D1 (``s_cc = s_rr``). With D2 and D3
-the O(t) solvability condition on the surface (where the first row of ``A`` vanishes),
-``(3/2) sigma^2 b1 C''(U_s) = kappa b1 (C - D)`` for ``U = U_s - sigma t^(1/2)``, forces a
-square-root layer in which ``det A`` changes sign: their stress field crosses a
-characteristic through the apex (the direct march shows ``det A`` changing sign at
-``S = 0.711`` for D2 and 0.679 for D3 at 33 degrees), which a single smooth collocation
-cannot represent.
+**Where it applies.** The plane pile and the cone with D1 (``s_cc = s_rr``), as above.
+With D2 and D3 the O(t) solvability condition on the surface (where the first row of ``A``
+vanishes), ``(3/2) sigma^2 b1 C''(U_s) = kappa b1 (C - D)`` for ``U = U_s - sigma
+t^(1/2)``, has ``sigma^2 > 0``: ``U`` leaves its surface value like a square root, the
+solution regular at the surface is unique, and ``det A < 0`` next to the surface. It
+changes sign at a characteristic through the apex, ``S*`` (0.710 for D2 and 0.679 for D3
+at 33 degrees), as in the OSL cone; :func:`_two_region` integrates the outer solution in
+to ``S*`` and collocates the inner one, matched there (about 20 ms). The direct march
+converges to it at second order.
 
 The result is refused (``None``: the caller then falls back to the shooter) unless Newton
 converged, the solution stays on the closure's branch (``psi < 45 + phi/2`` degrees),
@@ -72,7 +74,14 @@ def applies(closure, kappa, secondary) -> bool:
 
     if type(closure) is not IFE:
         return False
-    return kappa == 0.0 or (kappa == 1.0 and type(secondary) is D1)
+    return kappa == 0.0 or (kappa == 1.0 and (type(secondary) is D1 or _two_region_pair(secondary)))
+
+
+def _two_region_pair(secondary) -> bool:
+    """IFE + D2 or D3: a characteristic through the apex (:func:`_two_region`)."""
+    from .secondary import D2, D3
+
+    return type(secondary) in (D2, D3)
 
 
 class _Model:
@@ -84,58 +93,89 @@ class _Model:
     ``(Z, W, R) = (s_zz, s_zr, s_rr)/t`` the two equations of :class:`raypile.profile._RSF`
     read, using ``S + t = 1``::
 
-        E1 = W - R/c + x/2 (S W_x - R_x/c)
+        E1 = W - R/c + x/2 (S W_x - R_x/c) + kappa t (R - s_cc/t)/(c S)
         E2 = Z - W/c + kappa t W/(c S) + x/2 (S Z_x - W_x/c) - 1
 
-    (the hoop source of E1, ``kappa t (R - s_cc/t)/(c S)``, vanishes with D1).
+    (the hoop source of E1 vanishes with D1).
     """
 
-    def __init__(self, closure, kappa):
+    def __init__(self, closure, kappa, secondary=None):
+        from .secondary import D2, D3
+
         m = closure.material
         self.s, self.c = m.sin_phi, m.c
         self.kappa = float(kappa)
         self.psi_star = 0.25 * math.pi + 0.5 * m.phi  # the largest U: the branch's edge
+        self.kind = "D1"  # s_cc = s_rr: no hoop source (also the plane pile)
+        if self.kappa and type(secondary) is D2:
+            self.kind = "D2"  # s_cc = the minor principal stress, t P (1 - s)
+        elif self.kappa and type(secondary) is D3:
+            self.kind = "D3"  # s_cc = eta3 s_zz + mu3 s_zr
+            self.eta3 = float(closure.C(0.0))
+            self.mu3 = float(secondary.mu_tilde)
+
+    def hoop(self, ks, P, fields):
+        """The hoop source ``H = kappa t (R - s_cc/t)/(c S)`` of E1 and its derivatives by
+        ``P`` and ``psi`` (``ks = kappa t/(c S)``; ``fields`` from :meth:`fields`)."""
+        (Z, W, R), dP, dpsi, (c2, s2) = fields
+        if self.kind == "D1":
+            zero = 0.0 * P
+            return zero, zero, zero
+        s = self.s
+        if self.kind == "D2":  # R - P (1 - s)
+            return ks * P * s * (1.0 - c2), ks * s * (1.0 - c2), ks * P * s * 2.0 * s2
+        e3, m3 = self.eta3, self.mu3
+        return (
+            ks * (R - e3 * Z - m3 * W),
+            ks * (dP[2] - e3 * dP[0] - m3 * dP[1]),
+            ks * (dpsi[2] - e3 * dpsi[0] - m3 * dpsi[1]),
+        )
 
     def fields(self, P, psi):
         """``(Z, W, R)`` and their derivatives by ``P`` and ``psi``."""
         s = self.s
         c2, s2 = np.cos(2.0 * psi), np.sin(2.0 * psi)
-        Z, W, R = P * (1.0 + s * c2), P * s * s2, P * (1.0 - s * c2)
-        dP = (1.0 + s * c2, s * s2, 1.0 - s * c2)
-        dpsi = (-2.0 * s * P * s2, 2.0 * s * P * c2, 2.0 * s * P * s2)
+        sc, ss = s * c2, s * s2
+        Z, W, R = P * (1.0 + sc), P * ss, P * (1.0 - sc)
+        dP = (1.0 + sc, ss, 1.0 - sc)
+        dpsi = (-2.0 * P * ss, 2.0 * P * sc, 2.0 * P * ss)
         return (Z, W, R), dP, dpsi, (c2, s2)
 
     def __call__(self, x, P, psi, Px, psix):
         """``(E, dE/d(P, psi), dE/d(P_x, psi_x))``: ``(2, n)``, ``(2, 2, n)``, ``(2, 2, n)``."""
         s, c, k = self.s, self.c, self.kappa
+        ic = 1.0 / c
         S = 1.0 - x * x
-        t = x * x
-        (Z, W, R), dP, dpsi, (c2, s2) = self.fields(P, psi)
+        fields = self.fields(P, psi)
+        (Z, W, R), dP, dpsi, (c2, s2) = fields
         # x-derivatives and their derivatives by P and psi
         Zx, Wx, Rx = (dP[i] * Px + dpsi[i] * psix for i in range(3))
-        Zx_P, Zx_psi = -2 * s * s2 * psix, -2 * s * s2 * Px - 4 * s * P * c2 * psix
-        Wx_P, Wx_psi = 2 * s * c2 * psix, 2 * s * c2 * Px - 4 * s * P * s2 * psix
-        Rx_P, Rx_psi = 2 * s * s2 * psix, 2 * s * s2 * Px + 4 * s * P * c2 * psix
+        ss_psix, sc_psix = s * s2 * psix, s * c2 * psix
+        Zx_P, Zx_psi = -2 * ss_psix, -2 * s * s2 * Px - 4 * P * sc_psix
+        Wx_P, Wx_psi = 2 * sc_psix, 2 * s * c2 * Px - 4 * P * ss_psix
+        Rx_P, Rx_psi = 2 * ss_psix, 2 * s * s2 * Px + 4 * P * sc_psix
         h = 0.5 * x
-        ks = k * t / (c * S) if k else 0.0 * x
-        E1 = W - R / c + h * (S * Wx - Rx / c)
-        E2 = Z - W / c + ks * W + h * (S * Zx - Wx / c) - 1.0
+        ks = k * x * x * ic / S if k else 0.0 * x
+        H, H_P, H_psi = self.hoop(ks, P, fields)
+        hS = h * S
+        E1 = W - R * ic + hS * Wx - h * ic * Rx + H
+        E2 = Z - W * ic + ks * W + hS * Zx - h * ic * Wx - 1.0
         J = np.array(
             [
                 [
-                    dP[1] - dP[2] / c + h * (S * Wx_P - Rx_P / c),
-                    dpsi[1] - dpsi[2] / c + h * (S * Wx_psi - Rx_psi / c),
+                    dP[1] - dP[2] * ic + hS * Wx_P - h * ic * Rx_P + H_P,
+                    dpsi[1] - dpsi[2] * ic + hS * Wx_psi - h * ic * Rx_psi + H_psi,
                 ],
                 [
-                    dP[0] - dP[1] / c + ks * dP[1] + h * (S * Zx_P - Wx_P / c),
-                    dpsi[0] - dpsi[1] / c + ks * dpsi[1] + h * (S * Zx_psi - Wx_psi / c),
+                    dP[0] - dP[1] * ic + ks * dP[1] + hS * Zx_P - h * ic * Wx_P,
+                    dpsi[0] - dpsi[1] * ic + ks * dpsi[1] + hS * Zx_psi - h * ic * Wx_psi,
                 ],
             ]
         )
         Jd = np.array(
             [
-                [h * (S * dP[1] - dP[2] / c), h * (S * dpsi[1] - dpsi[2] / c)],
-                [h * (S * dP[0] - dP[1] / c), h * (S * dpsi[0] - dpsi[1] / c)],
+                [hS * dP[1] - h * ic * dP[2], hS * dpsi[1] - h * ic * dpsi[2]],
+                [hS * dP[0] - h * ic * dP[1], hS * dpsi[0] - h * ic * dpsi[1]],
             ]
         )
         return np.array([E1, E2]), J, Jd
@@ -179,6 +219,8 @@ def ife_solution(closure, kappa, secondary=None, *, n=320):
     continuation runs from 30 degrees."""
     if not applies(closure, kappa, secondary):
         return None
+    if kappa == 1.0 and _two_region_pair(secondary):
+        return _two_region(closure, secondary, n)
     phi = closure.material.phi_deg
     k = float(kappa)
     out = _solve(closure, k, secondary, n) if phi >= 20.0 else None
@@ -187,6 +229,220 @@ def ife_solution(closure, kappa, secondary=None, *, n=320):
     if out is None:
         return None
     return _pieces(*out[2])
+
+
+def _two_region(closure, secondary, n):
+    """IFE + D2 or D3 cone: ``(pieces, S*, b0)`` or ``None``.
+
+    Expanding the equations at the surface gives ``psi = psi_s + psi1 x + ...`` with
+    ``psi1 = -sigma dpsi/dU`` and ``(3/2) sigma^2 b1 C''(U_s) = b1 (C - D)`` (the module
+    docstring): every further coefficient follows from the previous ones (the double root
+    of E1 makes ``psi_n`` enter at order ``n + 1`` through ``psi1 psi_n``), so the solution
+    regular at the surface is unique, like the OSL cone's outer solution. It is integrated
+    in from ``x = 1e-4`` (its series) as an initial-value problem in ``x`` (DOP853) until
+    ``det A = 0``: a characteristic through the apex at ``S*``, which it reaches with a
+    finite derivative. The inner solution, from the axis out to ``S*``, is the collocation
+    of :func:`_system` with ``(P, psi)`` continuous at ``S*`` (``s_zz`` and ``s_zr``), and
+    ``b0`` its unknown. (The other sign of ``psi1`` meets ``det A = 0`` from the other side
+    near ``S = 0.38`` at 33 degrees and cannot be continued.)
+    """
+    from scipy.integrate import odeint
+
+    from .profile import _RSF, _surface
+
+    m = closure.material
+    c, s = m.c, m.sin_phi
+    model = _Model(closure, 1.0, secondary)
+    a1, b1, d1 = _surface(m)
+    u_s = d1 / b1
+    P_s, psi_s = 0.5 * (a1 + b1), 0.5 * math.atan2(2.0 * d1, b1 - a1)
+    h = 1e-6
+    cpp = (float(closure.dC(u_s + h)) - float(closure.dC(u_s - h))) / (2.0 * h)
+    sigma2 = 2.0 * (float(closure.C(u_s)) - float(secondary.D(u_s, closure))) / (3.0 * cpp)
+    if not sigma2 > 0.0:
+        return None
+    dpsi_du = (_psi_of_u(u_s + h, s) - _psi_of_u(u_s - h, s)) / (2.0 * h)
+    psi1 = -math.sqrt(sigma2) * dpsi_du
+    c2, s2 = math.cos(2.0 * psi_s), math.sin(2.0 * psi_s)
+    P1 = psi1 * 2.0 * s * P_s * (s2 + c2 / c) / ((1.0 + s * c2) - s * s2 / c)  # Z_x = W_x/c
+    kind, eta3, mu3 = model.kind, getattr(model, "eta3", 0.0), getattr(model, "mu3", 0.0)
+
+    ic, d2 = 1.0 / c, kind == "D2"
+
+    def rhs(x, y, cos=math.cos, sin=math.sin):
+        # E(x, Y, Y_x) = E0 + Jd Y_x of _Model, solved for Y_x (the hx = x/2 factored out)
+        P, psi = y
+        S, hx = 1.0 - x * x, 0.5 * x
+        sc, ss = s * cos(2.0 * psi), s * sin(2.0 * psi)
+        ks = x * x * ic / S
+        H = ks * P * (s - sc) if d2 else ks * P * (1.0 - sc - eta3 * (1.0 + sc) - mu3 * ss)
+        e1_ = P * (ss - (1.0 - sc) * ic) + H
+        e2_ = P * (1.0 + sc - ss * ic + ks * ss) - 1.0
+        j11, j12 = S * ss - (1.0 - sc) * ic, 2.0 * P * (S * sc - ss * ic)
+        j21, j22 = S * (1.0 + sc) - ss * ic, -2.0 * P * (S * ss + sc * ic)
+        d = hx * (j11 * j22 - j12 * j21)
+        return [-(e1_ * j22 - j12 * e2_) / d, -(j11 * e2_ - j21 * e1_) / d]
+
+    def det_a(x, P, psi):
+        return model.det(np.asarray(x, dtype=float), np.asarray(P), np.asarray(psi))
+
+    def rhs_t(y, x):
+        return rhs(x, y)
+
+    # LSODA on a grid (geometric from the surface series, then even) until det A changes
+    # sign; then once more from the last node before it to the root of det A there
+    x0 = 1e-4
+    grid = np.unique(np.concatenate([np.geomspace(x0, 0.05, 40), np.linspace(0.05, 0.999, 250)]))
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        try:
+            # in chunks, stopping at the first that crosses det A = 0 (past the
+            # characteristic LSODA would labour through a singular stretch for nothing)
+            Yo = np.array([[P_s + P1 * x0, psi_s + psi1 * x0]])
+            for lo in range(0, grid.size - 1, 20):
+                part = grid[lo : lo + 21]
+                Yp = odeint(rhs_t, Yo[-1], part, rtol=1e-10, atol=1e-12)
+                Yo = np.vstack([Yo, Yp[1:]])
+                d = det_a(grid[: Yo.shape[0]], Yo[:, 0], Yo[:, 1])
+                cross = np.nonzero(~(d < 0))[0]
+                if cross.size:
+                    break
+            if not cross.size or cross[0] < 2:
+                return None
+            j = cross[0] - 1  # the last node with det A < 0
+            xa, xb = grid[j], grid[j + 1]
+            ya = Yo[j]
+
+            def state(xe):
+                return odeint(rhs_t, ya, [xa, xe], rtol=1e-10, atol=1e-12)[-1]
+
+            # det A along the trajectory by a secant from the last node (where it is
+            # negative) and the cubic through it and its slope; bracketed by xb
+            def det_slope(xe, y):
+                g = 1e-7
+                dy = np.asarray(rhs(xe, y))
+                return (float(det_a(xe + g, *(y + g * dy))) - float(det_a(xe, *y))) / g
+
+            da = float(det_a(xa, *ya))
+            x_star = min(xa - da / det_slope(xa, ya), xb)
+            y_star = state(x_star)
+            x_prev, d_prev = xa, da
+            for _ in range(30):
+                d_cur = float(det_a(x_star, *y_star))
+                if d_cur == 0.0 or d_cur == d_prev:
+                    break
+                x_new = x_star - d_cur * (x_star - x_prev) / (d_cur - d_prev)
+                x_prev, d_prev = x_star, d_cur
+                x_star = min(max(x_new, xa), xb)
+                y_star = state(x_star)
+                if abs(x_star - x_prev) < 1e-11:  # det A is at its rounding floor here
+                    break
+            else:
+                return None
+        except (ValueError, ZeroDivisionError, OverflowError):
+            return None
+    # nodes up to x*, clustered towards it; there the slope is a 0/0 (a characteristic),
+    # so it is extrapolated from the nodes just before
+    sub = x_star - (x_star - xa) * np.geomspace(1.0, 1e-4, 12)[1:]
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        ysub = odeint(rhs_t, ya, np.concatenate([[xa], sub]), rtol=1e-10, atol=1e-12)[1:]
+    xo = np.concatenate([grid[: j + 1], sub, [x_star]])
+    yo = np.vstack([Yo[: j + 1], ysub, y_star])
+    if not np.all(np.isfinite(yo)):
+        return None
+    dyo = np.array(rhs(xo[:-1], yo[:-1].T, np.cos, np.sin)).T  # the same, at every node
+    lin = dyo[-1] + (dyo[-1] - dyo[-2]) * (x_star - xo[-2]) / (xo[-2] - xo[-3])
+    dyo = np.vstack([dyo, lin])
+    outer = CubicHermiteSpline(xo, yo, dyo, axis=0)
+    P_star, psi_star = float(y_star[0]), float(y_star[1])
+    S_star = 1.0 - x_star * x_star
+    # the inner region: collocation from x* to the axis
+    sys_ = _RSF(closure, 1.0, secondary)
+    s_a = sys_.s_start
+    n_ax = n // 6
+    x_mid = math.sqrt(1.0 - min(0.05, 0.5 * S_star))
+    x = np.concatenate(
+        [
+            np.linspace(x_star, x_mid, n - n_ax),
+            np.sqrt(1.0 - np.geomspace(1.0 - x_mid**2, s_a, n_ax + 1)[1:]),
+        ]
+    )
+    t_a = 1.0 - s_a
+    e0 = np.asarray(sys_.centre(0.0), dtype=float) / t_a
+    e1 = np.asarray(sys_.centre(1.0), dtype=float) / t_a - e0
+    b0, Y = _guess(closure, 1.0, x)
+    # make the guess continuous with the outer solution at x*, fading towards the axis
+    fade = (x[-1] - x) / (x[-1] - x_star)
+    Y[:, 0] += (P_star - Y[0, 0]) * fade
+    Y[:, 1] += (psi_star - Y[0, 1]) * fade
+    Y[:, 2], Y[:, 3] = np.gradient(Y[:, 0], x), np.gradient(Y[:, 1], x)
+    res = _newton(model, x, Y, b0, e0, e1, psi_s, interface=(P_star, psi_star))
+    if res is None:
+        return None
+    Y, b0 = res
+    return _two_pieces(model, outer, xo, x, Y, b0, S_star, s_a, sys_)
+
+
+def _two_pieces(model, outer, xo, x, Y, b0, S_star, s_a, sys_):
+    """Validate the two-region solution; ``(pieces, S*, b0)`` or ``None``."""
+    f = CubicHermiteSpline(x, Y[:, :2], Y[:, 2:], axis=0)
+    x_star = x[0]
+
+    def inner_y(xs):
+        Pp = f(xs)
+        Z, W, _ = model.stresses(Pp[..., 0], Pp[..., 1])
+        return Z * xs**2, W * xs**2
+
+    def outer_y(xs):
+        xs = np.asarray(xs, dtype=float)
+        # beyond the first node (x < 1e-4) the series: (P, psi) linear in x
+        Pp = outer(np.clip(xs, 0.0, x_star), extrapolate=True)
+        Z, W, _ = model.stresses(Pp[..., 0], Pp[..., 1])
+        return Z * xs**2, W * xs**2
+
+    # the weight: int_0^1 S s_zz dS = int (1 - x^2) s_zz 2x dx = 1/6
+    def gauss(fun, nodes):
+        lo, hi = nodes[:-1], nodes[1:]
+        xg = (0.5 * (hi - lo))[:, None] * _GAUSS_X + (0.5 * (hi + lo))[:, None]
+        wg = (0.5 * (hi - lo))[:, None] * _GAUSS_W
+        return float(np.sum(wg * (1.0 - xg**2) * fun(xg.ravel())[0].reshape(xg.shape) * 2.0 * xg))
+
+    steps = np.concatenate([[0.0], xo])
+    w = gauss(inner_y, x) + gauss(outer_y, steps) + b0 * s_a**2 / 2.0
+    Po = outer(xo[:-1])
+    det_in = model.det(x[1:], Y[1:, 0], Y[1:, 1])
+    det_out = model.det(xo[:-1], Po[:, 0], Po[:, 1])
+    if _DEBUG:
+        print("two-region weight error", w - 1.0 / 6.0, det_in.min(), det_out.max())
+    ok = (
+        np.all(np.isfinite(Y))
+        and abs(w - 1.0 / 6.0) < 1e-9
+        and np.all(Y[:, 1] < model.psi_star * (1 - 1e-9))
+        and np.all(Po[:, 1] < model.psi_star * (1 - 1e-9))
+        and np.all(det_in > 0)
+        and np.all(det_out < 0)
+    )
+    if not ok:
+        return None
+    x_a = x[-1]
+    y_a = np.asarray(sys_.centre(b0), dtype=float)
+
+    def f_in(S):
+        S = np.asarray(S, dtype=float)
+        xs = np.sqrt(np.clip(1.0 - S, 0.0, 1.0))
+        y = np.array(inner_y(np.clip(xs, x_star, x_a)))
+        near = S < s_a
+        if np.any(near):
+            lin = np.array([b0, 0.0])[:, None] + (y_a - [b0, 0.0])[:, None] * (S / s_a)
+            y = np.where(near, lin, y)
+        return y
+
+    def f_out(S):
+        S = np.asarray(S, dtype=float)
+        return np.array(outer_y(np.sqrt(np.clip(1.0 - S, 0.0, 1.0))))
+
+    return [(0.0, S_star, f_in), (S_star, 1.0, f_out)], S_star, float(b0)
 
 
 def _continue(closure, k, secondary, n, anchor):
@@ -226,7 +482,7 @@ def _solve(closure, k, secondary, n, start=None):
     from .profile import _RSF, _surface
 
     m = closure.material
-    model = _Model(closure, k)
+    model = _Model(closure, k, secondary)
     a1, b1, d1 = _surface(m)
     sys_ = _RSF(closure, k, secondary)
     s_a = sys_.s_start
@@ -314,7 +570,7 @@ def _psi_of_u(U, s):
     return 0.5 * (np.arctan(U) + np.arcsin(np.clip(U / (s * np.sqrt(1.0 + U * U)), -1.0, 1.0)))
 
 
-def _system(model, x, e0, e1, psi_s):
+def _system(model, x, e0, e1, psi_s, interface=None):
     """``(residual, admissible)`` of the collocation equations on the nodes ``x``.
 
     Rows: 0 the surface's O(x) condition (the x-derivative of ``E2`` there,
@@ -323,6 +579,10 @@ def _system(model, x, e0, e1, psi_s):
     surface state as a double root (the surface line touches the yield locus), so its
     Jacobian vanishes there: it is replaced by ``psi = psi_s``.
     Columns: ``(P, psi, P_x, psi_x)`` of node ``i`` at ``4i``...; ``b0`` last.
+
+    With ``interface = (P*, psi*)`` the first node is instead the inner end of a
+    characteristic through the apex (``det A = 0``; :func:`_two_region`): rows 0 and 1
+    fix ``(P, psi)`` there, and only ``E2`` of the node's (singular) equations is kept.
     """
     N = x.size
     h = np.diff(x)
@@ -350,8 +610,11 @@ def _system(model, x, e0, e1, psi_s):
         F[3 : 4 * N - 2 : 4], F[4 : 4 * N - 2 : 4] = Rm
         # the surface: Z_x - W_x/c = 0 and psi = psi_s
         Px, psix = Y[0, 2], Y[0, 3]
-        F[0] = (dP0[0] - dP0[1] / c) * Px + (dpsi0[0] - dpsi0[1] / c) * psix
-        F[1] = Y[0, 1] - psi_s
+        if interface is None:
+            F[0] = (dP0[0] - dP0[1] / c) * Px + (dpsi0[0] - dpsi0[1] / c) * psix
+            F[1] = Y[0, 1] - psi_s
+        else:
+            F[0], F[1] = Y[0, 0] - interface[0], Y[0, 1] - interface[1]
         F[4 * N - 1] = Za - e0[0] - b0 * e1[0]
         F[4 * N] = Wa - e0[1] - b0 * e1[1]
         if not jac:
@@ -377,11 +640,10 @@ def _system(model, x, e0, e1, psi_s):
         g_psi = (-2 * s * s2 - 2 * s * c2 / c) * Px + (
             -4 * s * P0 * c2 + 4 * s * P0 * s2 / c
         ) * psix
-        put(
-            np.zeros(4, int),
-            np.arange(4),
-            [g_P, g_psi, dP0[0] - dP0[1] / c, dpsi0[0] - dpsi0[1] / c],
-        )
+        row0 = [g_P, g_psi, dP0[0] - dP0[1] / c, dpsi0[0] - dpsi0[1] / c]
+        if interface is not None:
+            row0 = [1.0, 0.0, 0.0, 0.0]
+        put(np.zeros(4, int), np.arange(4), row0)
         put(np.ones(4, int), np.arange(4), [0.0, 1.0, 0.0, 0.0])
         ra, ca = np.array([4 * N - 1, 4 * N]), node[-1]
         put(ra, np.array([ca, ca]), [dPa[0], dPa[1]])
@@ -396,9 +658,9 @@ def _system(model, x, e0, e1, psi_s):
     return residual, admissible
 
 
-def _newton(model, x, Y, b0, e0, e1, psi_s, iters=30):
+def _newton(model, x, Y, b0, e0, e1, psi_s, iters=30, interface=None):
     """Newton's method on the collocation equations; ``(Y, b0)`` or ``None``."""
-    residual, admissible = _system(model, x, e0, e1, psi_s)
+    residual, admissible = _system(model, x, e0, e1, psi_s, interface)
     N = x.size
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
@@ -415,17 +677,22 @@ def _newton(model, x, Y, b0, e0, e1, psi_s, iters=30):
             for _ in range(30):  # damped: keep P > 0 and reduce the residual
                 Yn = Y + lam * dx[:-1].reshape(N, 4)
                 if admissible(Yn):
-                    fn = np.linalg.norm(residual(Yn, b0 + lam * dx[-1], False)[0])
+                    # the full step's Jacobian is the next iteration's if it is taken
+                    Fn, abn = residual(Yn, b0 + lam * dx[-1], lam == 1.0)
+                    fn = np.linalg.norm(Fn)
                     if np.isfinite(fn) and fn <= (1.0 - lam / 4.0) * f0:
                         break
                 lam *= 0.5
             else:
                 return None
             Y, b0 = Yn, b0 + lam * dx[-1]
+            step = lam * float(np.max(np.abs(dx)))
             if _DEBUG:
-                print("  newton", f0, lam, float(np.max(np.abs(dx))), b0)
-            F, ab = residual(Y, b0, True)
-            f0 = np.linalg.norm(F)
+                print("  newton", f0, lam, step, b0)
+            F, ab = (Fn, abn) if abn is not None else residual(Y, b0, True)
+            f0 = fn
+            if step < 1e-9 and np.max(np.abs(F)) < 1e-9:  # at the rounding floor
+                return Y, b0
     return None
 
 

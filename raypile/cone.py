@@ -154,18 +154,18 @@ class FallbackWarning(UserWarning):
 
     Examples
     --------
-    IFE + D2 has no radial stress field the RSF shooter can reach, so
+    OSL with eta = 0.35 and D2 has no radial stress field the RSF solvers reach, so
     ``method='auto'`` marches instead, and says so:
 
     >>> import warnings
     >>> import numpy as np
     >>> import raypile as rp
-    >>> ife = rp.IFE(rp.Material(30))
+    >>> osl = rp.OSL(rp.Material(30), eta=0.35)
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
-    ...     prof = rp.cone_profile(ife, "D2", np.linspace(0, 1, 5), nr=32)
+    ...     prof = rp.cone_profile(osl, "D2", np.linspace(0, 1, 5), nr=32)
     >>> [w.category.__name__ for w in caught], prof.label
-    (['FallbackWarning'], 'IFE + D2 (finite-volume march)')
+    (['FallbackWarning'], 'OSL + D2 (finite-volume march)')
     >>> issubclass(rp.FallbackWarning, UserWarning)
     True
     """
@@ -174,14 +174,17 @@ class FallbackWarning(UserWarning):
 def rsf_expected(primary, sec) -> bool:
     """Whether the RSF solvers are expected to solve the cone of ``primary`` + ``sec``.
 
-    IFE + D2 and IFE + D3 are not: their stress field crosses a characteristic through the
-    apex (``det A`` changes sign at ``S = 0.711`` and 0.679 at 33 deg in the direct march;
-    on the surface ``U`` departs from its IFS value like ``t^(1/2)``, see
-    :mod:`raypile.bvp`), where it kinks; neither the collocation nor the centre shooter
-    represents that. For them ``method='auto'`` goes straight to the march instead of
-    spending ~10 s failing.
+    Every built-in pair is: IFE + D2 and IFE + D3, whose stress field crosses a
+    characteristic through the apex (at ``S* = 0.710`` and 0.679 for 33 deg), by the two
+    regions of :func:`raypile.bvp._two_region`. IFE with a user's secondary is not (the
+    centre shooter has no way past such a characteristic), so ``method='auto'`` goes
+    straight to the march instead of spending ~10 s failing.
     """
-    return not (primary.name == "IFE" and sec.name != "D1")
+    from . import bvp
+
+    if primary.name != "IFE" or sec.name == "D1":
+        return True
+    return bvp.applies(primary, 1.0, sec)
 
 
 def cone_profile(
@@ -213,8 +216,8 @@ def cone_profile(
         ``'rsf'``: the RSF ODE (accurate to ~1e-9). ``'march'``: the direct axisymmetric
         finite-volume march :func:`~raypile.march.march_cone` with ``nr`` cells (second
         order: about 2e-5 on 400 cells). ``'auto'``: RSF, falling back to the march with a
-        :class:`FallbackWarning` for the pairs the RSF shooter cannot solve (IFE + D2 and
-        IFE + D3 go to the march directly, see :func:`rsf_expected`).
+        :class:`FallbackWarning` for the pairs the RSF solvers cannot solve (IFE with a
+        secondary of your own goes to the march directly, see :func:`rsf_expected`).
     nr : int
         Cells across the base for the march.
 
@@ -244,9 +247,9 @@ def cone_profile(
     if method == "auto" and not rsf_expected(primary, sec):
         warnings.warn(
             f"{primary.name} + {sec!r} has no radial stress field the RSF shooter can reach "
-            "(its shot from the axis ends at an interior singular point, a characteristic "
-            f"through the apex); using the direct axisymmetric march ({nr} cells, about "
-            "2e-5 from the converged profile). method='rsf' tries the shooter anyway.",
+            "(a characteristic through the apex, which it cannot pass); using the direct "
+            f"axisymmetric march ({nr} cells, about 2e-5 from the converged profile). "
+            "method='rsf' tries the shooter anyway.",
             FallbackWarning,
             stacklevel=2,
         )

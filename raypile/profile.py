@@ -392,8 +392,16 @@ def ode_solution(closure, kappa=0.0, secondary=None):
         if len(_CACHE) > 64:
             _CACHE.clear()
         sol = _osl_cone(closure, secondary) if kappa == 1.0 else None
-        if sol is None:  # IFE (plane, cone with D1): collocation, about 10 ms
+        if sol is None:  # IFE: collocation (plane, D1) or two regions (D2, D3), 10-20 ms
             sol = bvp.ife_solution(closure, kappa, secondary)
+        if sol is None and bvp.applies(closure, kappa, secondary) and kappa == 1.0:
+            if bvp._two_region_pair(secondary):  # the shooter cannot pass S* either
+                raise ConvergenceError(
+                    f"the two-region RSF solution of IFE + {secondary!r} (phi = "
+                    f"{closure.material.phi_deg:g} deg) was not found (its inner collocation "
+                    "did not converge); rp.march_cone solves the cone's stress equations "
+                    "directly."
+                )
         if sol is None:
             sol = _ode_solution_uncached(_RSF(closure, kappa, secondary))
         _CACHE[key] = sol

@@ -201,16 +201,29 @@ def test_comparison_models():
 
 
 @pytest.mark.parametrize("sec", ["D2", "D3"])
-def test_ife_pairs_fall_back_to_the_direct_solver(sec):
+def test_ife_pairs_fall_back_to_the_direct_solver(sec, monkeypatch):
+    """IFE + D2 and D3 are solved by the RSF ODE in two regions (raypile.bvp); where
+    that fails, method='rsf' says so at once and 'auto' marches, with a warning."""
+    from raypile import bvp, profile
+
     cl = closure("IFE")
+    profile._CACHE.clear()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no fallback
+        p = rp.cone_profile(cl, sec, S)
+    assert p.label == f"IFE + {rp.cone.as_secondary(sec, cl)!r}" and p.S0 is not None
+    assert_allclose(p.upsilon[:-1], 1.0, atol=1e-9)  # IFE: at yield everywhere
+    assert p.szz[0] >= p.szz.max() - 1e-12  # no dip
+    profile._CACHE.clear()
+    monkeypatch.setattr(bvp, "_two_region", lambda *a, **k: None)
     with pytest.raises(rp.ConvergenceError, match="march_cone"):
         rp.cone_profile(cl, sec, S, method="rsf")
     with pytest.warns(rp.FallbackWarning):
-        p = rp.cone_profile(cl, sec, S, nr=200)
-    assert "finite-volume" in p.label
-    assert_allclose(np.trapezoid(2 * S * p.szz, S), 1 / 3, rtol=2e-3)
-    assert_allclose(p.upsilon[:-1], 1.0, atol=1e-6)  # IFE: at yield everywhere
-    assert p.szz[0] >= 0.99 * p.szz.max()  # no dip (within the accuracy of the march)
+        m = rp.cone_profile(cl, sec, S, nr=200)
+    profile._CACHE.clear()
+    assert "finite-volume" in m.label
+    assert_allclose(np.trapezoid(2 * S * m.szz, S), 1 / 3, rtol=2e-3)
+    assert np.mean(np.abs(m.szz - p.szz)) < 2e-4
 
 
 def test_march_method_agrees_with_rsf():

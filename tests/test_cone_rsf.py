@@ -2,10 +2,9 @@
 
 What is tested here is the behaviour as it stands: IFE + D1 is solved by the RSF ODE (by
 collocation, raypile.bvp; tests/test_ife_bvp.py compares it with the centre shooter it
-replaced); IFE + D2 and IFE + D3 have no smooth radial stress field (a characteristic
-through the apex) and fall back to the direct march with a FallbackWarning. That fallback
-is already tested in tests/test_cone.py (test_ife_pairs_fall_back_to_the_direct_solver);
-repeating it here costs ~40 s (the failing shooter runs to its end), so it is not repeated.
+replaced); IFE + D2 and IFE + D3 in two regions joined at a characteristic through the
+apex (tests/test_ife_bvp.py), with the direct march as their fallback
+(tests/test_cone.py, test_ife_pairs_fall_back_to_the_direct_solver).
 """
 
 import warnings

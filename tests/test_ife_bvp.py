@@ -143,8 +143,87 @@ def test_only_the_pairs_it_can_solve():
     m = rp.Material(33.0)
     assert bvp.applies(rp.IFE(m), 0.0, None)
     assert bvp.applies(rp.IFE(m), 1.0, rp.D1())
-    assert not bvp.applies(rp.IFE(m), 1.0, rp.D2())  # a characteristic through the apex
-    assert not bvp.applies(rp.IFE(m), 1.0, rp.D3(0.0))
+    assert bvp.applies(rp.IFE(m), 1.0, rp.D2())  # two regions
+    assert bvp.applies(rp.IFE(m), 1.0, rp.D3(0.0))
     assert not bvp.applies(rp.FPA(m), 0.0, None)
     assert bvp.ife_solution(rp.FPA(m), 0.0) is None
     assert math.isfinite(bvp._Model(rp.IFE(m), 1.0).psi_star)
+
+
+# ------------------------------------------------- IFE + D2 and D3: two regions
+def _two(phi, sec, mu_tilde=None):
+    ife = rp.IFE(rp.Material(phi))
+    s = as_secondary(sec if mu_tilde is None else rp.D3(mu_tilde), ife)
+    return ife, s, bvp.ife_solution(ife, 1.0, s)
+
+
+@pytest.mark.parametrize("sec", ["D2", "D3"])
+def test_two_regions_are_what_the_march_converges_to(sec):
+    """The direct march (no RSF ODE) converges at second order to the two-region solution
+    (measured at 33 degrees for D3: 7.9e-6, 2.0e-6, 5.3e-7, 1.4e-7 on 200-1600 cells), and
+    its characteristic through the apex is where the march's own det A changes sign."""
+    ife, s, (pieces, S_star, b0) = _two(33.0, sec)
+    errs = []
+    for nr in (100, 200):
+        res = rp.march_cone(ife, sec, nr=nr)
+        r = res.r / ife.material.c
+        inside = r < 0.98
+        errs.append(np.mean(np.abs(res.szz - profile.evaluate_pieces(pieces, r)[0])[inside]))
+    assert errs[1] < 1e-5
+    assert errs[1] < errs[0] / 3.0
+    res = rp.march_cone(ife, sec, nr=200)
+    r = res.r / ife.material.c
+    sys_ = profile._RSF(ife, 1.0, s)
+    inside = r < 0.98
+    det = np.array(
+        [sys_.det(a, [p, q]) for a, p, q in zip(r[inside], res.szz[inside], res.srz[inside])]
+    )
+    first = r[inside][np.nonzero(det < 0)[0][0]]
+    assert abs(first - S_star) < 2.0 / 200  # within a cell or two of the march's
+
+
+@settings(deadline=None, max_examples=10)
+@given(
+    phi=st.floats(12.0, 80.0),
+    sec=st.sampled_from(["D2", "D3"]),
+    mu=st.one_of(st.none(), st.floats(-0.5, 0.2)),
+)
+def test_two_regions_carry_the_weight_and_solve_the_ode(phi, sec, mu):
+    """Two regions joined at S*: s_zz and s_zr continuous there, det A > 0 inside and < 0
+    outside, the weight 1/6 to 1e-9, and the RSF ODE of ``profile._RSF`` satisfied on both
+    sides (central differences of the dense solution)."""
+    ife, s, out = _two(phi, sec, None if sec == "D2" else mu)
+    assert out is not None
+    pieces, S_star, b0 = out
+    assert 0.0 < S_star < 1.0
+    w = quad(
+        lambda a: a * profile.evaluate_pieces(pieces, np.array([a]))[0][0],
+        0.0,
+        1.0,
+        points=[S_star],
+        limit=400,
+        epsabs=1e-14,
+    )[0]
+    assert abs(w - 1.0 / 6.0) < 1e-9
+    lo, hi = profile.evaluate_pieces(pieces, np.array([S_star - 1e-12, S_star + 1e-12]))
+    assert abs(lo[0] - lo[1]) < 1e-9 and abs(hi[0] - hi[1]) < 1e-9
+    sys_ = profile._RSF(ife, 1.0, s)
+    h = 1e-6
+    for S in (0.3 * S_star, 0.8 * S_star, 0.5 * (S_star + 1.0), S_star + 0.9 * (1.0 - S_star)):
+        y = profile.evaluate_pieces(pieces, np.array([S - h, S, S + h]))
+        dy = (np.array([y[0][2], y[1][2]]) - np.array([y[0][0], y[1][0]])) / (2 * h)
+        a11, a12, a21, a22, r1, r2 = sys_.parts(S, [y[0][1], y[1][1]])
+        assert abs(a11 * dy[0] + a12 * dy[1] - r1) < 1e-5
+        assert abs(a21 * dy[0] + a22 * dy[1] - r2) < 1e-5
+        det = sys_.det(S, [y[0][1], y[1][1]])
+        assert (det > 0) == (S < S_star)
+
+
+def test_two_regions_refused_below_12_degrees_for_d2_fall_back_to_the_march():
+    """Below about 11 degrees the inner collocation of IFE + D2 does not converge from its
+    start; the cone is then marched, with a FallbackWarning (never a wrong profile)."""
+    ife, s, out = _two(8.0, "D2")
+    assert out is None
+    with pytest.warns(rp.FallbackWarning):
+        prof = rp.cone_profile(ife, "D2", np.linspace(0.0, 1.0, 11), nr=64)
+    assert "finite-volume" in prof.label
