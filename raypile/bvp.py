@@ -42,8 +42,10 @@ t^(1/2)``, has ``sigma^2 > 0``: ``U`` leaves its surface value like a square roo
 solution regular at the surface is unique, and ``det A < 0`` next to the surface. It
 changes sign at a characteristic through the apex, ``S*`` (0.710 for D2 and 0.679 for D3
 at 33 degrees), as in the OSL cone; :func:`_two_region` integrates the outer solution in
-to ``S*`` and collocates the inner one, matched there (about 20 ms). The direct march
-converges to it at second order.
+to ``S*`` and collocates the inner one, matched there (about 20 ms; below 20 degrees the
+inner solution is continued from 20 degrees, :func:`_continue_two`). The direct march
+converges to it at second order. With ``sigma^2 <= 0`` (D3 with ``mu_tilde`` so large that
+``s_cc > s_rr`` at the surface) there is no such layer and the pair is refused.
 
 The result is refused (``None``: the caller then falls back to the shooter) unless Newton
 converged, the solution stays on the closure's branch (``psi < 45 + phi/2`` degrees),
@@ -220,7 +222,10 @@ def ife_solution(closure, kappa, secondary=None, *, n=320):
     if not applies(closure, kappa, secondary):
         return None
     if kappa == 1.0 and _two_region_pair(secondary):
-        return _two_region(closure, secondary, n)
+        out = _two_region(closure, secondary, n)
+        if out is None and closure.material.phi_deg < 20.0:
+            out = _continue_two(closure, secondary, n)
+        return out
     phi = closure.material.phi_deg
     k = float(kappa)
     out = _solve(closure, k, secondary, n) if phi >= 20.0 else None
@@ -231,7 +236,7 @@ def ife_solution(closure, kappa, secondary=None, *, n=320):
     return _pieces(*out[2])
 
 
-def _two_region(closure, secondary, n):
+def _two_region(closure, secondary, n, inner=None, keep=None):
     """IFE + D2 or D3 cone: ``(pieces, S*, b0)`` or ``None``.
 
     Expanding the equations at the surface gives ``psi = psi_s + psi1 x + ...`` with
@@ -371,7 +376,15 @@ def _two_region(closure, secondary, n):
     t_a = 1.0 - s_a
     e0 = np.asarray(sys_.centre(0.0), dtype=float) / t_a
     e1 = np.asarray(sys_.centre(1.0), dtype=float) / t_a - e0
-    b0, Y = _guess(closure, 1.0, x)
+    if inner is None:
+        b0, Y = _guess(closure, 1.0, x)
+    else:  # the inner solution of a nearby angle, on the same fraction of its region
+        xp, Yp, b0 = inner
+        xi_p = (xp - xp[0]) / (xp[-1] - xp[0])
+        f = CubicHermiteSpline(xi_p, Yp[:, :2], Yp[:, 2:] * (xp[-1] - xp[0]), axis=0)
+        xi = (x - x[0]) / (x[-1] - x[0])
+        Y = np.empty((x.size, 4))
+        Y[:, :2] = f(xi)
     # make the guess continuous with the outer solution at x*, fading towards the axis
     fade = (x[-1] - x) / (x[-1] - x_star)
     Y[:, 0] += (P_star - Y[0, 0]) * fade
@@ -381,6 +394,8 @@ def _two_region(closure, secondary, n):
     if res is None:
         return None
     Y, b0 = res
+    if keep is not None:
+        keep.append((x, Y, b0))
     return _two_pieces(model, outer, xo, x, Y, b0, S_star, s_a, sys_)
 
 
@@ -443,6 +458,41 @@ def _two_pieces(model, outer, xo, x, Y, b0, S_star, s_a, sys_):
         return np.array(outer_y(np.sqrt(np.clip(1.0 - S, 0.0, 1.0))))
 
     return [(0.0, S_star, f_in), (S_star, 1.0, f_out)], S_star, float(b0)
+
+
+def _continue_two(closure, secondary, n):
+    """:func:`_two_region` below 20 degrees from the inner solution at 20 degrees,
+    continued down (steps of 2.5 degrees, halved where Newton's method fails); the outer
+    solution is unique and is solved afresh at every angle."""
+    from .closure import IFE
+    from .material import Material
+    from .secondary import D3, as_secondary
+
+    phi = closure.material.phi_deg
+
+    def pair(angle):
+        if angle == phi:
+            return closure, secondary
+        ife = IFE(Material(angle))
+        spec = D3(secondary.mu_tilde) if type(secondary) is D3 else type(secondary).__name__
+        return ife, as_secondary(spec, ife)
+
+    keep = []
+    at, step = 20.0, 2.5
+    if _two_region(*pair(at), n, keep=keep) is None:
+        return None
+    out = None
+    while at != phi:
+        nxt = max(phi, at - step)
+        trial = []
+        out = _two_region(*pair(nxt), n, inner=keep[-1], keep=trial)
+        if out is None:
+            step *= 0.5
+            if step < 0.3:
+                return None
+            continue
+        at, keep = nxt, trial
+    return out
 
 
 def _continue(closure, k, secondary, n, anchor):

@@ -219,11 +219,19 @@ def test_two_regions_carry_the_weight_and_solve_the_ode(phi, sec, mu):
         assert (det > 0) == (S < S_star)
 
 
-def test_two_regions_refused_below_12_degrees_for_d2_fall_back_to_the_march():
-    """Below about 11 degrees the inner collocation of IFE + D2 does not converge from its
-    start; the cone is then marched, with a FallbackWarning (never a wrong profile)."""
+def test_two_regions_at_small_angles_and_their_refusal():
+    """Below 20 degrees the inner solution is continued from 20 degrees (IFE + D2 at 8
+    degrees does not converge from the plain start); b0 and S* stay smooth in phi. With no
+    square-root layer (D3 with s_cc > s_rr at the surface: sigma^2 < 0) the pair is refused
+    at once and the cone is marched, with a FallbackWarning (never a wrong profile)."""
     ife, s, out = _two(8.0, "D2")
+    assert bvp._two_region(ife, s, 320) is None  # the plain start
+    assert out is not None
+    near = [_two(phi, "D2")[2] for phi in (7.5, 8.5)]
+    assert abs(out[2] - 0.5 * (near[0][2] + near[1][2])) < 1e-4  # b0 smooth in phi
+    assert abs(out[1] - 0.5 * (near[0][1] + near[1][1])) < 1e-3  # and S*
+    ife, s, out = _two(33.0, "D3", mu_tilde=0.8)
     assert out is None
     with pytest.warns(rp.FallbackWarning):
-        prof = rp.cone_profile(ife, "D2", np.linspace(0.0, 1.0, 11), nr=64)
+        prof = rp.cone_profile(ife, s, np.linspace(0.0, 1.0, 11), nr=64)
     assert "finite-volume" in prof.label
