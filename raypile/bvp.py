@@ -211,14 +211,15 @@ def _mesh(n, s_a):
 
 
 def ife_solution(closure, kappa, secondary=None, *, n=320):
-    """``(pieces, None, b0)`` of the IFE radial stress field, or ``None`` if the
-    collocation does not give a solution it can vouch for.
+    """``(pieces, S0, b0)`` of the IFE radial stress field (``S0`` the characteristic
+    through the apex, ``None`` for the plane pile and D1), or ``None`` if the solvers here
+    do not give a solution they can vouch for.
 
-    Newton's method starts from :func:`_guess`; below 20 degrees, where that start is not
-    close enough, from the solution at 20 degrees continued down to the angle (steps of
-    2.5 degrees, halved where Newton's method fails, each start mapped by
-    :func:`_rescale`). If the direct start fails at 20 degrees or above, the same
-    continuation runs from 30 degrees."""
+    IFE + D2 and D3 go to :func:`_two_region`. Otherwise Newton's method starts from
+    :func:`_guess`; below 20 degrees, where that start is not close enough, from the
+    solution at 20 degrees continued down to the angle (steps of 2.5 degrees, halved where
+    Newton's method fails, each start mapped by :func:`_rescale`). If the direct start
+    fails at 20 degrees or above, the same continuation runs from 30 degrees."""
     if not applies(closure, kappa, secondary):
         return None
     if kappa == 1.0 and _two_region_pair(secondary):
@@ -244,12 +245,14 @@ def _two_region(closure, secondary, n, inner=None, keep=None):
     docstring): every further coefficient follows from the previous ones (the double root
     of E1 makes ``psi_n`` enter at order ``n + 1`` through ``psi1 psi_n``), so the solution
     regular at the surface is unique, like the OSL cone's outer solution. It is integrated
-    in from ``x = 1e-4`` (its series) as an initial-value problem in ``x`` (DOP853) until
-    ``det A = 0``: a characteristic through the apex at ``S*``, which it reaches with a
-    finite derivative. The inner solution, from the axis out to ``S*``, is the collocation
+    in from ``x = 1e-4`` (its series) as an initial-value problem in ``x`` (LSODA, rtol
+    1e-10) until ``det A = 0``: a characteristic through the apex at ``S*``, which it
+    reaches with a finite derivative (``S*`` by a secant on ``det A``). The inner solution, from the axis out to ``S*``, is the collocation
     of :func:`_system` with ``(P, psi)`` continuous at ``S*`` (``s_zz`` and ``s_zr``), and
-    ``b0`` its unknown. (The other sign of ``psi1`` meets ``det A = 0`` from the other side
-    near ``S = 0.38`` at 33 degrees and cannot be continued.)
+    ``b0`` its unknown; ``inner`` (``(x, Y, b0)`` of a nearby angle) replaces its start,
+    and ``keep`` (a list) receives this one's. (The other sign of ``psi1`` meets
+    ``det A = 0`` from the other side near ``S = 0.38`` at 33 degrees and cannot be
+    continued.)
     """
     from scipy.integrate import odeint
 
