@@ -247,12 +247,12 @@ def _two_region(closure, secondary, n, inner=None, keep=None):
     regular at the surface is unique, like the OSL cone's outer solution. It is integrated
     in from ``x = 1e-4`` (its series) as an initial-value problem in ``x`` (LSODA, rtol
     1e-10) until ``det A = 0``: a characteristic through the apex at ``S*``, which it
-    reaches with a finite derivative (``S*`` by a secant on ``det A``). The inner solution, from the axis out to ``S*``, is the collocation
-    of :func:`_system` with ``(P, psi)`` continuous at ``S*`` (``s_zz`` and ``s_zr``), and
-    ``b0`` its unknown; ``inner`` (``(x, Y, b0)`` of a nearby angle) replaces its start,
-    and ``keep`` (a list) receives this one's. (The other sign of ``psi1`` meets
-    ``det A = 0`` from the other side near ``S = 0.38`` at 33 degrees and cannot be
-    continued.)
+    reaches with a finite derivative (``S*`` by a secant on ``det A``). The inner
+    solution, from the axis out to ``S*``, is the collocation of :func:`_system` with
+    ``(P, psi)`` continuous at ``S*`` (``s_zz`` and ``s_zr``), and ``b0`` its unknown;
+    ``inner`` (``(x, Y, b0)`` of a nearby angle) replaces its start, and ``keep`` (a list)
+    receives this one's. (The other sign of ``psi1`` meets ``det A = 0`` from the other
+    side near ``S = 0.38`` at 33 degrees and cannot be continued.)
     """
     from scipy.integrate import odeint
 
