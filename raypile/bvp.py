@@ -38,14 +38,17 @@ higher-order condition not derived here), and the start three quarters.
 **Where it applies.** The plane pile and the cone with D1 (``s_cc = s_rr``), as above.
 With D2 and D3 the O(t) solvability condition on the surface (where the first row of ``A``
 vanishes), ``(3/2) sigma^2 b1 C''(U_s) = kappa b1 (C - D)`` for ``U = U_s - sigma
-t^(1/2)``, has ``sigma^2 > 0``: ``U`` leaves its surface value like a square root, the
-solution regular at the surface is unique, and ``det A < 0`` next to the surface. It
+t^(1/2)``, has ``sigma^2 > 0`` (for D3 while ``mu_tilde < (C(U_s) - C(0))/U_s``: 1.04 at 20
+degrees, 0.70 at 33, 0.49 at 45, 0.29 at 60, 0.09 at 80): ``U`` leaves its surface value
+like a square root, the solution regular at the surface is unique, and ``det A < 0`` next
+to the surface. It
 changes sign at a characteristic through the apex, ``S*`` (0.710 for D2 and 0.679 for D3
 at 33 degrees), as in the OSL cone; :func:`_two_region` integrates the outer solution in
 to ``S*`` and collocates the inner one, matched there (about 20 ms; below 20 degrees the
 inner solution is continued from 20 degrees, :func:`_continue_two`). The direct march
-converges to it at second order. With ``sigma^2 <= 0`` (D3 with ``mu_tilde`` so large that
-``s_cc > s_rr`` at the surface) there is no such layer and the pair is refused.
+converges to it at second order, and the field is smooth across ``S*`` (no kink, unlike
+the OSL cone's). With ``sigma^2 <= 0`` (D3 with ``mu_tilde`` above that bound, so that
+``s_cc >= s_rr`` at the surface) there is no such layer and the pair is refused.
 
 The result is refused (``None``: the caller then falls back to the shooter) unless Newton
 converged, the solution stays on the closure's branch (``psi < 45 + phi/2`` degrees),
@@ -77,6 +80,25 @@ def applies(closure, kappa, secondary) -> bool:
     if type(closure) is not IFE:
         return False
     return kappa == 0.0 or (kappa == 1.0 and (type(secondary) is D1 or _two_region_pair(secondary)))
+
+
+def why_not_two_region(closure, secondary) -> str:
+    """Why :func:`_two_region` found nothing, for the error message."""
+    from .profile import _surface
+
+    _, b1, d1 = _surface(closure.material)
+    u_s = d1 / b1
+    gap = float(closure.C(u_s)) - float(secondary.D(u_s, closure))
+    if not gap > 0.0:
+        return (
+            f"s_cc >= s_rr at the surface (s_cc/s_zz - s_rr/s_zz = {-gap:.3g} there), so there "
+            "is no square-root layer and no solution regular at the surface (for D3 keep "
+            f"mu_tilde below {(float(closure.C(u_s)) - float(closure.C(0.0))) / u_s:.3g})"
+        )
+    return (
+        "the inner collocation, from the axis to the characteristic through the apex, did "
+        "not converge"
+    )
 
 
 def _two_region_pair(secondary) -> bool:
@@ -251,8 +273,9 @@ def _two_region(closure, secondary, n, inner=None, keep=None):
     solution, from the axis out to ``S*``, is the collocation of :func:`_system` with
     ``(P, psi)`` continuous at ``S*`` (``s_zz`` and ``s_zr``), and ``b0`` its unknown;
     ``inner`` (``(x, Y, b0)`` of a nearby angle) replaces its start, and ``keep`` (a list)
-    receives this one's. (The other sign of ``psi1`` meets ``det A = 0`` from the other
-    side near ``S = 0.38`` at 33 degrees and cannot be continued.)
+    receives this one's. (The other sign of ``psi1`` is no solution: at 33 degrees it meets
+    ``det A = 0`` from the other side near ``S = 0.38`` and cannot be continued; at 60
+    degrees with D3(-0.5) it blows up at the axis.)
     """
     from scipy.integrate import odeint
 

@@ -77,7 +77,8 @@ class ConeProfile:
     psi : ndarray
         Angle of the major principal axis to the vertical (degrees).
     S0 : float or None
-        Kink (characteristic through the apex).
+        The characteristic through the apex, if any (a kink for OSL primaries; IFE + D2
+        and D3 cross it smoothly).
     b0 : float
         ``s_zz(0)``.
     yield_ranges : tuple of (S_lo, S_hi)

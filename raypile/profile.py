@@ -57,7 +57,8 @@ class Profile:
     psi : ndarray
         Angle of the major principal axis to the vertical, degrees.
     S0 : float or None
-        The kink (characteristic through the apex), if any.
+        The characteristic through the apex, if the solution has one (a kink for OSL,
+        BCC and FPA; IFE + D2 and D3 cones cross it smoothly).
     b0 : float
         ``s_zz(0)``.
 
@@ -398,9 +399,9 @@ def ode_solution(closure, kappa=0.0, secondary=None):
             if bvp._two_region_pair(secondary):  # the shooter cannot pass S* either
                 raise ConvergenceError(
                     f"the two-region RSF solution of IFE + {secondary!r} (phi = "
-                    f"{closure.material.phi_deg:g} deg) was not found (its inner collocation "
-                    "did not converge); rp.march_cone solves the cone's stress equations "
-                    "directly."
+                    f"{closure.material.phi_deg:g} deg) was not found: "
+                    f"{bvp.why_not_two_region(closure, secondary)}; rp.march_cone solves the "
+                    "cone's stress equations directly."
                 )
         if sol is None:
             sol = _ode_solution_uncached(_RSF(closure, kappa, secondary))

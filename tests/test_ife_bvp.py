@@ -232,6 +232,8 @@ def test_two_regions_at_small_angles_and_their_refusal():
     assert abs(out[1] - 0.5 * (near[0][1] + near[1][1])) < 1e-3  # and S*
     ife, s, out = _two(33.0, "D3", mu_tilde=0.8)
     assert out is None
+    with pytest.raises(rp.ConvergenceError, match=r"s_cc >= s_rr .* below 0\.703"):
+        rp.cone_profile(ife, s, [0.0], method="rsf")
     with pytest.warns(rp.FallbackWarning):
         prof = rp.cone_profile(ife, s, np.linspace(0.0, 1.0, 11), nr=64)
     assert "finite-volume" in prof.label
