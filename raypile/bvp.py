@@ -220,15 +220,15 @@ class _Model:
         return (C - U * Cp) / c**2 + S * (Cp / c - S)
 
 
-def _mesh(n, s_a):
-    """Nodes in ``x = (1 - S)^(1/2)`` from the surface (0) to the axis: even in ``x``,
-    then geometric in ``S`` towards the axis (cone: the ODE's ``1/S`` terms)."""
+def _mesh(n, s_a, x_start=0.0, S_mid=0.05):
+    """Nodes in ``x = (1 - S)^(1/2)`` from ``x_start`` (the surface, or the inner end of a
+    characteristic) to the axis: even in ``x`` down to ``S_mid``, then geometric in ``S``
+    towards the axis (cone: the ODE's ``1/S`` terms)."""
     if s_a == 0.0:
-        return np.linspace(0.0, 1.0, n)
+        return np.linspace(x_start, 1.0, n)
     n_ax = n // 6
-    x_mid = math.sqrt(1.0 - 0.05)
-    xs = np.linspace(0.0, x_mid, n - n_ax)
-    x_ax = np.sqrt(1.0 - np.geomspace(0.05, s_a, n_ax + 1)[1:])
+    xs = np.linspace(x_start, math.sqrt(1.0 - S_mid), n - n_ax)
+    x_ax = np.sqrt(1.0 - np.geomspace(S_mid, s_a, n_ax + 1)[1:])
     return np.concatenate([xs, x_ax])
 
 
@@ -347,8 +347,9 @@ def _two_region(closure, secondary, n, inner=None, keep=None):
             def state(xe):
                 return odeint(rhs_t, ya, [xa, xe], rtol=1e-10, atol=1e-12)[-1]
 
-            # det A along the trajectory by a secant from the last node (where it is
-            # negative) and the cubic through it and its slope; bracketed by xb
+            # the root of det A along the trajectory: a Newton step from the last node
+            # (where det A < 0; its slope along the trajectory), then secant steps, kept
+            # between that node and the next
             def det_slope(xe, y):
                 g = 1e-7
                 dy = np.asarray(rhs(xe, y))
@@ -391,14 +392,7 @@ def _two_region(closure, secondary, n, inner=None, keep=None):
     # the inner region: collocation from x* to the axis
     sys_ = _RSF(closure, 1.0, secondary)
     s_a = sys_.s_start
-    n_ax = n // 6
-    x_mid = math.sqrt(1.0 - min(0.05, 0.5 * S_star))
-    x = np.concatenate(
-        [
-            np.linspace(x_star, x_mid, n - n_ax),
-            np.sqrt(1.0 - np.geomspace(1.0 - x_mid**2, s_a, n_ax + 1)[1:]),
-        ]
-    )
+    x = _mesh(n, s_a, x_star, min(0.05, 0.5 * S_star))
     t_a = 1.0 - s_a
     e0 = np.asarray(sys_.centre(0.0), dtype=float) / t_a
     e1 = np.asarray(sys_.centre(1.0), dtype=float) / t_a - e0
