@@ -28,6 +28,7 @@ from .conepile import (
     crater_repose,
 )
 from .errors import (
+    AccuracyWarning,
     AngleRangeError,
     AxisFocusingError,
     ConvergenceError,
@@ -100,6 +101,7 @@ __all__ = [
     "D3",
     "CoulombWarning",
     "FallbackWarning",
+    "AccuracyWarning",
     "load_measurements",
     "fit_profile",
     "FitResult",

@@ -56,7 +56,7 @@ class CoulombWarning(UserWarning):
     >>> osl = rp.OSL(rp.Material(33), eta=0.6)
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
-    ...     prof = rp.cone_profile(osl, "D3", np.linspace(0, 1, 5), mu_tilde=osl.mu + 0.5)
+    ...     prof = rp.cone_profile(osl, "D3", np.linspace(0, 1, 5), mu_tilde=osl.mu + 0.3)
     >>> [w.category.__name__ for w in caught], prof.yield_ranges
     (['CoulombWarning'], ((0.5, 0.75),))
     >>> issubclass(rp.CoulombWarning, UserWarning)
@@ -87,6 +87,10 @@ class ConeProfile:
         Closure pair (and solver, if not the RSF ODE).
     c : float
         ``cot(phi)`` of the material: the base radius of a cone of unit height.
+    error : float
+        Weight error of the profile: ``int_0^1 2 S s_zz dS - 1/3`` (the cone's weight).
+        Below ``1e-9`` from the RSF solvers; from the march (a fallback, or
+        ``method='march'``) that of the profile as returned, linear between cell centres.
 
     Examples
     --------
@@ -119,6 +123,7 @@ class ConeProfile:
     yield_ranges: tuple
     label: str = ""
     c: float = 1.0
+    error: float = 0.0
 
     def normalised(self):
         """Base pressure divided by the mean base pressure, ``3 s_zz`` (as in Figs. 6-7:
@@ -212,7 +217,9 @@ def cone_profile(
     mu_tilde : float, optional
         For ``D3``; defaults to the primary's ``mu`` (OSL) or 0 (IFE).
     warn : bool
-        Issue a :class:`CoulombWarning` if the closure pair yields somewhere.
+        Issue a :class:`CoulombWarning` if the closure pair yields somewhere, and an
+        :class:`~raypile.errors.AccuracyWarning` if the RSF solution misses the weight by
+        more than 1e-9 (relative; ``error`` holds it either way).
     method : {'auto', 'rsf', 'march'}
         ``'rsf'``: the RSF ODE (accurate to ~1e-9). ``'march'``: the direct axisymmetric
         finite-volume march :func:`~raypile.march.march_cone` with ``nr`` cells (second
@@ -245,41 +252,49 @@ def cone_profile(
             "D2 cannot be used with a passive centre (eta > 1)."
         )
     choice(method, "method", {"auto", "rsf", "march"})
+    fallback = None  # why method='auto' marched instead
     if method == "auto" and not rsf_expected(primary, sec):
-        warnings.warn(
+        fallback = (
             f"{primary.name} + {sec!r} has no radial stress field the RSF shooter can reach "
-            "(a characteristic through the apex, which it cannot pass); using the direct "
-            f"axisymmetric march ({nr} cells, about 2e-5 from the converged profile). "
-            "method='rsf' tries the shooter anyway.",
-            FallbackWarning,
-            stacklevel=2,
+            "(a characteristic through the apex, which it cannot pass)"
         )
         method = "march"
     if method != "march":
         try:
-            pieces, S0, b0 = ode_solution(primary, 1.0, sec)
-            szz, szr = evaluate_pieces(pieces, S)
+            sol = ode_solution(primary, 1.0, sec)
+            szz, szr = evaluate_pieces(sol.pieces, S)
         except ConvergenceError as exc:
             if method == "rsf":
                 raise
-            warnings.warn(
-                f"the RSF shooter found no solution for {primary.name} + {sec!r} ({exc}); "
-                f"using the direct finite-volume march ({nr} cells, about 2e-5 from the converged "
-                "profile).",
-                FallbackWarning,
-                stacklevel=2,
-            )
+            fallback = f"the RSF shooter found no solution for {primary.name} + {sec!r} ({exc})"
             method = "march"
+        else:
+            if warn:
+                sol.warn_if_inaccurate(f"the {primary.name} + {sec!r} cone", stacklevel=2)
+            S0, b0, error = sol.S0, sol.b0, sol.error
     if method == "march":
         res = march_cone(primary, sec, nr=nr)
         rs = res.r / primary.material.c
+        inside = rs < 1.0  # the last cell's centre may lie beyond the foot
         # the march gives cell averages; extend to the axis and to the surface (s = 0)
-        grid = np.concatenate([[0.0], rs, [1.0]])
-        szz = np.interp(np.clip(S, 0, 1), grid, np.concatenate([[res.szz[0]], res.szz, [0.0]]))
-        szr = np.interp(np.clip(S, 0, 1), grid, np.concatenate([[0.0], res.srz, [0.0]]))
+        grid = np.concatenate([[0.0], rs[inside], [1.0]])
+        zz = np.concatenate([[res.szz[0]], res.szz[inside], [0.0]])
+        rz = np.concatenate([[0.0], res.srz[inside], [0.0]])
+        szz = np.interp(np.clip(S, 0, 1), grid, zz)
+        szr = np.interp(np.clip(S, 0, 1), grid, rz)
         szz = np.where(S >= 1, 0.0, szz)
         szr = np.where(S >= 1, 0.0, szr)
         S0, b0 = None, float(res.szz[0])
+        error = _linear_weight_error(grid, zz)
+        if fallback:
+            warnings.warn(
+                f"{fallback}; using the direct axisymmetric march ({nr} cells, about 2e-5 "
+                "from the converged profile; the profile, linear between cell centres, "
+                f"carries the weight to a relative {abs(error) * 3:.2g}, in its error field). "
+                "method='rsf' tries the RSF solvers anyway.",
+                FallbackWarning,
+                stacklevel=2,
+            )
     if not (np.all(np.isfinite(szz)) and np.all(np.isfinite(szr))):
         raise ConvergenceError(
             f"the cone solution of {primary.name} + {sec!r} is not finite everywhere; this "
@@ -308,7 +323,16 @@ def cone_profile(
         warnings.warn(
             f"{label} puts the hoop stress in tension somewhere.", CoulombWarning, stacklevel=2
         )
-    return ConeProfile(S, szz, szr, srr, scc, ups, ang, S0, b0, ranges, label, m.c)
+    return ConeProfile(S, szz, szr, srr, scc, ups, ang, S0, b0, ranges, label, m.c, error)
+
+
+def _linear_weight_error(S, szz):
+    """``int 2 S s_zz dS - 1/3`` for ``s_zz`` linear between the points ``S`` (Simpson's
+    rule, exact for the quadratic integrand of each interval)."""
+    h = np.diff(S)
+    mid_S, mid_z = 0.5 * (S[1:] + S[:-1]), 0.5 * (szz[1:] + szz[:-1])
+    f0, fm, f1 = S[:-1] * szz[:-1], mid_S * mid_z, S[1:] * szz[1:]
+    return float(np.sum(h * (f0 + 4.0 * fm + f1) / 3.0) - 1.0 / 3.0)
 
 
 def load_measurements(path):

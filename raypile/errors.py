@@ -23,7 +23,12 @@ __all__ = [
     "ConvergenceError",
     "SupportedRangeError",
     "WeightBalanceError",
+    "AccuracyWarning",
 ]
+
+#: Relative accuracy to which every exact solver carries the weight; a result that misses
+#: it says so (:class:`AccuracyWarning` and its ``error`` field).
+WEIGHT_TOL = 1e-9
 
 
 class RaypileError(Exception):
@@ -368,4 +373,20 @@ class WeightBalanceError(RaypileError, ValueError, ArithmeticError):
     (1.0, True)
     >>> issubclass(rp.WeightBalanceError, (ValueError, ArithmeticError))
     True
+    """
+
+
+class AccuracyWarning(UserWarning):
+    """A result that carries the weight less accurately than ``WEIGHT_TOL`` (1e-9).
+
+    Every exact solver of raypile carries the weight to 1e-9 of the discrete weight. Where
+    a call is answered by a less accurate method (a fallback, such as the IFE centre
+    shooter behind the collocation), the result says so: this warning names the method
+    and its weight error, and the result's ``error`` field holds it.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> issubclass(rp.AccuracyWarning, UserWarning), rp.errors.WEIGHT_TOL
+    (True, 1e-09)
     """

@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 from . import bvp
 from ._validate import choice, real_array
 from .closure import FPA, OSL, Closure
-from .errors import ConvergenceError, InputTypeError, InvalidInputError
+from .errors import WEIGHT_TOL, AccuracyWarning, ConvergenceError, InputTypeError, InvalidInputError
 from .stress import psi as _psi
 from .stress import upsilon as _upsilon
 
@@ -61,6 +61,11 @@ class Profile:
         BCC and FPA; IFE + D2 and D3 cones cross it smoothly).
     b0 : float
         ``s_zz(0)``.
+    error : float
+        Weight error of the solution: ``int_0^1 s_zz dS - 1/2`` (the half pile's weight),
+        integrated to 1e-13. 0 for the closed form; below ``1e-9`` for every solver but the
+        IFE centre shooter, which answers only where the collocation cannot vouch for its
+        result, and then says so with an :class:`~raypile.errors.AccuracyWarning`.
 
     Examples
     --------
@@ -88,6 +93,7 @@ class Profile:
     psi: np.ndarray
     S0: float | None
     b0: float
+    error: float = 0.0
 
 
 def check_args(closure, S):
@@ -131,9 +137,9 @@ def derived_fields(closure, S, szz, szr, surface_from=None):
     return U, szz, szr, srr, np.where(out, np.nan, ups), np.where(out, np.nan, ang)
 
 
-def _finish(closure, S, szz, szr, S0, b0):
+def _finish(closure, S, szz, szr, S0, b0, error=0.0):
     _, szz, szr, srr, ups, ang = derived_fields(closure, S, szz, szr)
-    return Profile(S, szz, szr, srr, ups, ang, S0, b0)
+    return Profile(S, szz, szr, srr, ups, ang, S0, b0, error)
 
 
 def closed_form(closure: OSL, S) -> Profile:
@@ -387,13 +393,98 @@ def _cache_key(closure, kappa, secondary):
     return (params(closure), float(kappa), params(secondary))
 
 
-def ode_solution(closure, kappa=0.0, secondary=None):
+@dataclass(frozen=True)
+class RSFSolution:
+    """A radial stress field: dense pieces, kink, axis value, and how well it carries the
+    weight. Unpacks as ``pieces, S0, b0``.
+
+    Attributes
+    ----------
+    pieces : list of (S_lo, S_hi, callable)
+        ``callable(S)`` gives ``(s_zz, s_zr)`` on ``S_lo <= S <= S_hi``.
+    S0 : float or None
+        The characteristic through the apex, if the solution has one.
+    b0 : float
+        ``s_zz(0)``.
+    method : str
+        ``'osl-cone'`` (the OSL cone in two regions), ``'collocation'`` (IFE, plane or
+        cone, :mod:`raypile.bvp`) or ``'shooting'`` (integration from the surface, or the
+        centre shooter for IFE where the collocation cannot vouch for its result).
+    error : float
+        :func:`weight_error` of the solution.
+    weight : float
+        The exact weight it should carry, ``1/(2 + kappa)``.
+    """
+
+    pieces: list
+    S0: float | None
+    b0: float
+    method: str
+    error: float
+
+    def __iter__(self):
+        return iter((self.pieces, self.S0, self.b0))
+
+    def __getitem__(self, i):
+        return (self.pieces, self.S0, self.b0)[i]
+
+    weight: float = 0.5
+
+    def warn_if_inaccurate(self, what, stacklevel=3):
+        """An :class:`~raypile.errors.AccuracyWarning` if the relative weight error exceeds
+        ``WEIGHT_TOL``."""
+        rel = abs(self.error) / self.weight
+        if rel > WEIGHT_TOL:
+            warnings.warn(
+                f"{what} was solved by {self.method}, which carries the weight to a relative "
+                f"{rel:.2g} only (error {self.error:.3g} in the scaled integral); the "
+                "result's error field holds it.",
+                AccuracyWarning,
+                stacklevel=stacklevel + 1,
+            )
+
+
+def weight_error(pieces, S0, kappa):
+    """``(1 + kappa) int_0^1 S^kappa s_zz dS - 1/(2 + kappa)``: how far a radial stress field
+    misses the weight (the half pile's for ``kappa = 0``, the cone's ``1/3`` for 1).
+
+    Integrated in ``x = (1 - S)^(1/2)``, in which IFE solutions are smooth at the surface,
+    by 12-point Gauss-Legendre on 64 panels between the pieces' ends and the kink (to about
+    1e-13).
+    """
+    ends = [0.0, 1.0] + ([S0] if S0 else [])
+    ends += [e for lo, hi, _ in pieces for e in (lo, hi)]
+    xs = np.unique(np.sqrt(np.clip(1.0 - np.asarray(ends, dtype=float), 0.0, 1.0)))
+    panels = np.concatenate([np.linspace(a, b, 65)[:-1] for a, b in zip(xs[:-1], xs[1:])])
+    panels = np.append(panels, xs[-1])
+    lo, hi = panels[:-1, None], panels[1:, None]
+    g, w = _GAUSS12
+    x = (0.5 * (lo + hi) + 0.5 * (hi - lo) * g).ravel()
+    S = 1.0 - x * x
+    szz = evaluate_pieces(pieces, S)[0]
+    f = (1.0 + kappa) * S**kappa * szz * 2.0 * x
+    return float(np.sum((0.5 * (hi - lo) * w).ravel() * f) - 1.0 / (2.0 + kappa))
+
+
+_GAUSS12 = np.polynomial.legendre.leggauss(12)
+
+
+def clear_cache():
+    """Forget the radial stress fields solved so far (each closure pair is solved once)."""
+    _CACHE.clear()
+
+
+def ode_solution(closure, kappa=0.0, secondary=None) -> RSFSolution:
+    """The radial stress field of ``closure`` (and ``secondary`` for a cone, ``kappa = 1``),
+    cached, with the method that found it and its weight error."""
     key = _cache_key(closure, kappa, secondary)
     if key not in _CACHE:
         if len(_CACHE) > 64:
             _CACHE.clear()
+        method = "osl-cone"
         sol = _osl_cone(closure, secondary) if kappa == 1.0 else None
         if sol is None:  # IFE: collocation (plane, D1) or two regions (D2, D3), 10-20 ms
+            method = "collocation"
             sol = bvp.ife_solution(closure, kappa, secondary)
         if sol is None and bvp.applies(closure, kappa, secondary) and kappa == 1.0:
             if bvp._two_region_pair(secondary):  # the shooter cannot pass S* either
@@ -404,8 +495,12 @@ def ode_solution(closure, kappa=0.0, secondary=None):
                     "cone's stress equations directly."
                 )
         if sol is None:
+            method = "shooting"
             sol = _ode_solution_uncached(_RSF(closure, kappa, secondary))
-        _CACHE[key] = sol
+        pieces, S0, b0 = sol
+        _CACHE[key] = RSFSolution(
+            pieces, S0, b0, method, weight_error(pieces, S0, kappa), 1.0 / (2.0 + kappa)
+        )
     return _CACHE[key]
 
 
@@ -730,9 +825,10 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
     choice(method, "method", {"ode", "closed"})
     if method == "closed":
         return closed_form(closure, S)
-    pieces, S0, b0 = ode_solution(closure)
-    szz, szr = evaluate_pieces(pieces, S)
-    return _finish(closure, S, szz, szr, S0, b0)
+    sol = ode_solution(closure)
+    sol.warn_if_inaccurate(f"the normal {closure.name} pile", stacklevel=2)
+    szz, szr = evaluate_pieces(sol.pieces, S)
+    return _finish(closure, S, szz, szr, sol.S0, sol.b0, sol.error)
 
 
 def evaluate_pieces(pieces, S):

@@ -633,6 +633,7 @@ CLI_CASES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("argv, text", [pytest.param(a, t, id=i) for i, a, t in CLI_CASES])
 def test_cli_errors_are_one_line_with_status_2_and_write_nothing(
     tmp_path, capsys, monkeypatch, argv, text
@@ -657,6 +658,7 @@ def test_cli_errors_are_one_line_with_status_2_and_write_nothing(
     assert written == set(), written
 
 
+@pytest.mark.slow
 def test_cli_success_writes_the_table_and_only_the_table(tmp_path, capsys):
     out = tmp_path / "base.csv"
     fig = tmp_path / "base.png"

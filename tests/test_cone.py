@@ -54,6 +54,7 @@ def test_cone_carries_its_weight(prim, sec):
     assert_allclose(np.trapezoid(fine * prof.normalised() * 2, fine), 1.0, rtol=1e-5)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "prim, sec, nr, tol",
     [
@@ -74,6 +75,7 @@ def test_cone_matches_axisymmetric_finite_volumes(prim, sec, nr, tol):
     assert np.max(np.abs(res.srz - prof.szr)) < tol
 
 
+@pytest.mark.slow
 def test_cone_fv_converges():
     cl = closure("FPA", 30)
     errs = []
@@ -101,6 +103,7 @@ def test_secondary_limits_coincide():
     assert_allclose(d2.scc, P - R, atol=1e-12)
 
 
+@pytest.mark.slow
 @settings(max_examples=10)
 @given(st.floats(20, 40))
 def test_weak_geometry_reduces_to_the_plane_pile(phi):
@@ -148,6 +151,7 @@ def test_coulomb_warning_names_the_range():
     assert np.nanmax(p.upsilon) > 1.05
 
 
+@pytest.mark.slow
 def test_closure_pairs_without_rsf_solution_fail_clearly_or_fall_back():
     cl = rp.OSL(rp.Material(33), eta=0.35)
     with pytest.raises(rp.ConvergenceError, match="march_cone"):
@@ -200,6 +204,7 @@ def test_comparison_models():
         rp.trollope_profile(m, 1.5, fine)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sec", ["D2", "D3"])
 def test_ife_pairs_fall_back_to_the_direct_solver(sec, monkeypatch):
     """IFE + D2 and D3 are solved by the RSF ODE in two regions (raypile.bvp); where
@@ -226,6 +231,7 @@ def test_ife_pairs_fall_back_to_the_direct_solver(sec, monkeypatch):
     assert np.mean(np.abs(m.szz - p.szz)) < 2e-4
 
 
+@pytest.mark.slow
 def test_march_method_agrees_with_rsf():
     cl = closure("FPA")
     a = rp.cone_profile(cl, "D2", S, method="march", nr=400)
@@ -233,3 +239,48 @@ def test_march_method_agrees_with_rsf():
     assert np.max(np.abs(a.szz - b.szz)) < 3e-3
     with pytest.raises(rp.InvalidInputError):
         rp.cone_profile(cl, "D2", S, method="shoot")
+
+
+def _cone_weight(prof, S):
+    return float(np.trapezoid(2.0 * S * prof.szz, S))
+
+
+def test_a_marched_fallback_says_how_well_it_carries_the_weight():
+    """OSL eta = 0.35 + D2 has no RSF solution: method='auto' marches, and the warning and
+    ``.error`` give the weight error of the profile returned (linear between cell centres),
+    as an independent quadrature of what it returns measures it."""
+    osl = rp.OSL(rp.Material(30), eta=0.35)
+    S_fine = np.linspace(0.0, 1.0, 100001)
+    for nr in (32, 400):
+        with pytest.warns(rp.FallbackWarning, match="carries the weight to a relative") as rec:
+            prof = rp.cone_profile(osl, "D2", S_fine, nr=nr)
+        assert f"{abs(prof.error) * 3:.2g}" in str(rec[0].message)
+        # trapezoid on 1e5 points of a piecewise-linear profile: exact to ~1e-10
+        assert abs(_cone_weight(prof, S_fine) - 1 / 3 - prof.error) < 1e-8
+    # 400 cells miss far less than 32 (3.0e-4 and 1.9e-6 measured)
+    assert abs(prof.error) < 1e-5
+
+
+def test_the_ife_shooter_behind_the_collocation_says_what_it_loses(monkeypatch):
+    """Where the collocation cannot vouch for a cone (forced here), the centre shooter
+    answers the public call; at 55 degrees it misses the weight by ~1e-5, and says so."""
+    from raypile import bvp, profile
+
+    S_fine = np.linspace(0.0, 1.0, 100001)
+    cl = rp.IFE(rp.Material(55))
+    exact = rp.cone_profile(cl, "D1", S_fine)  # the collocation
+    assert abs(exact.error) < rp.errors.WEIGHT_TOL / 3
+    monkeypatch.setattr(bvp, "ife_solution", lambda *args: None)
+    profile.clear_cache()
+    with pytest.warns(rp.AccuracyWarning, match="shooting") as rec:
+        shot = rp.cone_profile(cl, "D1", S_fine)
+    monkeypatch.undo()
+    profile.clear_cache()
+    assert "relative" in str(rec[0].message)
+    assert 1e-7 < abs(shot.error) < 1e-3
+    # the trapezoid's own error on 1e5 points is 1e-9 here (the exact profile's measures it)
+    assert abs(_cone_weight(exact, S_fine) - 1 / 3 - exact.error) < 1e-8
+    assert abs(_cone_weight(shot, S_fine) - 1 / 3 - shot.error) < 1e-8
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rp.AccuracyWarning)
+        rp.cone_profile(cl, "D1", S_fine, warn=False)  # warn=False: .error only

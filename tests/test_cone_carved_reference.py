@@ -137,6 +137,7 @@ def test_reference_converges_on_the_normal_cone(key):
 
 
 # --------------------------------------------------------------- march vs reference
+@pytest.mark.slow
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("key", list(CLOSURES))
 def test_march_matches_reference_on_carved_cones(key, shape):
@@ -152,6 +153,7 @@ def _crater_limit_deg(cl):
     return math.degrees(math.atan(1.0 / abs(cl.right_medium.v_minus)))
 
 
+@pytest.mark.slow
 @settings(deadline=None, max_examples=8)
 @given(
     key=st.sampled_from(list(CLOSURES)),

@@ -40,6 +40,7 @@ PAIRS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("prim, sec", PAIRS)
 def test_normal_cone_march_matches_rsf(prim, sec):
     """The march on the default grid against the RSF ODE (an independent route): L1 well
@@ -57,6 +58,7 @@ def test_normal_cone_march_matches_rsf(prim, sec):
     assert abs(cone.base_force(method="rsf") / cone.weight - 1) < 1e-7
 
 
+@pytest.mark.slow
 def test_march_converges_at_second_order_on_the_normal_cone():
     cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
     r = np.linspace(0, cone.polygon.bounds[2], 1001)
@@ -87,6 +89,7 @@ def test_interior_stress_matches_rsf():
     assert_allclose(a.szz[inside], (3.0 * z.ravel() * prof.szz)[inside.ravel()], rtol=1e-9)
 
 
+@pytest.mark.slow
 def test_stress_conventions_and_outside():
     cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
     st_ = cone.stress([0.5, 5.0], [0.2, 0.2])
@@ -109,6 +112,7 @@ def _carved(cone, kind, a, b):
     return cone.terraced([a * 0.6 * cone.height], 0.2 * b * cone.polygon.bounds[2])
 
 
+@pytest.mark.slow
 @settings(max_examples=12)
 @given(
     prim=st.sampled_from(["FPA", "BCC", "OSL0.8", "OSL1.2"]),
@@ -143,6 +147,7 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
     assert np.all(fine.szz >= -1e-9)
 
 
+@pytest.mark.slow
 def test_carved_cone_converges_on_refinement():
     """Self-convergence on a cone with a crater (kinks where the characteristics from the
     rim and the tip cross): the differences between successive grids shrink."""
@@ -256,6 +261,7 @@ def test_march_refuses_a_lost_weight(monkeypatch):
 
 
 # ---------------------------------------------------------------------- the 3D crater
+@pytest.mark.slow
 def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     """FPA + D2: the hoop source amplifies inward shear next to the axis at the rate
     (tan phi + sec phi)/r and damps outward shear; under a crater inward shear reaches the
@@ -294,6 +300,7 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     assert abs(d3.crater(0.3, 15).base_force() / d3.crater(0.3, 15).weight - 1) < 1e-9
 
 
+@pytest.mark.slow
 def test_crater_repose_fpa_d1_is_beta_max_at_every_depth():
     b = rp.beta_max(30)
     for depth in (0.3, 0.6):
@@ -306,6 +313,7 @@ def test_crater_repose_fpa_d1_is_beta_max_at_every_depth():
     assert not part.stability().stable
 
 
+@pytest.mark.slow
 def test_crater_repose_bcc_d2_is_set_by_the_axis():
     """BCC + D2: the walls themselves could stand up to phi, but the interior near the tip
     yields first: a 3D effect, nearly independent of the depth."""
@@ -332,6 +340,7 @@ def test_crater_repose_bad_input():
 
 
 # ---------------------------------------------------------------------- command line
+@pytest.mark.slow
 def test_cli_cone_writes_table_and_figure(tmp_path, capsys):
     import json
 
@@ -397,6 +406,7 @@ def test_a_pair_that_puts_the_cone_in_tension_is_refused():
     assert main(["cone", "--phi", "30", "--secondary", "D3", "--mu-tilde", "0", "--r", "0"]) == 2
 
 
+@pytest.mark.slow
 def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     """At 55 degrees the collocation (raypile.bvp) carries the weight and is used; if only
     the centre shooter answers (it loses 1e-5 of the weight there), the cone marches, and
@@ -419,6 +429,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     profile._CACHE.clear()
 
 
+@pytest.mark.slow
 def test_a_strongly_damping_hoop_source_is_marched_not_refused():
     """BCC + D3(mu~ = -1): the hoop source damps shear at 1/r next to the axis; the depth
     step resolves it (it used to blow up and be refused as focusing)."""
@@ -438,6 +449,7 @@ def test_a_strongly_damping_hoop_source_is_marched_not_refused():
         assert not isinstance(exc.value, rp.AxisFocusingError)
 
 
+@pytest.mark.slow
 def test_finite_inward_shear_focuses_under_a_smooth_d2():
     """OSL eta = 0.9 + D2: D2 is smooth at the axis (no corner), but for inward shear of a
     few tenths its hoop source amplifies at K(U) > 1, and under a crater that is refused."""
@@ -448,6 +460,7 @@ def test_finite_inward_shear_focuses_under_a_smooth_d2():
     assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9  # normal: regular
 
 
+@pytest.mark.slow
 def test_ife_crater_repose_tends_to_the_repose_angle():
     """IFE is at Upsilon = 1 wherever its state exists: a crater stands while the march finds
     that state. Walls near phi put the cells beside them at the edge of IFE's domain, which
@@ -466,6 +479,7 @@ def test_stress_of_mismatched_shapes_is_refused():
         cone.crater(0.4, 95)
 
 
+@pytest.mark.slow
 def test_an_axis_artefact_is_not_taken_for_tension():
     """FPA + D3(mu~ = -0.2): the march's first cells next to the axis overshoot below zero
     by an amount that halves with the grid; carved cones of this pair are marched, not
@@ -490,6 +504,7 @@ def test_an_unstable_rsf_is_not_returned_over_the_march():
         cone.base_stress([0.0], method="march")
 
 
+@pytest.mark.slow
 def test_a_terraced_ife_cone_is_carried():
     """The faces of a terrace stand at the repose angle, which IFE carries (as in 2D); the
     march checks IFE's domain only several cells from every free surface, below a bench as

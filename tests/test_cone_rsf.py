@@ -52,6 +52,7 @@ def test_ife_d1_obeys_its_closure_and_is_at_yield_everywhere():
     assert p.label == "IFE + D1"  # the RSF ODE, not the march
 
 
+@pytest.mark.slow
 def test_ife_d1_agrees_with_the_direct_march():
     """Mean |difference| to ``march_cone`` must shrink with resolution and be small.
 
@@ -93,6 +94,7 @@ def _general(primary, secondary):
     return profile._ode_solution_uncached(profile._RSF(primary, 1.0, sec))
 
 
+@pytest.mark.slow
 @settings(deadline=None, max_examples=8)
 @given(
     phi=st.floats(20.0, 45.0),
@@ -133,6 +135,7 @@ def test_fpa_cone_takes_the_fast_path_and_the_cache_keeps_exact_parameters():
     assert pa != pb
 
 
+@pytest.mark.slow
 def test_user_classes_are_solved_as_themselves_and_cached_apart():
     """A user's secondary or closure is called as it is (never taken for the built-in of
     the same name), and the RSF cache keeps their objects apart."""
@@ -171,6 +174,7 @@ def test_user_classes_are_solved_as_themselves_and_cached_apart():
     assert not np.allclose(plane, rp.normal_profile(rp.BCC(m), [0.0, 0.5]).szz)
 
 
+@pytest.mark.slow
 def test_the_fast_path_never_returns_what_the_general_solver_refuses():
     """BCC + D3(mu~ = 5): a trajectory through a singular point; the fast path's weight
     check hands it to the general solver, which refuses it."""

@@ -82,6 +82,7 @@ def test_ill_posed_interface_is_refused():
 
 
 # ------------------------------------------------------------------ the new engine vs the old
+@pytest.mark.slow
 @settings(max_examples=40)
 @given(carved_piles())
 def test_engine_matches_shapely_ray_intersections_inside_and_on_the_base(piles):
@@ -104,6 +105,7 @@ def test_engine_matches_shapely_ray_intersections_inside_and_on_the_base(piles):
     assert_allclose(fab.stress(pts[:, 0], pts[:, 1]).szz, ref, atol=1e-9 * scale)
 
 
+@pytest.mark.slow
 @settings(max_examples=25)
 @given(closures(), st.floats(1.05, 3.0))
 def test_pouring_at_the_apex_gives_the_taller_normal_pile_exactly(closure, ratio):
@@ -182,6 +184,7 @@ def test_known_refusal_of_a_layered_map():
     assert slipped.base_force()[0] == pytest.approx(slipped.weight, rel=1e-9)
 
 
+@pytest.mark.slow
 @settings(max_examples=25)
 @given(fabric_piles())
 def test_random_fabric_maps_carry_their_weight_with_no_net_shear(pile):
@@ -190,6 +193,7 @@ def test_random_fabric_maps_carry_their_weight_with_no_net_shear(pile):
     assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) <= 1e-9 * pile.weight
 
 
+@pytest.mark.slow
 @settings(max_examples=20)
 @given(fabric_piles())
 def test_random_fabric_maps_are_mirror_symmetric(pile):
@@ -205,6 +209,7 @@ def test_random_fabric_maps_are_mirror_symmetric(pile):
     assert_allclose(m.sxz, -a.sxz, atol=1e-10 * scale)
 
 
+@pytest.mark.slow
 @settings(max_examples=15)
 @given(fabric_piles(), st.floats(0.1, 0.9))
 def test_random_fabric_maps_superpose(pile, f):
@@ -244,6 +249,7 @@ def _thin_layer(pile, x0, x1, depth):
     return pile.polygon.difference(below).intersection(box(x0, -1, x1, maxy + 1))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "make", [windrow, leaning, lambda: rp.Pile.normal(FPA, 1.0).crater(0.3, 20)]
 )
@@ -277,6 +283,7 @@ def test_surface_load_is_the_limit_of_a_thin_loaded_layer(make):
     assert np.all(np.isfinite(b.szz))
 
 
+@pytest.mark.slow
 def test_surface_load_on_a_fabric_map_is_the_sum_of_point_loads():
     pile = windrow()
     r = pile.load_response(rp.SurfaceLoad(-0.9, 0.7, 1.0))
@@ -291,6 +298,7 @@ def test_surface_load_on_a_fabric_map_is_the_sum_of_point_loads():
         assert abs(r.force(lo, hi) - pts.force(lo, hi)) < 3e-3
 
 
+@pytest.mark.slow
 def test_loads_reach_the_interior_and_superpose():
     pile = windrow()
     pts = np.array([[0.0, 0.5], [-0.8, 0.3], [1.2, 0.2], [0.4, 0.9]])
@@ -333,6 +341,7 @@ def _l1(res, pile):
     return np.sum(np.abs(res.szz - exact)) / np.sum(np.abs(exact))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "make",
     [

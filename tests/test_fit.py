@@ -35,6 +35,7 @@ def admissible_eta(phi, frac):
     return lo + (0.15 + 0.7 * frac) * (hi - lo) if frac < 0.5 else 1.0 + (frac - 0.5) * 1.2
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     phi=st.floats(25.0, 45.0),
@@ -56,6 +57,7 @@ def test_plane_recovers_eta_within_its_error(phi, frac, scale, n, noise, seed):
     assert_allclose(res.residuals, p - res.predict(x), atol=1e-12)
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     phi=st.floats(28.0, 42.0),
@@ -73,6 +75,7 @@ def test_plane_recovers_eta_and_phi_together(phi, frac, seed):
     assert -1.0 < res.correl["eta"]["phi"] < 1.0
 
 
+@pytest.mark.slow
 def test_plane_error_bars_cover_at_the_promised_rate():
     """Over 150 noisy profiles the 1-sigma error bar covers the true eta about 68.3 % of the
     time and the 2-sigma one about 95.4 % (binomial sd 3.8 % and 1.7 %)."""
@@ -102,6 +105,7 @@ def test_without_sigma_the_scatter_sets_the_error():
     assert_allclose(ratio, math.sqrt(with_s.redchi), rtol=1e-3)
 
 
+@pytest.mark.slow
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     sec=st.sampled_from(["D1", "D2"]),
@@ -121,6 +125,7 @@ def test_cone_recovers_eta(sec, frac, seed):
     assert res.secondary.name == sec and res.label == f"OSL + {sec}"
 
 
+@pytest.mark.slow
 def test_fitted_scale_obeys_the_weight_balance():
     """With the weight given, the fitted profile carries exactly that weight (the base
     integral of predict, by quadrature), for the plane and for the cone."""
@@ -159,6 +164,7 @@ def test_a_parameter_on_a_coulomb_bound_is_reported_not_clipped():
     assert "AT BOUND" in res.summary()
 
 
+@pytest.mark.slow
 def test_cone_d2_bound_is_where_its_radial_stress_field_ends():
     """OSL + D2 cones have a radial stress field only above some eta (0.438 at 33 deg): a
     deeper dip than D2 can make ends on that bound, reported with its meaning."""
@@ -175,6 +181,7 @@ def test_cone_d2_bound_is_where_its_radial_stress_field_ends():
         rp.cone_profile(rp.OSL(m, eta=lo - 1e-4), "D2", r, method="rsf")
 
 
+@pytest.mark.slow
 def test_profile_and_emcee_intervals_agree_with_the_error_bar_when_quadratic():
     x, p, sigma = plane_data(33.0, 0.85, 2.0, 30, 0.005, 11)
     res = rp.fit_profile(x, p, family="OSL", phi=33.0, sigma=sigma, intervals="profile")
@@ -224,6 +231,7 @@ def test_predict_is_symmetric_and_zero_beyond_the_toe():
     assert q[0] == q[1] and np.all(q[2:] == 0.0)
 
 
+@pytest.mark.slow
 def test_compare_models_ranks_the_generating_pair_first():
     r = np.linspace(0, 0.96, 26)
     truth = rp.cone_profile(rp.FPA(rp.Material(33)), "D2", r).szz
@@ -247,6 +255,7 @@ def test_compare_models_ranks_the_generating_pair_first():
     assert rp.compare_models(r, p, geometry="cone", phi=33.0, criterion="bic").criterion == "bic"
 
 
+@pytest.mark.slow
 def test_fit_and_cli_with_reference_data_angle(tmp_path):
     sn = rp.reference_data["smid_novosad_1981"]
     phi = sn.facts["repose_deg"].value
@@ -359,6 +368,7 @@ def test_the_fit_is_the_same_in_any_unit_of_pressure(unit):
         assert_allclose(res.residuals / unit, ref.residuals, rtol=1e-4, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_with_phi_free_eta_reaches_the_coulomb_bounds_at_the_fitted_phi():
     """eta = 3.0 is beyond eta_max(20 deg) = 2.04 but admissible at 40 deg: with phi free
     in (20, 50) the fit must still reach it."""
@@ -383,6 +393,7 @@ def test_derived_parameters_of_a_bounded_phi_are_flagged():
     assert math.isnan(res.stderr["psi"]) and math.isnan(res.stderr["phi"])
 
 
+@pytest.mark.slow
 def test_an_error_bar_that_reaches_a_bound_is_called_one_sided():
     m = rp.Material(33.0)
     r = np.linspace(0, 0.95, 18)

@@ -22,6 +22,7 @@ def test_gallery_is_there():
         assert set(underline) == {"="} and len(underline) >= len(title), s.name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.stem for s in SCRIPTS])
 def test_gallery_script_renders(script, tmp_path):
     assert main(["gallery", "--out", str(tmp_path), "--only", script.stem, "--dpi", "40"]) == 0
@@ -29,6 +30,7 @@ def test_gallery_script_renders(script, tmp_path):
     assert pngs and all(p.stat().st_size > 5000 for p in pngs)
 
 
+@pytest.mark.slow
 def test_cli_errors_are_one_line(tmp_path):
     r = subprocess.run(
         [

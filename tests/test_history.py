@@ -114,6 +114,7 @@ def test_tilted_repose():
     assert not rp.Pile.tilted(rp.FPA(SAND), alpha + 0.5, t).stability(60).stable
 
 
+@pytest.mark.slow
 def test_tilted_and_bin_piles_match_finite_volumes():
     for pile in (
         rp.Pile.tilted(rp.FPA(SAND), 22, 5),
@@ -168,6 +169,7 @@ def test_upsilon_flags_tension():
 
 
 # ---------------------------------------------------------------- loads
+@pytest.mark.slow
 @given(carved_piles(), st.floats(0, 1), st.floats(0, 1), st.floats(0.1, 3), st.floats(0, 1))
 def test_loads_on_random_carved_piles_are_carried_exactly(piles, f0, f1, q, fp):
     _, part = piles
@@ -249,6 +251,7 @@ def test_load_refusals():
 
 
 # ---------------------------------------------------------------- command line
+@pytest.mark.slow
 def test_cli_base_formats(tmp_path, capsys):
     wkt = "POLYGON ((-1.7 0, 1.7 0, 0.3 0.6, -0.3 0.6, -1.7 0))"
     assert main(["base", wkt, "--points", "11"]) == 0

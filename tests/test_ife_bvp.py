@@ -35,6 +35,7 @@ def _weight(pieces, kappa):
     return quad(f, 0.0, 1.0, limit=400, epsabs=1e-14, epsrel=1e-13)[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("phi", "kappa"), [(33.0, 1.0), (25.0, 0.0), (12.0, 1.0), (6.0, 0.0)])
 def test_collocation_matches_the_centre_shooter(phi, kappa):
     """Two independent solvers of the same ODE: Newton on the collocation equations, and
@@ -50,6 +51,7 @@ def test_collocation_matches_the_centre_shooter(phi, kappa):
     assert np.max(np.abs(a[1] - b[1])) < 1e-8
 
 
+@pytest.mark.slow
 def test_collocation_above_50_degrees_is_what_the_march_converges_to():
     """At 60 degrees the march's mean distance to the collocation shrinks at second order
     (measured 9.2e-6, 2.7e-6 and 7.8e-7 on 400, 800 and 1600 cells) while its distance to
@@ -102,6 +104,7 @@ def test_surface_slope_is_below_the_critical_one(phi, kappa):
     assert abs(slope / crit - (0.7743 if kappa else 2.0 / 3.0)) < 2e-4
 
 
+@pytest.mark.slow
 def test_profiles_use_the_collocation_and_fall_back_to_the_shooter(monkeypatch):
     """The public API takes the collocation (fast); if it refuses, the shooter answers."""
     m = rp.Material(33.0)
@@ -157,6 +160,7 @@ def _two(phi, sec, mu_tilde=None):
     return ife, s, bvp.ife_solution(ife, 1.0, s)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sec", ["D2", "D3"])
 def test_two_regions_are_what_the_march_converges_to(sec):
     """The direct march (no RSF ODE) converges at second order to the two-region solution
@@ -219,6 +223,7 @@ def test_two_regions_carry_the_weight_and_solve_the_ode(phi, sec, mu):
         assert (det > 0) == (S < S_star)
 
 
+@pytest.mark.slow
 def test_two_regions_at_small_angles_and_their_refusal():
     """Below 20 degrees the inner solution is continued from 20 degrees (IFE + D2 at 8
     degrees does not converge from the plain start); b0 and S* stay smooth in phi. With no

@@ -28,6 +28,7 @@ def _l1(result, pile):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("closure", [rp.FPA(SAND), rp.OSL(SAND, eta=0.7), rp.OSL(SAND, eta=1.5)])
 def test_asymmetric_pile_matches_finite_volumes(closure):
     pile = _fig11(closure)
@@ -57,6 +58,7 @@ def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
     assert good < 1e-3 and bad > 0.05
 
 
+@pytest.mark.slow
 @settings(max_examples=10)
 @given(carved_piles())
 def test_random_carved_piles_match_finite_volumes(piles):

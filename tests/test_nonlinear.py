@@ -37,6 +37,7 @@ class UserOSL(rp.Closure):
 
 
 # ----------------------------------------------------------------------------- IFE
+@pytest.mark.slow
 @pytest.mark.parametrize("phi", [15.0, 30.0, 45.0])
 def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
     sand = rp.Material(phi)
@@ -63,6 +64,7 @@ def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
     np.testing.assert_allclose(ups, 1.0, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_ife_weight_is_carried():
     pile = rp.Pile.normal(rp.IFE(SAND), height=1.0)
     fz, fx = pile.base_force()
@@ -70,6 +72,7 @@ def test_ife_weight_is_carried():
     assert abs(fx) < 1e-9 * pile.weight
 
 
+@pytest.mark.slow
 @settings(max_examples=8, deadline=None)
 @given(
     phi=st.floats(15.0, 45.0),
@@ -93,6 +96,7 @@ def test_carved_ife_piles_carry_their_weight(phi, kind, t):
 
 
 # ------------------------------------------------------------------ the |U| form of FPA
+@pytest.mark.slow
 @settings(max_examples=8, deadline=None)
 @given(
     phi=st.floats(15.0, 45.0),
@@ -121,6 +125,7 @@ def test_abs_form_agrees_with_fixed_axes_on_symmetric_piles(phi, kind, t, height
     assert _l1(r.szz, lin.szz) < 1e-12
 
 
+@pytest.mark.slow
 def test_the_forms_differ_under_a_crater():
     """A symmetric pile, yet not equivalent: beside the crater's walls the shear changes
     sign inside a half of the pile, and the |U| form switches medium there."""
@@ -136,6 +141,7 @@ def test_the_forms_differ_under_a_crater():
     assert wrong.any() and np.all(y[wrong] < 1.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("phi", [20.0, 30.0, 40.0])
 def test_one_sided_pile_at_repose_stands_under_the_abs_form(phi):
     """Sec. 4: with s_xx/s_zz = 1 - 2 tan(phi) |U| the one-sided pile of Fig. 10 stands with
@@ -190,6 +196,7 @@ def test_abs_form_closure_itself():
 
 
 # ------------------------------------------------------------ any closure, any pile
+@pytest.mark.slow
 @settings(max_examples=6, deadline=None)
 @given(st.data())
 def test_a_users_closure_on_carved_piles_matches_the_rays(data):
@@ -249,6 +256,7 @@ def test_method_march_reproduces_the_rays_on_carved_piles(build):
     assert _l1(a.szz[ok], b.szz[ok]) < 3e-3
 
 
+@pytest.mark.slow
 def test_method_march_reproduces_the_rays_on_fabric_maps():
     f = rp.FPA(SAND)
     for pile in (rp.Pile.normal(f).pour(1.5, 0.8), rp.Pile.normal(f).pour(0.8, 1.0).pour(1.6, 1.0)):
@@ -259,6 +267,7 @@ def test_method_march_reproduces_the_rays_on_fabric_maps():
         assert errs[1] < 1e-3 and errs[1] < errs[0] / 3
 
 
+@pytest.mark.slow
 def test_march_converges_at_second_order_where_the_stress_is_smooth():
     for pile in (rp.Pile.normal(rp.FPA(SAND)), rp.Pile.normal(rp.OSL(SAND, eta=0.7)).truncate(0.6)):
         kinks = pile.base_breakpoints()
@@ -271,6 +280,7 @@ def test_march_converges_at_second_order_where_the_stress_is_smooth():
         assert errs[1] < errs[0] / 2 ** (2 * 1.8)  # observed order >= 1.8
 
 
+@pytest.mark.slow
 def test_method_auto_picks_the_solver():
     lin = rp.Pile.normal(rp.FPA(SAND))
     non = rp.Pile.normal(rp.IFE(SAND))
@@ -288,6 +298,7 @@ def test_method_auto_picks_the_solver():
     assert part.history.closure is non.history.closure and part.history.apex_x == 0.0
 
 
+@pytest.mark.slow
 def test_shapes_a_closure_cannot_carry_are_refused_naming_the_place():
     with pytest.raises(rp.InadmissibleShapeError, match=r"steeper \(35 deg\)") as info:
         rp.Pile.normal(rp.IFE(SAND)).one_sided(35)
@@ -302,6 +313,7 @@ def test_shapes_a_closure_cannot_carry_are_refused_naming_the_place():
     assert _l1(one.base_stress(x).szz, ref.base_stress(x).szz) < 1e-3
 
 
+@pytest.mark.slow
 def test_cli_base_with_a_non_linear_closure(tmp_path, capsys):
     import json
 
@@ -402,6 +414,7 @@ def test_closures_that_forget_their_parts_are_refused():
         rp.Pile.normal(SecretlyCurved(SAND))
 
 
+@pytest.mark.slow
 def test_a_vertical_ife_face_is_refused_not_half_carried(monkeypatch):
     """The hostile reviews' column and craters: refused from the geometry, and the march's
     own weight balance refuses the column too (it would carry 42% of the weight)."""
@@ -429,6 +442,7 @@ def test_a_vertical_ife_face_is_refused_not_half_carried(monkeypatch):
         col.base_force()
 
 
+@pytest.mark.slow
 def test_march_resolution_is_the_users_to_choose():
     p = rp.Pile.normal(rp.IFE(SAND)).truncate(0.5)
     x = np.linspace(-1.5, 1.5, 61)

@@ -19,6 +19,7 @@ def _probe(pile, n=400, seed=0):
 
 
 # ---------------------------------------------------------------- force balance
+@pytest.mark.slow
 @given(carved_piles())
 def test_base_carries_exactly_the_weight(piles):
     _, part = piles
@@ -27,6 +28,7 @@ def test_base_carries_exactly_the_weight(piles):
     assert abs(fx) <= 1e-9 * part.weight  # a point weight produces no net shear
 
 
+@pytest.mark.slow
 @settings(max_examples=20)
 @given(carved_piles())
 def test_base_breakpoints_are_complete(piles):
@@ -53,6 +55,7 @@ def test_base_breakpoints_are_complete(piles):
 
 
 # ---------------------------------------------------------------- symmetries
+@pytest.mark.slow
 @given(carved_piles())
 def test_mirror_symmetry(piles):
     pile, part = piles
@@ -66,6 +69,7 @@ def test_mirror_symmetry(piles):
     assert_allclose(s2.sxx, s1.sxx, atol=1e-10 * part.height)
 
 
+@pytest.mark.slow
 @given(carved_piles(), st.floats(0.1, 10.0))
 def test_scaling(piles, lam):
     pile, part = piles
@@ -89,6 +93,7 @@ def test_scaling(piles, lam):
     assert_allclose(s2.sxz[ok], lam * s1.sxz[ok], atol=1e-9 * lam * part.height)
 
 
+@pytest.mark.slow
 @given(carved_piles(), st.floats(0.05, 0.95), st.floats(0.05, 0.95))
 def test_superposition_of_pieces(piles, fx, fy):
     _, part = piles
@@ -118,6 +123,7 @@ def test_rho_g_scales_stress():
 
 
 # ---------------------------------------------------------------- closed form
+@pytest.mark.slow
 @given(closures(), st.floats(0.2, 5.0), st.floats(-3, 3))
 def test_normal_pile_equals_closed_form_everywhere(cl, height, apex):
     pile = rp.Pile.normal(cl, height, apex)
@@ -148,6 +154,7 @@ def test_sign_convention_and_derived_fields():
 
 
 # ---------------------------------------------------------------- Green function
+@pytest.mark.slow
 @given(closures(), st.floats(0.02, 0.98), st.floats(0.02, 0.98))
 def test_green_rays_conserve_weight_and_shear(cl, fx, fy):
     pile = rp.Pile.normal(cl, 1.0)
@@ -174,6 +181,7 @@ def test_green_fpa_amplitudes_with_reflection():
     )
 
 
+@pytest.mark.slow
 def test_strip_integral_equals_sum_of_point_green_functions():
     """Summing the rays of a grid of point weights converges on the exact strip integral."""
     pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
@@ -318,6 +326,7 @@ def test_bad_query_points_and_histories():
         rp.Pile.normal("FPA", 1.0)
 
 
+@pytest.mark.slow
 @settings(max_examples=15)
 @given(carved_piles())
 def test_exact_strips_equal_shapely_ray_intersections(piles):

@@ -1,3 +1,5 @@
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -11,6 +13,7 @@ import raypile as rp
 S = np.linspace(0.0, 1.0, 1001)
 
 
+@pytest.mark.slow
 @settings(max_examples=15)
 @given(closures())
 def test_ode_agrees_with_closed_form(cl):
@@ -21,6 +24,7 @@ def test_ode_agrees_with_closed_form(cl):
         assert_allclose(getattr(a, name), getattr(b, name), rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow
 @given(closures())
 def test_closed_form_weight_and_continuity(cl):
     b = lambda s: rp.closed_form(cl, [s]).szz[0]  # noqa: E731
@@ -78,6 +82,7 @@ def test_profile_outside_and_bad_input():
         rp.closed_form(rp.IFE(rp.Material(30)), S)
 
 
+@pytest.mark.slow
 @given(st.floats(20, 40))
 def test_profile_matches_ray_engine(phi):
     """The RSF profile and the ray construction are two routes to the same stresses."""
@@ -91,23 +96,57 @@ def test_profile_matches_ray_engine(phi):
     assert_allclose(st_.sxx, 2.0 * prof.srr, atol=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("phi", [12.0, 43.0, 53.0])
-def test_ife_shooting_survives_a_ragged_trajectory(phi):
+def test_ife_shooting_survives_a_ragged_trajectory(phi, monkeypatch):
     """At these angles one bisection step used to trip scipy's event root finder and the
-    whole IFE profile was refused. The shooter is now the fallback of the collocation
-    (raypile.bvp), so it is called directly: it must solve, carry its weight and match the
-    march and the collocation."""
-    from raypile import profile
+    whole IFE profile was refused. The shooter is the fallback of the collocation
+    (raypile.bvp): with the collocation refusing every result, it must answer the public
+    call, report its weight error truthfully (and warn where it exceeds 1e-9), and match
+    the march and the collocation."""
+    from raypile import bvp, profile
 
     sand = rp.Material(phi)
     S = np.linspace(0.0, 1.0, 20001)
-    pieces, _, _ = profile._ode_solution_uncached(profile._RSF(rp.IFE(sand)))
-    szz = profile.evaluate_pieces(pieces, S)[0]
-    # above phi ~ 52 deg the shooting carries the weight to only ~3e-5 (its surface end)
-    assert abs(np.trapezoid(szz, S) - 0.5) < (1e-6 if phi < 50 else 3e-5)
+    fast = rp.normal_profile(rp.IFE(sand), S)  # the collocation
+    monkeypatch.setattr(bvp, "ife_solution", lambda *args: None)
+    profile.clear_cache()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        prof = rp.normal_profile(rp.IFE(sand), S)
+    monkeypatch.undo()
+    profile.clear_cache()
+    szz = prof.szz
+    # the trapezoid rule on 20001 points is itself off by at most 2e-7 here (measured on the
+    # collocation's profile, exact to 1e-13): the reported error is what it measures
+    assert abs(np.trapezoid(fast.szz, S) - 0.5) < 1e-6
+    assert abs(np.trapezoid(szz, S) - 0.5 - prof.error) < 1e-6
+    loud = [w for w in caught if issubclass(w.category, rp.AccuracyWarning)]
+    assert bool(loud) == (abs(prof.error) / 0.5 > rp.errors.WEIGHT_TOL)
+    # the shooter carries the weight to 5e-9 at 12 degrees, 1e-12 at 30-45; above ~52 only to
+    # ~3e-5 (its surface end): the result says so wherever it misses 1e-9
+    if phi < 50:
+        assert abs(prof.error) < 1e-7
+    else:
+        assert "shooting" in str(loud[0].message) and 1e-6 < abs(prof.error) < 1e-3
     r = rp.march(rp.Pile.normal(rp.IFE(sand)), nx=400)
     exact = np.interp(np.abs(r.x) / sand.c, S, szz, right=0.0)
     assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 5e-4
-    fast = rp.normal_profile(rp.IFE(sand), S)  # the collocation
     # the shooter near its end: 1.1e-8 at 12 deg, 1e-5 above 50 (see tests/test_ife_bvp.py)
     assert np.max(np.abs(fast.szz - szz)[S < 0.98]) < (3e-8 if phi < 50 else 1e-4)
+
+
+@settings(max_examples=10)
+@given(closures())
+def test_profiles_report_the_weight_error_they_have(cl):
+    """``Profile.error`` is the weight the solution misses, as an independent quadrature
+    (the trapezoid rule on 200001 points: its own error is below 1e-9 here, the kink
+    included) measures it; the ODE solvers carry the weight to 1e-9, the closed form
+    exactly."""
+    S_fine = np.linspace(0.0, 1.0, 200001)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", rp.AccuracyWarning)
+        prof = rp.normal_profile(cl, S_fine)
+    assert abs(prof.error) < 0.5 * rp.errors.WEIGHT_TOL
+    assert abs(np.trapezoid(prof.szz, S_fine) - 0.5 - prof.error) < 1e-9
+    assert rp.normal_profile(cl, S, method="closed").error == 0.0

@@ -92,6 +92,7 @@ def test_the_interior_tables_check_themselves():
 
 
 # ------------------------------------------------------------------ hypothesis properties
+@pytest.mark.slow
 @settings(max_examples=60)
 @given(carved_piles(parallel=True))
 def test_random_faces_parallel_to_each_ray_family(piles):
@@ -109,6 +110,7 @@ def test_random_faces_parallel_to_each_ray_family(piles):
     )
 
 
+@pytest.mark.slow
 @settings(max_examples=40)
 @given(carved_piles(parallel=True), st.integers(0, 2**31))
 def test_near_degenerate_vertices_change_nothing(piles, seed):
@@ -122,6 +124,7 @@ def test_near_degenerate_vertices_change_nothing(piles, seed):
     assert_allclose(b.sxz, a.sxz, atol=1e-9 * scale)
 
 
+@pytest.mark.slow
 @settings(max_examples=60)
 @given(extreme_piles())
 def test_extreme_scales_and_far_offsets(piles):
@@ -145,6 +148,7 @@ def test_extreme_scales_and_far_offsets(piles):
         assert np.all(np.abs(getattr(b, f) / lam - getattr(a, f)) <= RTOL * scale + s * shift), f
 
 
+@pytest.mark.slow
 @settings(max_examples=30)
 @given(carved_piles(parallel=True), st.floats(-12, 12), st.integers(0, 2**31))
 def test_interior_stress_scales_exactly(piles, e, seed):

@@ -29,6 +29,7 @@ def _balance(p):
     return fz, fx
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "body",
     [
@@ -113,6 +114,7 @@ def supported_piles(draw):
     return part, bodies
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(supported_piles())
 def test_random_supports_balance_the_weight_exactly(piles):
@@ -260,6 +262,7 @@ def test_a_frictional_wall_mobilises_its_friction_and_balances(mu):
     assert gz == pytest.approx(p.weight, rel=1e-9) and abs(gx) < 1e-9
 
 
+@pytest.mark.slow
 def test_frictional_wall_forward_trees_agree_with_backward_sums():
     """Point weights traced down (forward, reflecting off the wall) against the base
     stress summed upwards (backward, fed at the wall): two codings of one law."""
@@ -281,6 +284,7 @@ def test_frictional_wall_forward_trees_agree_with_backward_sums():
     assert fz_pts == pytest.approx(p.support_force(0)[1] * dA * keep.sum() / p.area, rel=0.03)
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(
     st.floats(0.2, 1.5),
@@ -312,6 +316,7 @@ def test_a_bin_with_walls_follows_janssen_and_saturates():
         rp.Pile.bin(SAND, box(-0.5, 0, 0.5, 0.2))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "make",
     [
@@ -347,6 +352,7 @@ def test_stability_sees_the_single_ray_family_beside_a_rough_wall():
     assert PILE.with_supports(rp.Support(WALL, friction=0.3)).stability(60).stable
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(carved_piles(), st.floats(0.0, 1.0), st.floats(0.05, 1.0))
 def test_a_body_resting_on_a_top_face_changes_nothing(piles, f, h):
@@ -385,6 +391,7 @@ def test_a_load_on_a_face_parallel_to_a_ray_reaches_a_support_whole():
     assert fz + sz == pytest.approx(load.weight, rel=1e-9) and abs(fx + sx) < 1e-9
 
 
+@pytest.mark.slow
 def test_hostile_pass_regressions():
     tunnel = PILE.with_supports(TUNNEL)
     # a point load whose rays all end on the tunnel roof
