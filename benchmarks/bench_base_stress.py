@@ -19,7 +19,7 @@ import numpy as np
 from shapely.geometry import Polygon
 
 import raypile as rp
-from raypile.reference import base_szz_by_intersections as baseline_base_szz
+from raypile.rays.reference import base_szz_by_intersections as baseline_base_szz
 
 
 def carved_pile(n_vertices=286, seed=0):

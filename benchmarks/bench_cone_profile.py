@@ -17,14 +17,14 @@ import numpy as np
 from scipy.integrate import quad
 
 import raypile as rp
-from raypile import profile
-from raypile.secondary import as_secondary
+from raypile.constitutive.secondary import as_secondary
+from raypile.rsf import profile
 
 
 def cold(primary, secondary, S, repeat=5):
     best = np.inf
     for _ in range(repeat):
-        profile._CACHE.clear()
+        profile.clear_cache()
         t = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", rp.FallbackWarning)
@@ -60,7 +60,7 @@ def main():
             how = "  (direct march fallback)" if "march" in prof.label else ""
             err = weight_error(cl, sec, prof)
             print(f"{cl!r:52s} {sec:5s} {1e3 * t:9.1f} {err:11.1e}{how}")
-    profile._CACHE.clear()
+    profile.clear_cache()
     rp.cone_profile(rp.FPA(m), "D1", S)
     t = time.perf_counter()
     for _ in range(100):
@@ -75,7 +75,7 @@ def main():
         for kappa, sec in ((0.0, None), (1.0, "D1"), (1.0, "D2"), (1.0, "D3")):
             best = np.inf
             for _ in range(3):
-                profile._CACHE.clear()
+                profile.clear_cache()
                 t = time.perf_counter()
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", rp.FallbackWarning)

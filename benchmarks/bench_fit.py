@@ -14,7 +14,8 @@ import warnings
 import numpy as np
 
 import raypile as rp
-from raypile import fit, profile
+from raypile.fit import fitting
+from raypile.rsf import profile
 
 
 def data(geometry, sec, eta=0.85, phi=33.0, n=25, seed=0):
@@ -28,8 +29,8 @@ def data(geometry, sec, eta=0.85, phi=33.0, n=25, seed=0):
 def timed(fun, repeat=3):
     best, out = np.inf, None
     for _ in range(repeat):
-        profile._CACHE.clear()
-        fit._ETA_RANGES.clear()
+        profile.clear_cache()
+        fitting.clear_cache()
         t = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", rp.FitWarning)

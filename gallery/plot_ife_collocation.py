@@ -4,7 +4,7 @@
 The IFE free surface is a characteristic, so the radial stress field cannot be integrated
 in from it; raypile used to shoot for it from the centreline (some 40 bisected
 integrations, 2-3 s). It now solves the ODEs as a boundary-value problem
-(``raypile.bvp``: Hermite-Simpson collocation in ``x = (1 - S)^(1/2)`` on mean stress and
+(``raypile.rsf.bvp``: Hermite-Simpson collocation in ``x = (1 - S)^(1/2)`` on mean stress and
 principal angle, Newton's method), about 10 ms for the plane pile or the IFE + D1 cone.
 With the hoop closures D2 and D3 the stress field crosses a characteristic through the
 apex at ``S*`` (``det A`` changes sign), and is solved in two regions matched there, as
@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import raypile as rp
-from raypile import profile
+from raypile.rsf import profile
 
 S = np.linspace(0.0, 1.0, 401)
 fig, (ax, mx, bx) = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
@@ -75,7 +75,7 @@ for sec, name, style in (
     # below about 11 degrees IFE + D2 is marched (its inner collocation does not converge)
     todo = angles[angles >= 12.0] if sec == "D2" else angles
     for phi in todo:
-        profile._CACHE.clear()
+        profile.clear_cache()
         ife = rp.IFE(rp.Material(phi))
         t = time.perf_counter()
         if sec is None:

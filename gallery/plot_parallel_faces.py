@@ -18,7 +18,7 @@ import numpy as np
 from shapely import affinity
 
 import raypile as rp
-from raypile.reference import base_szz_by_intersections
+from raypile.rays.reference import base_szz_by_intersections
 
 fpa = rp.FPA(rp.Material(30))
 parent = rp.Pile.normal(fpa, height=1.0)

@@ -4,35 +4,28 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 (J. Phys. I France 7, 39 (1997)), with the corrections of ERRATA.md.
 """
 
-from . import plotting, shapes  # noqa: F401  (rp.plotting, rp.shapes)
-from .axisym import AxisymMarch, march_axisym
-from .closure import BCC, FPA, IFE, OSL, Closure
-from .comparison import ComparisonProfile, edwards_oakeshott_profile, trollope_profile
-from .cone import (
-    D1,
-    D2,
-    D3,
-    ConeProfile,
-    CoulombWarning,
-    FallbackWarning,
-    Secondary,
-    cone_profile,
-    load_measurements,
-)
-from .conepile import (
-    AxisWarning,
-    Cone,
-    ConeStability,
-    ConeStress,
-    CraterRepose,
-    crater_repose,
-)
-from .errors import (
+# the layers, in the order they build on each other (docs/architecture.rst)
+from . import plotting  # noqa: F401, E402  (rp.plotting)
+from ._legacy import MOVED as _legacy_moved
+from ._legacy import install as _install_legacy_modules
+from .analysis.loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
+from .analysis.stability import Stability, stability
+from .bodies.cone import Cone, ConeStability, ConeStress
+from .bodies.pile import Pile
+from .constitutive.closure import BCC, FPA, IFE, OSL, Closure
+from .constitutive.material import Material
+from .constitutive.medium import Interface, Medium
+from .constitutive.secondary import D1, D2, D3, Secondary
+from .core.errors import (
     AccuracyWarning,
     AngleRangeError,
     AxisFocusingError,
+    AxisWarning,
     ConvergenceError,
     CoulombBoundsError,
+    CoulombWarning,
+    FallbackWarning,
+    FitWarning,
     HistoryError,
     IllPosedInterfaceError,
     InadmissibleShapeError,
@@ -45,21 +38,33 @@ from .errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from .fit import FitResult, FitWarning, ModelComparison, compare_models, fit_profile
-from .green import Rays
-from .history import History, NonlinearHistory
-from .loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
-from .march import ConeMarchResult, MarchResult, march, march_cone
-from .material import Material
-from .measured import Quantity, Reference, reference_data
-from .medium import Interface, Medium
-from .pile import Pile
-from .profile import Profile, closed_form, normal_profile
-from .repose import beta_max, tilted_repose
-from .stability import Stability, stability
-from .stress import Stress, psi, upsilon
-from .supports import Support, Traction
-from .tunnel import TunnelLoad, tunnel_load
+from .core.stress import Stress, psi, upsilon
+from .fabric.history import History, NonlinearHistory
+from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
+from .fit.measured import Quantity, Reference, load_measurements, reference_data
+from .geometry import shapes  # noqa: F401  (rp.shapes)
+from .geometry.supports import Support, Traction
+from .march.axisym import AxisymMarch, ConeMarchResult, march_axisym, march_cone
+from .march.plane import MarchResult, march
+from .rays.green import Rays
+from .rsf.comparison import ComparisonProfile, edwards_oakeshott_profile, trollope_profile
+from .rsf.cone import ConeProfile, cone_profile
+from .rsf.profile import Profile, closed_form, normal_profile
+from .studies.crater import CraterRepose, crater_repose
+from .studies.repose import beta_max, tilted_repose
+from .studies.tunnel import TunnelLoad, tunnel_load
+
+_install_legacy_modules()
+
+
+def __getattr__(name):
+    # raypile 0.2's flat modules as attributes (rp.errors, rp.profile, ...): deprecated
+    if f"raypile.{name}" in _legacy_moved:
+        import importlib
+
+        return importlib.import_module(f"raypile.{name}")
+    raise AttributeError(f"module 'raypile' has no attribute {name!r}")
+
 
 __version__ = "0.1.0"
 

@@ -20,7 +20,7 @@ import numpy as np
 import shapely
 
 from . import __version__
-from .errors import InvalidInputError, RaypileError
+from .core.errors import InvalidInputError, RaypileError
 
 __all__ = ["main", "gallery_scripts", "render_gallery", "read_polygon", "base_command"]
 
@@ -48,7 +48,7 @@ def render_gallery(out, only: str | None = None, dpi: int = 110, log=print) -> l
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
-    from ._validate import integer
+    from .core.validation import integer
 
     dpi = integer(dpi, "--dpi", 10, 1200)
     if not str(out).strip():
@@ -81,8 +81,8 @@ def read_polygon(spec: str):
     import shapely
     from shapely.geometry import Polygon, shape
 
-    from ._validate import polygon, two_columns
-    from .errors import InputTypeError, InvalidInputError
+    from .core.errors import InputTypeError, InvalidInputError
+    from .core.validation import polygon, two_columns
 
     if not isinstance(spec, str):
         raise InputTypeError(f"the polygon must be WKT text or a file name, got {spec!r:.60}.")
@@ -149,8 +149,8 @@ def base_command(args) -> dict:
     written, so a failure leaves no partial table, file or figure behind.
     """
     from . import Material
-    from ._validate import integer
-    from .errors import InvalidInputError
+    from .core.errors import InvalidInputError
+    from .core.validation import integer
 
     sand = Material(args.phi)
     points = integer(args.points, "--points", 2, 10_000_000)
@@ -323,7 +323,7 @@ def pile_from_ops(ops, sand, *, rho_g=1.0):
 def _base_pile(args, poly, sand):
     """The pile of ``raypile base POLYGON``: carved from a normal pile, or bin-filled."""
     from . import BCC, FPA, IFE, OSL, Pile
-    from .errors import InvalidInputError
+    from .core.errors import InvalidInputError
 
     if args.history == "bin":
         if args.closure is not None:
@@ -372,7 +372,7 @@ def _base_pile(args, poly, sand):
 
 def _base_output(args, pile, points):
     """Compute, check and only then write the table (and figure) of ``raypile base``."""
-    from .errors import InvalidInputError
+    from .core.errors import InvalidInputError
 
     if args.x is not None:
         if not args.x.strip():
@@ -484,13 +484,13 @@ def fit_command(args):
     """Run ``raypile fit``: fit a closure (or rank them all) to a measured base profile."""
     import json
 
-    from .cone import load_measurements
-    from .fit import compare_models, fit_profile
+    from .fit.fitting import compare_models, fit_profile
+    from .fit.measured import load_measurements
 
     x, p = load_measurements(args.data)
     kw = dict(phi=args.phi, sigma=args.sigma, weight=args.weight)
     if args.geometry == "plane" and args.secondary is not None:
-        from .errors import InvalidInputError
+        from .core.errors import InvalidInputError
 
         raise InvalidInputError("--secondary goes with --geometry cone.")
     if args.compare:
@@ -567,8 +567,8 @@ def cone_command(args) -> dict:
     Everything is computed and checked (the base carries the weight) before anything is
     written."""
     from . import BCC, FPA, IFE, OSL, Cone, Material
-    from ._validate import integer
-    from .errors import InvalidInputError
+    from .core.errors import InvalidInputError
+    from .core.validation import integer
 
     sand = Material(args.phi)
     if args.eta is not None and args.closure != "OSL":

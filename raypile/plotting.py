@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .strips import polygons_of
+from .geometry.polygons import polygons_of
 
 __all__ = [
     "draw_pile",
@@ -43,7 +43,7 @@ def draw_centreline(ax, pile, **kw):
 
 
 def draw_rays(ax, rays, *, label_amplitudes=True, colors=None, lw_scale=3.0, fmt="{:.3g}"):
-    """Draw a :class:`~raypile.green.Rays` bundle, line width proportional to |amplitude|."""
+    """Draw a :class:`~raypile.Rays` bundle, line width proportional to |amplitude|."""
     colors = colors or {
         "outward": "C3",
         "inward": "C0",
@@ -112,7 +112,7 @@ def draw_cone(ax, cone, *, facecolor="#e8d9a8", edgecolor="#7a6a3a", parent=True
                 zorder=1,
                 **kw,
             )
-        p, q, _ = cone._free_faces()
+        p, q, _ = cone.free_faces()
         for a, b in zip(p, q):
             ax.plot([sgn * a[0], sgn * b[0]], [a[1], b[1]], color=edgecolor, lw=1.2, zorder=2)
     if parent:
@@ -152,7 +152,7 @@ def plot_base_map(ax, cone, n=201, *, cmap="viridis", ring=True, **kw):
 
 
 def plot_fit(res, axes=None, *, n=401, title=None):
-    """Data, fitted profile and residuals of a :class:`~raypile.fit.FitResult`.
+    """Data, fitted profile and residuals of a :class:`~raypile.FitResult`.
 
     ``axes`` is a pair ``(ax_fit, ax_residuals)`` (made, sharing x, if not given). The
     fitted curve is labelled with its parameters and their standard errors; error bars show

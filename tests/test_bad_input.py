@@ -28,7 +28,7 @@ HOLE = Polygon([(-C, 0), (C, 0), (0, 1)], [[(-0.2, 0.2), (0.2, 0.2), (0.0, 0.3),
 S = np.linspace(0, 1, 11)
 M = rp.Medium(1.0, -1.0)
 X = np.linspace(-1, 1, 5)
-E = rp.errors
+E = rp  # every error class is public at the top level
 
 CASES = [
     # ---------------------------------------------------------------- Material

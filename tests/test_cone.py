@@ -10,6 +10,8 @@ from numpy.testing import assert_allclose
 from scipy.integrate import quad
 
 import raypile as rp
+from raypile.constitutive.secondary import as_secondary
+from raypile.core.errors import WEIGHT_TOL
 
 S = np.linspace(0.0, 1.0, 1001)
 PAIRS = [
@@ -108,8 +110,8 @@ def test_secondary_limits_coincide():
 @given(st.floats(20, 40))
 def test_weak_geometry_reduces_to_the_plane_pile(phi):
     """The same solver with the geometric terms switched off is normal_profile."""
-    from raypile.cone import D1
-    from raypile.profile import evaluate_pieces, ode_solution
+    from raypile.constitutive.secondary import D1
+    from raypile.rsf.profile import evaluate_pieces, ode_solution
 
     cl = rp.FPA(rp.Material(phi))
     plane = rp.normal_profile(cl, S)
@@ -209,23 +211,23 @@ def test_comparison_models():
 def test_ife_pairs_fall_back_to_the_direct_solver(sec, monkeypatch):
     """IFE + D2 and D3 are solved by the RSF ODE in two regions (raypile.bvp); where
     that fails, method='rsf' says so at once and 'auto' marches, with a warning."""
-    from raypile import bvp, profile
+    from raypile.rsf import bvp, profile
 
     cl = closure("IFE")
-    profile._CACHE.clear()
+    profile.clear_cache()
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no fallback
         p = rp.cone_profile(cl, sec, S)
-    assert p.label == f"IFE + {rp.cone.as_secondary(sec, cl)!r}" and p.S0 is not None
+    assert p.label == f"IFE + {as_secondary(sec, cl)!r}" and p.S0 is not None
     assert_allclose(p.upsilon[:-1], 1.0, atol=1e-9)  # IFE: at yield everywhere
     assert p.szz[0] >= p.szz.max() - 1e-12  # no dip
-    profile._CACHE.clear()
-    monkeypatch.setattr(bvp, "_two_region", lambda *a, **k: None)
+    profile.clear_cache()
+    monkeypatch.setattr(bvp, "two_region", lambda *a, **k: None)
     with pytest.raises(rp.ConvergenceError, match="march_cone"):
         rp.cone_profile(cl, sec, S, method="rsf")
     with pytest.warns(rp.FallbackWarning):
         m = rp.cone_profile(cl, sec, S, nr=200)
-    profile._CACHE.clear()
+    profile.clear_cache()
     assert "finite-volume" in m.label
     assert_allclose(np.trapezoid(2 * S * m.szz, S), 1 / 3, rtol=2e-3)
     assert np.mean(np.abs(m.szz - p.szz)) < 2e-4
@@ -264,12 +266,12 @@ def test_a_marched_fallback_says_how_well_it_carries_the_weight():
 def test_the_ife_shooter_behind_the_collocation_says_what_it_loses(monkeypatch):
     """Where the collocation cannot vouch for a cone (forced here), the centre shooter
     answers the public call; at 55 degrees it misses the weight by ~1e-5, and says so."""
-    from raypile import bvp, profile
+    from raypile.rsf import bvp, profile
 
     S_fine = np.linspace(0.0, 1.0, 100001)
     cl = rp.IFE(rp.Material(55))
     exact = rp.cone_profile(cl, "D1", S_fine)  # the collocation
-    assert abs(exact.error) < rp.errors.WEIGHT_TOL / 3
+    assert abs(exact.error) < WEIGHT_TOL / 3
     monkeypatch.setattr(bvp, "ife_solution", lambda *args: None)
     profile.clear_cache()
     with pytest.warns(rp.AccuracyWarning, match="shooting") as rec:

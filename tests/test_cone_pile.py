@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 import raypile as rp
-from raypile.axisym import march_axisym
+from raypile.march.axisym import march_axisym
 
 
 def l1(a, b, r):
@@ -66,7 +66,7 @@ def test_march_converges_at_second_order_on_the_normal_cone():
     errs = []
     for nr in (100, 200, 400):
         m = cone.march_solution(nr)
-        errs.append(l1(cone._base_march(m, r)[0], ref, r))
+        errs.append(l1(cone.base_march(m, r)[0], ref, r))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(orders > 1.4), (errs, orders)
 
@@ -143,7 +143,7 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
     r = np.linspace(0, part.polygon.bounds[2], 600)
     fine = part.base_stress(r)
     coarse = part.march_solution(100)
-    assert l1(part._base_march(coarse, r)[0], fine.szz, r) < 6e-3
+    assert l1(part.base_march(coarse, r)[0], fine.szz, r) < 6e-3
     assert np.all(fine.szz >= -1e-9)
 
 
@@ -153,7 +153,7 @@ def test_carved_cone_converges_on_refinement():
     rim and the tip cross): the differences between successive grids shrink."""
     part = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1").crater(0.4, 15)
     r = np.linspace(0, part.polygon.bounds[2], 1001)
-    prof = [part._base_march(part.march_solution(n), r)[0] for n in (100, 200, 400, 800)]
+    prof = [part.base_march(part.march_solution(n), r)[0] for n in (100, 200, 400, 800)]
     d = [l1(prof[i], prof[-1], r) for i in range(3)]
     assert d[0] > d[1] > d[2]
     assert d[2] < 1e-3  # the default grid (400) is within 1e-3 of the 800-cell solution
@@ -411,7 +411,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     """At 55 degrees the collocation (raypile.bvp) carries the weight and is used; if only
     the centre shooter answers (it loses 1e-5 of the weight there), the cone marches, and
     method='rsf' is refused."""
-    from raypile import bvp, profile
+    from raypile.rsf import bvp, profile
 
     cone = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
     r = np.linspace(0.0, cone.polygon.bounds[2], 201)
@@ -419,14 +419,14 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     assert b.method == "rsf"
     assert abs(cone.base_force() / cone.weight - 1) < 1e-9
     assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 1e-4
-    profile._CACHE.clear()
+    profile.clear_cache()
     monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
     shot = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
     assert shot.base_stress([0.0, 0.3]).method == "march"
     assert abs(shot.base_force() / shot.weight - 1) < 1e-9
     with pytest.raises(rp.WeightBalanceError, match="carries the weight only"):
         shot.base_stress([0.0], method="rsf")
-    profile._CACHE.clear()
+    profile.clear_cache()
 
 
 @pytest.mark.slow

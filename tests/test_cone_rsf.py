@@ -17,7 +17,8 @@ from numpy.testing import assert_allclose
 from scipy.integrate import quad
 
 import raypile as rp
-from raypile import profile
+from raypile.constitutive.secondary import as_secondary
+from raypile.rsf import profile, system
 
 S = np.linspace(0.0, 1.0, 2001)
 
@@ -25,7 +26,7 @@ S = np.linspace(0.0, 1.0, 2001)
 def _base_weight(primary, secondary):
     """``int_0^1 S s_zz dS`` of the cached piecewise RSF solution, by adaptive quadrature
     (no interpolation error); a cone of unit height carries 1/6 (rho g = 1, r = c S)."""
-    pieces, S0, _ = profile.ode_solution(primary, 1.0, rp.cone.as_secondary(secondary, primary))
+    pieces, S0, _ = profile.ode_solution(primary, 1.0, as_secondary(secondary, primary))
 
     def f(s):
         return s * profile.evaluate_pieces(pieces, np.array([s]))[0][0]
@@ -90,8 +91,8 @@ def test_plane_ife_still_solved():
 def _general(primary, secondary):
     """The general RSF solver (adaptive DOP853 with event location), bypassing the fast
     OSL path: the independent reference for it."""
-    sec = rp.cone.as_secondary(secondary, primary)
-    return profile._ode_solution_uncached(profile._RSF(primary, 1.0, sec))
+    sec = as_secondary(secondary, primary)
+    return profile.general_solution(system.RSF(primary, 1.0, sec))
 
 
 @pytest.mark.slow
@@ -105,8 +106,8 @@ def test_fast_osl_cone_matches_the_general_solver(phi, eta, sec):
     m = rp.Material(phi)
     lo, hi = m.eta_min, min(m.eta_max, 1.0 if sec == "D2" else 2.0)
     cl = rp.OSL(m, eta=lo + eta * (hi - lo))
-    s = rp.cone.as_secondary(sec, cl)
-    fast = profile._osl_cone(cl, s)
+    s = as_secondary(sec, cl)
+    fast = profile.osl_cone(cl, s)
     try:
         ref = _general(cl, sec)
     except rp.ConvergenceError:
@@ -118,15 +119,15 @@ def test_fast_osl_cone_matches_the_general_solver(phi, eta, sec):
     assert abs(fast[1] - ref[1]) < 1e-12  # the kink, in closed form v_plus / c
     assert abs(fast[2] - ref[2]) < 1e-9  # s_zz on the axis
     assert np.max(np.abs(a[0] - b[0])) < 1e-7 and np.max(np.abs(a[1] - b[1])) < 1e-7
-    profile._CACHE.clear()
+    profile.clear_cache()
     assert abs(_base_weight(cl, sec) - 1.0 / 6.0) < 1e-9
 
 
 def test_fpa_cone_takes_the_fast_path_and_the_cache_keeps_exact_parameters():
     m = rp.Material(33)
-    assert profile._osl_cone(rp.FPA(m), rp.D1()) is not None
-    assert profile._osl_cone(rp.FPA(m, form="abs"), rp.D1()) is None  # non-linear form
-    assert profile._osl_cone(rp.IFE(m), rp.D1()) is None
+    assert profile.osl_cone(rp.FPA(m), rp.D1()) is not None
+    assert profile.osl_cone(rp.FPA(m, form="abs"), rp.D1()) is None  # non-linear form
+    assert profile.osl_cone(rp.IFE(m), rp.D1()) is None
     # two closures whose repr rounds to the same text must not share a solution
     a, b = rp.OSL(m, eta=0.8), rp.OSL(m, eta=0.8 + 3e-8)
     assert repr(a) == repr(b)
@@ -168,8 +169,8 @@ def test_user_classes_are_solved_as_themselves_and_cached_apart():
             return self.mu + 0.4 * np.asarray(U)
 
     s = Stiffer(m, eta=0.6)
-    assert profile._osl_cone(s, rp.D1()) is None
-    assert profile._osl_cone(rp.BCC(m), Quad(0.0)) is None
+    assert profile.osl_cone(s, rp.D1()) is None
+    assert profile.osl_cone(rp.BCC(m), Quad(0.0)) is None
     plane = rp.normal_profile(s, [0.0, 0.5]).szz
     assert not np.allclose(plane, rp.normal_profile(rp.BCC(m), [0.0, 0.5]).szz)
 
@@ -179,7 +180,7 @@ def test_the_fast_path_never_returns_what_the_general_solver_refuses():
     """BCC + D3(mu~ = 5): a trajectory through a singular point; the fast path's weight
     check hands it to the general solver, which refuses it."""
     cl = rp.BCC(rp.Material(30))
-    assert profile._osl_cone(cl, rp.D3(5.0)) is None
+    assert profile.osl_cone(cl, rp.D3(5.0)) is None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:

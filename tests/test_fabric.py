@@ -11,8 +11,8 @@ from shapely.geometry import Polygon, box
 from strategies import carved_piles, closures, mirror
 
 import raypile as rp
-from raypile.interface import outgoing, split, width_ratio
-from raypile.reference import base_szz_by_intersections, szz_by_intersections
+from raypile.constitutive.split import outgoing, split, width_ratio
+from raypile.rays.reference import base_szz_by_intersections, szz_by_intersections
 
 SAND = rp.Material(30)
 FPA = rp.FPA(SAND)

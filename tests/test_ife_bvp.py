@@ -2,7 +2,7 @@
 shooter, the direct march, the weight and the RSF ODE itself.
 
 The collocation is the default for the plane IFE pile and the IFE + D1 cone; the shooter
-(``profile._ode_solution_uncached``) is its fallback and its independent reference below
+(``profile.general_solution``) is its fallback and its independent reference below
 50 degrees; above that the shooter loses accuracy (1e-5) and the direct march, converging
 at second order, is the reference.
 """
@@ -16,11 +16,11 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 import raypile as rp
-from raypile import bvp, profile
-from raypile.secondary import as_secondary
+from raypile.constitutive.secondary import as_secondary
+from raypile.rsf import bvp, profile, system
 
 
-def _pieces(phi, kappa):
+def pieces(phi, kappa):
     ife = rp.IFE(rp.Material(phi))
     sec = as_secondary("D1", ife) if kappa else None
     return ife, sec, bvp.ife_solution(ife, kappa, sec)
@@ -41,9 +41,9 @@ def test_collocation_matches_the_centre_shooter(phi, kappa):
     """Two independent solvers of the same ODE: Newton on the collocation equations, and
     bisection of ``s_zz(0)`` on adaptive DOP853 trajectories. 12 and 6 degrees are reached
     by the collocation's continuation from 20 degrees."""
-    ife, sec, fast = _pieces(phi, kappa)
+    ife, sec, fast = pieces(phi, kappa)
     assert fast is not None
-    ref = profile._ode_solution_uncached(profile._RSF(ife, kappa, sec))
+    ref = profile.general_solution(system.RSF(ife, kappa, sec))
     assert abs(fast[2] - ref[2]) < 2e-9  # s_zz(0)
     S = np.linspace(0.0, 0.98, 981)  # the shooter joins linearly onto the surface beyond
     a, b = profile.evaluate_pieces(fast[0], S), profile.evaluate_pieces(ref[0], S)
@@ -56,7 +56,7 @@ def test_collocation_above_50_degrees_is_what_the_march_converges_to():
     """At 60 degrees the march's mean distance to the collocation shrinks at second order
     (measured 9.2e-6, 2.7e-6 and 7.8e-7 on 400, 800 and 1600 cells) while its distance to
     the shooter stays at 1.7e-5: the shooter is the inaccurate one there."""
-    ife, sec, fast = _pieces(60.0, 1.0)
+    ife, sec, fast = pieces(60.0, 1.0)
     errs = []
     for nr in (200, 400):
         res = rp.march_cone(ife, "D1", nr=nr)
@@ -72,11 +72,11 @@ def test_collocation_above_50_degrees_is_what_the_march_converges_to():
 def test_collocation_carries_the_weight_and_solves_the_ode(phi, kappa):
     """Whenever the collocation answers, its profile carries the weight (1/2 for the plane
     pile, 1/6 for the cone) to 1e-9 and satisfies the RSF ODE ``A y' = r`` of
-    ``profile._RSF`` (derivatives by central differences of the dense solution)."""
-    ife, sec, fast = _pieces(phi, kappa)
+    ``profile.RSF`` (derivatives by central differences of the dense solution)."""
+    ife, sec, fast = pieces(phi, kappa)
     assert fast is not None  # answered at every supported angle (6-80 degrees)
     assert abs(_weight(fast[0], kappa) - (1.0 / 6.0 if kappa else 0.5)) < 1e-9
-    sys_ = profile._RSF(ife, kappa, sec)
+    sys_ = system.RSF(ife, kappa, sec)
     h = 1e-5
     for S in (0.05, 0.3, 0.6, 0.9, 0.97):
         y = profile.evaluate_pieces(fast[0], np.array([S - h, S, S + h]))
@@ -92,9 +92,9 @@ def test_surface_slope_is_below_the_critical_one(phi, kappa):
     0.774 (cone) of the critical slope ``slope_c = -c^2/(C''(U_s)(c - U_s))`` at every
     angle (bvp's docstring): ``det A`` stays positive up to the surface, and the start's
     3/4 is close to it."""
-    ife, sec, fast = _pieces(phi, kappa)
+    ife, sec, fast = pieces(phi, kappa)
     m = ife.material
-    _, b1, d1 = profile._surface(m)
+    _, b1, d1 = system.surface_slopes(m)
     u_s = d1 / b1
     cpp = (float(ife.dC(u_s + 1e-6)) - float(ife.dC(u_s - 1e-6))) / 2e-6
     crit = -(m.c**2) / (cpp * (m.c - u_s))
@@ -109,12 +109,12 @@ def test_profiles_use_the_collocation_and_fall_back_to_the_shooter(monkeypatch):
     """The public API takes the collocation (fast); if it refuses, the shooter answers."""
     m = rp.Material(33.0)
     S = np.linspace(0.0, 1.0, 1001)
-    profile._CACHE.clear()
+    profile.clear_cache()
     fast = rp.cone_profile(rp.IFE(m), "D1", S)
-    profile._CACHE.clear()
+    profile.clear_cache()
     monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
     slow = rp.cone_profile(rp.IFE(m), "D1", S)
-    profile._CACHE.clear()
+    profile.clear_cache()
     assert fast.label == slow.label == "IFE + D1"
     assert abs(fast.b0 - slow.b0) < 2e-9
     assert np.max(np.abs(fast.szz[S < 0.98] - slow.szz[S < 0.98])) < 1e-8
@@ -127,19 +127,19 @@ def test_spurious_and_inaccurate_solutions_are_refused():
     layer at the surface (det A < 0), and is refused. A perturbed solution, which no longer
     solves the equations, fails the weight."""
     ife = rp.IFE(rp.Material(33.0))
-    out = bvp._solve(ife, 0.0, None, 320)
+    out = bvp.solve(ife, 0.0, None, 320)
     model, x, Y, b0, k, s_a, sys_ = out[2]
-    assert bvp._pieces(model, x, Y, b0, k, s_a, sys_) is not None
-    spurious = bvp._solve(ife, 0.0, None, 320, start=bvp._guess(ife, 0.0, x, fraction=0.4))
+    assert bvp.checked_pieces(model, x, Y, b0, k, s_a, sys_) is not None
+    spurious = bvp.solve(ife, 0.0, None, 320, start=bvp.guess(ife, 0.0, x, fraction=0.4))
     assert spurious is not None  # Newton converged ...
     Ys, bs = spurious[0], spurious[1]
     assert np.max(np.abs(Ys - Y)) > 1e-3  # ... elsewhere
     det = model.det(x[1:], Ys[1:, 0], Ys[1:, 1])
     assert det.min() < 0
-    assert bvp._pieces(model, x, Ys, bs, k, s_a, sys_) is None
+    assert bvp.checked_pieces(model, x, Ys, bs, k, s_a, sys_) is None
     bad = Y.copy()
     bad[:, 0] *= 1.0 + 1e-6
-    assert bvp._pieces(model, x, bad, b0, k, s_a, sys_) is None
+    assert bvp.checked_pieces(model, x, bad, b0, k, s_a, sys_) is None
 
 
 def test_only_the_pairs_it_can_solve():
@@ -150,7 +150,7 @@ def test_only_the_pairs_it_can_solve():
     assert bvp.applies(rp.IFE(m), 1.0, rp.D3(0.0))
     assert not bvp.applies(rp.FPA(m), 0.0, None)
     assert bvp.ife_solution(rp.FPA(m), 0.0) is None
-    assert math.isfinite(bvp._Model(rp.IFE(m), 1.0).psi_star)
+    assert math.isfinite(bvp.Model(rp.IFE(m), 1.0).psi_star)
 
 
 # ------------------------------------------------- IFE + D2 and D3: two regions
@@ -177,7 +177,7 @@ def test_two_regions_are_what_the_march_converges_to(sec):
     assert errs[1] < errs[0] / 3.0
     res = rp.march_cone(ife, sec, nr=200)
     r = res.r / ife.material.c
-    sys_ = profile._RSF(ife, 1.0, s)
+    sys_ = system.RSF(ife, 1.0, s)
     inside = r < 0.98
     det = np.array(
         [sys_.det(a, [p, q]) for a, p, q in zip(r[inside], res.szz[inside], res.srz[inside])]
@@ -194,7 +194,7 @@ def test_two_regions_are_what_the_march_converges_to(sec):
 )
 def test_two_regions_carry_the_weight_and_solve_the_ode(phi, sec, mu):
     """Two regions joined at S*: s_zz and s_zr continuous there, det A > 0 inside and < 0
-    outside, the weight 1/6 to 1e-9, and the RSF ODE of ``profile._RSF`` satisfied on both
+    outside, the weight 1/6 to 1e-9, and the RSF ODE of ``profile.RSF`` satisfied on both
     sides (central differences of the dense solution)."""
     ife, s, out = _two(phi, sec, None if sec == "D2" else mu)
     assert out is not None
@@ -211,7 +211,7 @@ def test_two_regions_carry_the_weight_and_solve_the_ode(phi, sec, mu):
     assert abs(w - 1.0 / 6.0) < 1e-9
     lo, hi = profile.evaluate_pieces(pieces, np.array([S_star - 1e-12, S_star + 1e-12]))
     assert abs(lo[0] - lo[1]) < 1e-9 and abs(hi[0] - hi[1]) < 1e-9
-    sys_ = profile._RSF(ife, 1.0, s)
+    sys_ = system.RSF(ife, 1.0, s)
     h = 1e-6
     for S in (0.3 * S_star, 0.8 * S_star, 0.5 * (S_star + 1.0), S_star + 0.9 * (1.0 - S_star)):
         y = profile.evaluate_pieces(pieces, np.array([S - h, S, S + h]))
@@ -230,7 +230,7 @@ def test_two_regions_at_small_angles_and_their_refusal():
     square-root layer (D3 with s_cc > s_rr at the surface: sigma^2 < 0) the pair is refused
     at once and the cone is marched, with a FallbackWarning (never a wrong profile)."""
     ife, s, out = _two(8.0, "D2")
-    assert bvp._two_region(ife, s, 320) is None  # the plain start
+    assert bvp.two_region(ife, s, 320) is None  # the plain start
     assert out is not None
     near = [_two(phi, "D2")[2] for phi in (7.5, 8.5)]
     assert abs(out[2] - 0.5 * (near[0][2] + near[1][2])) < 1e-4  # b0 smooth in phi

@@ -8,7 +8,7 @@ from shapely.geometry import Polygon
 from strategies import carved_piles
 
 import raypile as rp
-from raypile import engine
+from raypile.rays import engine
 
 SAND = rp.Material(30)
 

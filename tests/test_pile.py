@@ -36,7 +36,7 @@ def test_base_breakpoints_are_complete(piles):
     tabulated base stress used by ``base_stress`` equals the direct evaluation."""
     _, part = piles
     b = part.base_breakpoints()
-    engine = part._engine
+    engine = part.engine
     # four points per piece: a linear function has equal divided differences
     t = np.array([0.1, 0.35, 0.6, 0.9])
     x = b[:-1, None] + np.diff(b)[:, None] * t
@@ -330,7 +330,7 @@ def test_bad_query_points_and_histories():
 @settings(max_examples=15)
 @given(carved_piles())
 def test_exact_strips_equal_shapely_ray_intersections(piles):
-    from raypile.reference import base_szz_by_intersections
+    from raypile.rays.reference import base_szz_by_intersections
 
     _, part = piles
     x = _probe(part, n=300, seed=3)

@@ -9,6 +9,7 @@ from scipy.integrate import quad
 from strategies import closures
 
 import raypile as rp
+from raypile.core.errors import WEIGHT_TOL
 
 S = np.linspace(0.0, 1.0, 1001)
 
@@ -104,7 +105,7 @@ def test_ife_shooting_survives_a_ragged_trajectory(phi, monkeypatch):
     (raypile.bvp): with the collocation refusing every result, it must answer the public
     call, report its weight error truthfully (and warn where it exceeds 1e-9), and match
     the march and the collocation."""
-    from raypile import bvp, profile
+    from raypile.rsf import bvp, profile
 
     sand = rp.Material(phi)
     S = np.linspace(0.0, 1.0, 20001)
@@ -122,7 +123,7 @@ def test_ife_shooting_survives_a_ragged_trajectory(phi, monkeypatch):
     assert abs(np.trapezoid(fast.szz, S) - 0.5) < 1e-6
     assert abs(np.trapezoid(szz, S) - 0.5 - prof.error) < 1e-6
     loud = [w for w in caught if issubclass(w.category, rp.AccuracyWarning)]
-    assert bool(loud) == (abs(prof.error) / 0.5 > rp.errors.WEIGHT_TOL)
+    assert bool(loud) == (abs(prof.error) / 0.5 > WEIGHT_TOL)
     # the shooter carries the weight to 5e-9 at 12 degrees, 1e-12 at 30-45; above ~52 only to
     # ~3e-5 (its surface end): the result says so wherever it misses 1e-9
     if phi < 50:
@@ -147,6 +148,6 @@ def test_profiles_report_the_weight_error_they_have(cl):
     with warnings.catch_warnings():
         warnings.simplefilter("error", rp.AccuracyWarning)
         prof = rp.normal_profile(cl, S_fine)
-    assert abs(prof.error) < 0.5 * rp.errors.WEIGHT_TOL
+    assert abs(prof.error) < 0.5 * WEIGHT_TOL
     assert abs(np.trapezoid(prof.szz, S_fine) - 0.5 - prof.error) < 1e-9
     assert rp.normal_profile(cl, S, method="closed").error == 0.0

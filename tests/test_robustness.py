@@ -15,7 +15,7 @@ from shapely import affinity
 from strategies import carved_piles, extreme_piles, with_near_duplicates
 
 import raypile as rp
-from raypile.reference import base_szz_by_intersections
+from raypile.rays.reference import base_szz_by_intersections
 
 RTOL = 1e-9
 FPA30 = rp.FPA(rp.Material(30))
@@ -69,26 +69,26 @@ def test_faces_parallel_to_a_characteristic_carry_the_weight(make):
 
 def test_the_force_balance_check_has_teeth(monkeypatch):
     """A pile whose engine loses weight cannot be built: break the ray amplitudes on purpose."""
-    from raypile.engine import RayEngine
+    from raypile.rays.engine import RayEngine
 
     pile = rp.Pile.normal(FPA30, 1.0).crater(0.3, 30)
-    original = RayEngine._amplitude
-    monkeypatch.setattr(RayEngine, "_amplitude", lambda self, r, k: 0.999 * original(self, r, k))
+    original = RayEngine.amplitude
+    monkeypatch.setattr(RayEngine, "amplitude", lambda self, r, k: 0.999 * original(self, r, k))
     with pytest.raises(rp.WeightBalanceError, match="0.999"):
         pile.carve(pile.polygon)
 
 
 def test_the_interior_tables_check_themselves():
     """A missed breakpoint along an interface is caught, not interpolated across."""
-    from raypile.engine import RayEngine
+    from raypile.rays.engine import RayEngine
 
     pile = rp.Pile.normal(FPA30, 1.0).pour(0.9, 0.8)
     engine = RayEngine(pile.fabric)
-    engine._local_breakpoints()
+    engine.local_breakpoints()
     # drop the points where the vertices' forward trees meet the interfaces
-    engine._tree_points = np.unique(np.concatenate([a for a, _ in engine.edges]), axis=0)
+    engine.tree_points = np.unique(np.concatenate([a for a, _ in engine.edges]), axis=0)
     with pytest.raises(rp.WeightBalanceError, match="not linear along the boundary"):
-        engine._interior_tables()
+        engine.interior_tables()
 
 
 # ------------------------------------------------------------------ hypothesis properties

@@ -359,7 +359,7 @@ def test_a_body_resting_on_a_top_face_changes_nothing(piles, f, h):
     """A body on the free surface, above the material: no ray reaches it (rays go down)
     and the material it would hide from a point lies above that face, where there is none."""
     _, part = piles
-    p, q, n, _, other = part.fabric.boundary_pieces(part._tol)
+    p, q, n, _, other = part.fabric.boundary_pieces(part.tol)
     ln = np.hypot(*(q - p).T)
     top = np.flatnonzero((other < 0) & (n[:, 1] > 0.05) & (ln > 1e-3 * part.height))
     assume(top.size)

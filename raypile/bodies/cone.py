@@ -1,0 +1,776 @@
+"""Axisymmetric piles as objects: the normal cone and any solid of revolution carved from it.
+
+A :class:`Cone` is a shapely polygon in the meridional half-plane ``(r, y)``: ``r >= 0`` the
+distance from the axis, ``y`` up, the base on ``y = 0``. The solid is that polygon swept
+once around the axis ``r = 0``. Its grains keep the fabric of the normal cone they were
+buried in: the primary closure ``s_rr = s_zz C(U)`` (``U = s_rz / s_zz``) in the polar
+frame about the axis, and the secondary closure ``s_cc = s_zz D(U)`` for the hoop stress
+(paper Sec. 3: D1, D2, D3).
+
+Stress components are in units of ``rho_g`` times length, compression positive, ``z``
+down; ``szr`` is positive under the flank (it pushes material outwards going down), and
+the principal angle ``psi`` is that of the major axis of the r-z plane to the downward
+vertical, positive when it leans outwards. The normal cone is solved by the RSF ODE
+(:func:`~raypile.cone_profile`, exact to ~1e-9), a carved one by the axisymmetric
+march (:func:`~raypile.march_axisym`), which also checks the normal one.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from scipy.integrate import quad
+
+from ..constitutive.closure import OSL, Closure, check_closure
+from ..constitutive.secondary import as_secondary, check_axis_symmetry
+from ..core.errors import (
+    AxisFocusingError,
+    AxisWarning,
+    ConvergenceError,
+    InadmissibleShapeError,
+    InputTypeError,
+    InvalidInputError,
+    OutsideMaterialError,
+    SupportedRangeError,
+    WeightBalanceError,
+)
+from ..core.stress import mohr
+from ..core.validation import angle_deg, choice, extent, integer, positive_scalar, real_array
+from ..core.validation import polygon as _check_geometry
+from ..geometry import shapes
+from ..geometry.polygons import GEOMETRY_RTOL, free_edges
+from ..march.axisym import CONE_NR, march_axisym
+from ..rsf.cone import cone_profile, rsf_expected
+
+__all__ = [
+    "Cone",
+    "ConeStress",
+    "ConeStability",
+]
+
+#: Upsilon from the march counts as yield only beyond 1 + this + its error estimate (as
+#: for plane piles, :data:`raypile.analysis.stability.MARCH_YIELD_TOL`)
+CONE_YIELD_TOL = 0.03
+#: and is not sampled closer than this many cells to a free surface
+CONE_SURFACE_CELLS = 4
+#: the RSF solution must carry the weight to this (else ``method="auto"`` marches)
+RSF_WEIGHT_RTOL = 1e-6
+#: where the axis stress of the marches on ``march_nr`` and half as many cells differs by
+#: more than this fraction of the largest stress, an :class:`AxisWarning` says so
+AXIS_CONVERGENCE = 0.02
+
+
+@dataclass(frozen=True)
+class ConeStress:
+    """Stress components of an axisymmetric pile at a set of points (the query's shape).
+
+    Attributes
+    ----------
+    szz, szr, srr, scc : ndarray
+        Vertical, shear, radial and hoop stress (units of ``rho_g`` times length). NaN
+        outside the material.
+    method : str
+        ``"rsf"`` (the RSF ODE of the normal cone) or ``"march"`` (the axisymmetric march).
+    error : ndarray or None
+        For the march: the estimated error of ``szz``, twice the difference from the march
+        on half as many cells.
+
+    Examples
+    --------
+    On the base of the normal FPA + D1 cone (``phi = 30`` degrees, height 1) the hoop
+    stress equals the radial one (D1), and the axis carries ``s_zz = 0.384378``, the dip
+    of Fig. 7:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> st = cone.base_stress([0.0, 0.5])
+    >>> st.method, [round(float(v), 6) for v in st.szz]
+    ('rsf', [0.384378, 0.562093])
+    >>> bool(np.allclose(st.scc, st.srr))
+    True
+    >>> [round(float(u), 6) for u in st.upsilon(30)]  # isotropic on the axis
+    [0.0, 0.751062]
+    """
+
+    szz: np.ndarray
+    szr: np.ndarray
+    srr: np.ndarray
+    scc: np.ndarray
+    method: str = "rsf"
+    error: np.ndarray | None = None
+
+    @property
+    def P(self):
+        """Mean stress of the r-z plane."""
+        return mohr(self.szz, self.szr, self.srr)[0]
+
+    @property
+    def R(self):
+        """Mohr radius of the r-z plane."""
+        return mohr(self.szz, self.szr, self.srr)[1]
+
+    def upsilon(self, phi_deg, *, three_d=False):
+        """Coulomb yield function ``R / (P sin phi)``: of the r-z plane (as the paper, Fig. 8)
+        or, with ``three_d=True``, of the largest and smallest of the three principal
+        stresses (the hoop stress is the third)."""
+        P, R = mohr(self.szz, self.szr, self.srr)
+        s = math.sin(math.radians(phi_deg))
+        if three_d:
+            hi = np.maximum(P + R, self.scc)
+            lo = np.minimum(P - R, self.scc)
+            P, R = 0.5 * (hi + lo), 0.5 * (hi - lo)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = R / (P * s)
+        out = np.where(P > 0, out, np.inf)
+        return np.where(((P == 0) & (R == 0)) | np.isnan(P), np.nan, out)
+
+    @property
+    def psi(self):
+        """Angle (degrees) of the major principal axis of the r-z plane to the downward
+        vertical, positive leaning outwards."""
+        with np.errstate(invalid="ignore"):
+            ang = 0.5 * np.degrees(np.arctan2(2.0 * self.szr, self.szz - self.srr))
+        return np.where(ang <= -90.0, ang + 180.0, ang)
+
+
+@dataclass(frozen=True)
+class ConeStability:
+    """The yield function over a cone's meridional half-plane and a verdict.
+
+    Attributes
+    ----------
+    stable : bool
+    max_upsilon : float
+    where : tuple
+        ``(r, y)`` of the maximum (of the largest value beyond its tolerance if it yields).
+    r, y, upsilon : ndarray
+        The sample grid (NaN outside the material and where unresolved).
+    verdict : str
+        One sentence for a report.
+
+    Examples
+    --------
+    The normal FPA + D1 cone is stable, at incipient failure along its surface:
+
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> report = cone.stability(n=20)
+    >>> report.stable, round(report.max_upsilon, 3)
+    (True, 1.0)
+    >>> report.verdict.split(":")[0]
+    'stable'
+    """
+
+    stable: bool
+    max_upsilon: float
+    where: tuple
+    r: np.ndarray
+    y: np.ndarray
+    upsilon: np.ndarray
+    verdict: str
+
+
+class Cone:
+    """Material occupying a solid of revolution, with the fabric of a normal cone.
+
+    Build one with :meth:`Cone.normal` and carve it with :meth:`carve`, :meth:`truncate`,
+    :meth:`crater` or :meth:`terraced`.
+
+    Parameters
+    ----------
+    polygon : shapely Polygon or MultiPolygon
+        The material in the half-plane ``(r, y)``, ``r >= 0``, base on ``y = 0``.
+    closure : Closure
+        Primary closure of the normal cone the material was buried in.
+    secondary : {'D1', 'D2', 'D3'} or Secondary
+    mu_tilde : float, optional
+        For ``D3`` (default: the primary's ``mu``, or 0 for IFE).
+    parent_height : float
+        Height of that normal cone (apex at ``(0, parent_height)``).
+    rho_g : float
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
+    >>> part = cone.truncate(0.6)
+    >>> round(part.base_force() / part.weight, 6)
+    1.0
+    """
+
+    def __init__(
+        self,
+        polygon,
+        closure: Closure,
+        secondary="D1",
+        *,
+        mu_tilde=None,
+        parent_height: float = 1.0,
+        rho_g: float = 1.0,
+    ):
+        if not isinstance(closure, Closure):
+            raise InputTypeError(
+                f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got "
+                f"{type(closure).__name__}."
+            )
+        if not isinstance(closure, OSL):
+            check_closure(closure)
+        self.closure = closure
+        self.secondary = as_secondary(secondary, closure, mu_tilde)
+        check_axis_symmetry(closure, self.secondary)
+        self.parent_height = positive_scalar(parent_height, "parent_height")
+        self.rho_g = positive_scalar(rho_g, "rho_g")
+        polygon = _check_geometry(polygon)
+        self.polygon = polygon
+        shapely.prepare(self.polygon)
+        size = extent(polygon.bounds, "the cone's polygon")
+        self._tol = GEOMETRY_RTOL * size
+        minx, miny, maxx, maxy = polygon.bounds
+        if minx < -self._tol:
+            raise OutsideMaterialError(
+                f"the polygon reaches r = {minx:g} < 0; a cone's meridional polygon lies in the "
+                "half-plane r >= 0 (r is the distance from the axis)."
+            )
+        if miny < -self._tol:
+            raise OutsideMaterialError(
+                f"the polygon reaches y = {miny:g}, below the base y = 0; piles rest on y = 0."
+            )
+        if miny > self._tol:
+            raise InadmissibleShapeError(
+                f"the polygon does not rest on the base (its lowest point is at y = {miny:g}); "
+                "its weight would have nowhere to go. Extend it down to y = 0."
+            )
+        parent = self._parent_polygon()
+        outside = polygon.difference(parent)
+        if outside.area > GEOMETRY_RTOL * polygon.area:
+            raise OutsideMaterialError(
+                f"the polygon holds material outside the normal cone (area {outside.area:.3g} "
+                "outside it); one can only carve material that exists."
+            )
+        if not 0.0 < self.weight < math.inf:
+            raise SupportedRangeError(
+                f"rho_g = {self.rho_g:g} times the volume is not a finite positive weight."
+            )
+        self._check_admissible()
+        self._marches = {}
+        self._march_nr = CONE_NR
+        self._profile = None
+        self._rsf_ok = None
+        self._rsf_checked = False
+        self._pair_checked = False
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def normal(
+        cls, closure: Closure, secondary="D1", height: float = 1.0, *, mu_tilde=None, rho_g=1.0
+    ) -> Cone:
+        """The conical pile poured from a point source on its axis: apex ``(0, height)``,
+        flanks at the angle of repose, ``r = cot(phi) (height - y)``."""
+        height = positive_scalar(height, "height")
+        if not isinstance(closure, Closure):
+            raise InputTypeError(
+                f"closure must be a raypile closure (IFE, BCC, FPA, OSL), got "
+                f"{type(closure).__name__}."
+            )
+        c = closure.material.c
+        poly = shapely.Polygon([(0.0, 0.0), (c * height, 0.0), (0.0, height)])
+        return cls(poly, closure, secondary, mu_tilde=mu_tilde, parent_height=height, rho_g=rho_g)
+
+    def _parent_polygon(self):
+        c, H = self.closure.material.c, self.parent_height
+        return shapely.Polygon([(0.0, 0.0), (c * H, 0.0), (0.0, H)])
+
+    @property
+    def is_normal(self) -> bool:
+        """Whether this is the uncarved normal cone."""
+        return self.polygon.symmetric_difference(self._parent_polygon()).area <= (
+            GEOMETRY_RTOL * self._parent_polygon().area
+        )
+
+    def _like(self, polygon) -> Cone:
+        out = Cone(
+            polygon,
+            self.closure,
+            self.secondary,
+            parent_height=self.parent_height,
+            rho_g=self.rho_g,
+        )
+        out._march_nr = self._march_nr
+        return out
+
+    def carve(self, polygon) -> Cone:
+        """Remove material grain by grain, leaving the solid of revolution of ``polygon``
+        (in the half-plane ``(r, y)``); the fabric is unchanged."""
+        polygon = _check_geometry(polygon)
+        outside = polygon.difference(self.polygon)
+        if outside.area > GEOMETRY_RTOL * self.polygon.area:
+            raise OutsideMaterialError(
+                f"the polygon holds material outside the cone (area {outside.area:.3g}); one "
+                "can only carve material that exists. Intersect it with cone.polygon first "
+                "if that is what you mean."
+            )
+        return self._like(polygon)
+
+    def _carved(self, what, geom) -> Cone:
+        half = shapely.box(
+            0.0, 0.0, 10.0 * self._parent_polygon().bounds[2] + 10.0, 2.0 * self.parent_height
+        )
+        kept = geom.intersection(half).intersection(self.polygon)
+        if not isinstance(kept, (shapely.Polygon, shapely.MultiPolygon)):
+            kept = shapely.MultiPolygon(
+                [g for g in shapely.get_parts(kept) if isinstance(g, shapely.Polygon)]
+            )
+        if kept.is_empty or kept.area <= GEOMETRY_RTOL * self.polygon.area:
+            raise InvalidInputError(f"{what} leaves no material: nothing of the cone remains.")
+        return self.carve(kept)
+
+    def _parent_args(self):
+        return 0.0, self.parent_height, self.closure.material.c
+
+    def truncate(self, h: float) -> Cone:
+        """Remove everything above ``y = h`` (a flat-topped heap)."""
+        h = positive_scalar(h, "h (the height of the cut)")
+        return self._carved(f"truncate({h!r})", shapes.truncated(*self._parent_args(), h))
+
+    def crater(self, depth: float, wall_deg: float) -> Cone:
+        """Open a conical hole down from the apex: its tip ``depth`` below the apex on the
+        axis, its inner walls rising outwards at ``wall_deg`` (the volcano crater of Sec. 4)."""
+        depth = positive_scalar(depth, "depth (of the crater's tip below the apex)")
+        wall_deg = angle_deg(wall_deg, "wall_deg (the crater's wall)", 0.0, 90.0)
+        return self._carved(
+            f"crater(depth={depth!r}, wall_deg={wall_deg!r})",
+            shapes.crater(*self._parent_args(), depth, wall_deg),
+        )
+
+    def terraced(self, levels, bench: float) -> Cone:
+        """Cut benches of width ``bench`` at heights ``levels`` into the flank."""
+        return self._carved(
+            f"terraced(levels={levels!r}, bench={bench!r})",
+            shapes.terraced(*self._parent_args(), levels, bench),
+        )
+
+    # ------------------------------------------------------------------ checks
+    def free_faces(self):
+        """Free-surface edges ``(p, q, n)``: not on the base, not on the axis."""
+        p, q, n = free_edges(self.polygon, None, self._tol)
+        on_axis = (np.abs(p[:, 0]) <= self._tol) & (np.abs(q[:, 0]) <= self._tol)
+        return p[~on_axis], q[~on_axis], n[~on_axis]
+
+    def _check_admissible(self):
+        for part in shapely.get_parts(self.polygon):
+            if len(part.interiors):
+                raise InadmissibleShapeError(
+                    "the polygon has a hole (a ring-shaped cavity in the solid): its roof is a "
+                    "free surface facing down, through which every downward characteristic "
+                    "would leave the material, so it cannot stand. Fill the hole."
+                )
+        p, q, n = self.free_faces()
+        cl = self.closure
+        tilt = 1e-9
+        for i in range(len(p)):
+            nx_, ny_ = n[i]
+            reason = None
+            if ny_ < -tilt:
+                reason = "it overhangs: its outward normal points down"
+            elif math.isfinite(getattr(cl, "U_max", math.inf)) and (
+                math.atan2(abs(nx_), ny_) > cl.material.phi + tilt
+            ):
+                reason = (
+                    f"it is steeper ({math.degrees(math.atan2(abs(nx_), ny_)):.4g} deg) than "
+                    f"the angle of repose ({cl.material.phi_deg:g} deg), which {cl.name}, at "
+                    "incipient failure everywhere, cannot carry"
+                )
+            elif isinstance(cl, OSL):
+                # the characteristics of the r-z plane are those of the plane problem
+                # (the hoop stress only adds a source); r >= 0 holds the right medium
+                for v in cl.right_medium.slopes:
+                    if (v * nx_ - ny_) / math.hypot(v, 1.0) > tilt:
+                        reason = (
+                            f"the characteristic dr/dz = {v:.6g} of the fabric leaves the "
+                            "material through it, so weight would leave the cone there"
+                        )
+                        break
+            if reason is None:
+                continue
+            face = math.degrees(math.atan2(q[i][1] - p[i][1], q[i][0] - p[i][0]))
+            raise InadmissibleShapeError(
+                f"the free surface from (r, y) = ({p[i][0]:.6g}, {p[i][1]:.6g}) to "
+                f"({q[i][0]:.6g}, {q[i][1]:.6g}) (direction {face:.2f} deg) cannot stand "
+                f"under {cl!r} + {self.secondary!r}: {reason}. Make that face gentler or "
+                "keep the material beyond it.",
+                edge=(tuple(map(float, p[i])), tuple(map(float, q[i]))),
+            )
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def material(self):
+        return self.closure.material
+
+    @property
+    def volume(self) -> float:
+        """Volume of the solid, ``2 pi`` times the area times its centroid's ``r``."""
+        return float(2.0 * math.pi * self.polygon.area * self.polygon.centroid.x)
+
+    @property
+    def weight(self) -> float:
+        """Total weight, ``rho_g * volume``."""
+        return self.rho_g * self.volume
+
+    @property
+    def height(self) -> float:
+        return float(self.polygon.bounds[3])
+
+    def __repr__(self):
+        return (
+            f"Cone({self.polygon.geom_type}, volume={self.volume:.6g}, "
+            f"closure={self.closure!r}, secondary={self.secondary!r})"
+        )
+
+    @property
+    def march_nr(self) -> int:
+        """Cells across the base radius of the march behind ``method="march"`` (400 by
+        default; the error estimate marches on half as many). Carving keeps it."""
+        return self._march_nr
+
+    @march_nr.setter
+    def march_nr(self, nr):
+        self._march_nr = integer(nr, "march_nr (cells across the base radius)", 32, 100_000)
+        self._pair_checked = False
+
+    def march_solution(self, nr: int | None = None):
+        """The axisymmetric march on ``nr`` cells (cached): :class:`~raypile.AxisymMarch`.
+
+        Here a shape the closures cannot carry is refused
+        (:class:`~raypile.InadmissibleShapeError`)."""
+        nr = self._march_nr if nr is None else integer(nr, "nr", 16, 100_000)
+        if nr not in self._marches:
+            self._marches[nr] = march_axisym(self, nr=nr)
+        return self._marches[nr]
+
+    def _marched_pair(self):
+        """The marches on :attr:`march_nr` and half as many cells. Where they differ on the
+        axis by more than 2% of the largest stress an :class:`AxisWarning` says so (a crater's
+        tip converges slowly; a hoop source that amplifies shear at the axis may focus
+        stress there); ``.error`` reports the difference in any case."""
+        fine = self.march_solution()
+        coarse = self.march_solution(max(16, self._march_nr // 2))
+        if not self._pair_checked:
+            y = coarse.levels
+            a = fine.at(np.zeros_like(y), y)[0]
+            b = coarse.at(np.zeros_like(y), y)[0]
+            scale = max(float(np.max(fine.field_szz)), 1e-300)
+            gap = np.abs(a - b)
+            k = int(np.argmax(gap))
+            if gap[k] > AXIS_CONVERGENCE * scale:
+                from ..march.axisym import ClosureLaw, hoop_gain
+
+                law = ClosureLaw(self.closure, np.ones(1), 0.0)
+                u = fine.at(fine.r[:4], np.full(4, y[k]))[1]
+                sign = -1.0 if np.sum(u) < 0 else 1.0
+                K, U = hoop_gain(law, self.closure, self.secondary, sign)
+                hint = (
+                    f" Shear pointing {'inwards' if sign < 0 else 'outwards'} reaches the "
+                    f"axis, where the hoop source amplifies it at up to K / r, K = {K:.3g}: "
+                    "the stress may focus towards the axis (for D3, keep mu_tilde nearer mu)."
+                    if K > 0
+                    else " The corner at the crater's tip converges slowly."
+                )
+                warnings.warn(
+                    f"{self.closure.name} + {self.secondary!r}: the march resolves the axis of "
+                    f"this cone poorly: at y = {y[k]:.4g} it gives s_zz = {a[k]:.4g} on "
+                    f"{self._march_nr} cells and {b[k]:.4g} on half as many "
+                    f"({100 * gap[k] / scale:.2g}% "
+                    f"of the largest stress; .error reports it).{hint} Raise march_nr to check.",
+                    AxisWarning,
+                    stacklevel=3,
+                )
+            self._pair_checked = True
+        return fine, coarse
+
+    # ------------------------------------------------------------------ stresses
+    def _method(self, method):
+        choice(method, "method", {"auto", "rsf", "march"})
+        if method == "rsf" and not self.is_normal:
+            raise InvalidInputError(
+                "method='rsf' needs the normal cone (the RSF ODE assumes radial scaling, "
+                "which carving breaks); use method='march' or 'auto'."
+            )
+        if method == "auto":
+            if not self.is_normal:
+                return "march"
+            if not rsf_expected(self.closure, self.secondary):
+                return "march"
+            try:
+                self._rsf()
+            except ConvergenceError:
+                return "march"
+            if self._rsf_ok:
+                self._check_rsf_stable()
+            return "rsf" if self._rsf_ok else "march"
+        if method == "rsf":
+            self._rsf()
+            if not self._rsf_ok:
+                err = self._rsf_force() / self.weight - 1.0
+                raise WeightBalanceError(
+                    f"the RSF solution of {self.closure.name} + {self.secondary!r} carries the "
+                    f"weight only to {err:.2g} (raypile promises {RSF_WEIGHT_RTOL:g}): its "
+                    "shooting loses accuracy at the singular surface of IFE at large phi. Use "
+                    "method='march' (or 'auto', which does)."
+                )
+        return method
+
+    def _check_rsf_stable(self):
+        """Where the hoop source amplifies the normal cone's outward shear at the axis
+        (``K(U) > 0`` for ``U > 0``: D3 with mu~ > mu, for one), the RSF may be a solution
+        the stress equations do not reach: the direct march checks it, and a march that
+        finds the axis unstable is not overruled silently."""
+        from ..march.axisym import ClosureLaw, hoop_gain
+
+        if self._rsf_checked:
+            return
+        law = ClosureLaw(self.closure, np.ones(1), 0.0)
+        K, U = hoop_gain(law, self.closure, self.secondary, 1.0)
+        if K > 0:
+            try:
+                self._marched_pair()
+            except AxisFocusingError as exc:
+                raise AxisFocusingError(
+                    f"{self.closure.name} + {self.secondary!r}: the RSF ODE has a solution for "
+                    "the normal cone, but the direct march of the stress equations does not "
+                    f"reach it: the hoop source amplifies the outward shear at the axis at up "
+                    f"to K / r, K = {K:.3g} (at U = {U:.3g}), and the march's axis blows up "
+                    f"({exc.nr} cells). The RSF state is unstable there, so raypile returns "
+                    "neither. Keep mu_tilde nearer mu (or use D1).",
+                    where=exc.where,
+                    K=K,
+                    amplification=exc.amplification,
+                    nr=exc.nr,
+                ) from None
+        self._rsf_checked = True
+
+    def _rsf(self):
+        """The RSF profile of the normal cone, checked: no tension, and the weight carried
+        to ``RSF_WEIGHT_RTOL`` (else ``self._rsf_ok`` is False and ``'auto'`` marches)."""
+        if self._profile is None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                prof = cone_profile(
+                    self.closure, self.secondary, np.linspace(0, 1, 801), method="rsf"
+                )
+            top = float(np.max(prof.szz))
+            for name, a in (("s_zz", prof.szz), ("s_cc (the hoop stress)", prof.scc)):
+                k = int(np.argmin(a[:-1]))
+                if a[k] < -1e-9 * top:
+                    raise InadmissibleShapeError(
+                        f"{self.closure.name} + {self.secondary!r} puts the normal cone in "
+                        f"tension: {name}/(rho g z) = {a[k]:.3g} at r/(c z) = {prof.S[k]:.3g} "
+                        "(RSF); cohesionless grains cannot carry it, so this closure pair "
+                        "cannot describe the cone (for D3, keep mu_tilde nearer mu).",
+                        where=(float(prof.S[k] * self.material.c * self.parent_height), 0.0),
+                    )
+            self._profile = prof
+            self._rsf_ok = abs(self._rsf_force() / self.weight - 1.0) <= RSF_WEIGHT_RTOL
+        return self._profile
+
+    def _stress_rsf(self, r, y):
+        H, c = self.parent_height, self.material.c
+        z = H - y
+        with np.errstate(divide="ignore", invalid="ignore"):
+            S = np.where(z > 0, r / (c * np.where(z > 0, z, 1.0)), np.inf)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            prof = cone_profile(
+                self.closure, self.secondary, np.clip(S, 0, 2).ravel(), warn=False, method="rsf"
+            )
+        g = self.rho_g * np.clip(z, 0, None).ravel()
+        out = [g * a for a in (prof.szz, prof.szr, prof.srr, prof.scc)]
+        return [a.reshape(r.shape) for a in out]
+
+    def _feet(self):
+        """Radii where a free face meets the base (the stress vanishes there)."""
+        seg = self.polygon.intersection(
+            shapely.LineString(
+                [(0.0, 0.0), (1e3 * self.height + 1e3 * self.polygon.bounds[2], 0.0)]
+            )
+        )
+        ends = shapely.get_coordinates(seg)[:, 0] if not seg.is_empty else np.zeros(0)
+        return np.unique(ends[ends > self._tol])
+
+    def base_march(self, m, r):
+        """``(s_zz, s_rz)`` of a march on the base: linear between the centres of the cells
+        under material and the feet of the free faces (zero there)."""
+        feet = self._feet()
+        on = shapely.intersects_xy(self.polygon, m.r, np.zeros_like(m.r))
+        out = []
+        for nodes, vals, axis in ((m.zz_nodes, m.szz, m.axis_value(m.szz)), (m.r, m.srz, 0.0)):
+            nodes = np.concatenate([[0.0], nodes[on], feet])
+            vals = np.concatenate([[axis], vals[on], np.zeros(feet.size)])
+            order = np.argsort(nodes, kind="stable")
+            out.append(np.interp(r, nodes[order], vals[order], right=0.0))
+        return out[0], out[1]
+
+    def _stress_march(self, r, y):
+        fine, coarse = self._marched_pair()
+        res = []
+        for m in (fine, coarse):
+            if y is None:
+                zz, rz = self.base_march(m, r)
+            else:
+                zz, rz = m.at(r, y)
+            srr, scc = m.closures(zz, rz)
+            res.append((zz, rz, srr, scc))
+        return res[0], 2.0 * np.abs(res[0][0] - res[1][0])
+
+    def stress(self, r, y, *, method="auto") -> ConeStress:
+        """Stresses at points ``(r, y)`` (broadcast) of the meridional half-plane; NaN outside
+        the material.
+
+        ``method``: ``"rsf"`` (the normal cone only: the RSF ODE), ``"march"`` (the
+        axisymmetric march on :attr:`march_nr` cells, with ``.error``) or ``"auto"`` (RSF
+        for the normal cone where it has a solution, else the march).
+        """
+        r, y = real_array(r, "r"), real_array(y, "y")
+        try:
+            r, y = np.broadcast_arrays(r, y)
+        except ValueError:
+            raise InvalidInputError(
+                f"r and y must broadcast to one shape; got {r.shape} and {y.shape}."
+            ) from None
+        r, y = r.astype(float), y.astype(float)
+        if np.any(r < 0):
+            raise InvalidInputError(
+                "r must be >= 0: it is the distance from the axis (the stress is the same at "
+                "every azimuth)."
+            )
+        method = self._method(method)
+        inside = shapely.intersects_xy(self.polygon, r, y)
+        if method == "rsf":
+            comps, err = self._stress_rsf(r, y), None
+        else:
+            comps, err = self._stress_march(r, y)
+        comps = [np.where(inside, a, np.nan) for a in comps]
+        if err is not None:
+            err = np.where(inside, err, np.nan)
+        return ConeStress(*comps, method=method, error=err)
+
+    def base_stress(self, r, *, method="auto") -> ConeStress:
+        """Stresses on the base ``y = 0`` at radii ``r`` (zero off the footprint)."""
+        r = real_array(r, "r").astype(float)
+        if np.any(r < 0):
+            raise InvalidInputError("r must be >= 0: it is the distance from the axis.")
+        method = self._method(method)
+        y = np.zeros_like(r)
+        on = shapely.intersects_xy(self.polygon, r, y)
+        if method == "rsf":
+            comps, err = self._stress_rsf(r, y), None
+        else:
+            comps, err = self._stress_march(r, None)
+        comps = [np.where(on, a, 0.0) for a in comps]
+        if err is not None:
+            err = np.where(on, err, 0.0)
+        return ConeStress(*comps, method=method, error=err)
+
+    def upsilon(self, r, y, *, method="auto", three_d=False):
+        """Coulomb yield function at ``(r, y)`` (of the r-z plane unless ``three_d``)."""
+        return self.stress(r, y, method=method).upsilon(self.material.phi_deg, three_d=three_d)
+
+    def psi(self, r, y, *, method="auto"):
+        """Principal angle (degrees) of the r-z plane at ``(r, y)``."""
+        return self.stress(r, y, method=method).psi
+
+    def base_force(self, *, method="auto") -> float:
+        """``2 pi int r s_zz dr`` over the base: the weight, if the solver carries it."""
+        method = self._method(method)
+        if method == "march":
+            return self._marched_pair()[0].force()
+        return self._rsf_force()
+
+    def _rsf_force(self):
+        from ..rsf.profile import evaluate_pieces, ode_solution
+
+        c, H = self.material.c, self.parent_height
+        pieces, S0, _ = ode_solution(self.closure, 1.0, self.secondary)
+
+        def f(s):
+            return 2.0 * s * evaluate_pieces(pieces, np.atleast_1d(float(s)))[0][0]
+
+        val = quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=0, epsrel=1e-12)[0]
+        return float(self.rho_g * math.pi * (c * H) ** 2 * H * val)
+
+    def base_map(self, n: int = 201, *, method="auto"):
+        """The base pressure over the plane: ``(x, y, p)`` on an ``n x n`` grid covering the
+        footprint (``p = s_zz`` on ``y = 0`` at radius ``hypot(x, y)``; zero off it)."""
+        n = integer(n, "n (grid points per direction)", 3, 4001)
+        R = float(self.polygon.bounds[2])
+        g = np.linspace(-R, R, n)
+        X, Y = np.meshgrid(g, g)
+        rad = np.hypot(X, Y)
+        p = self.base_stress(rad.ravel(), method=method).szz.reshape(rad.shape)
+        return X, Y, p
+
+    def stability(self, n: int = 120, *, method="auto") -> ConeStability:
+        """Yield function (of the r-z plane) over the meridional half-plane, and a verdict.
+
+        From the RSF (the normal cone), Upsilon is sampled on an ``n x n`` grid. From the
+        march, on every cell centre at every stored level, except within four cells of a
+        free surface (where partly filled cells leave it unresolved); there it counts as
+        yield only beyond ``1 + 0.03`` plus its error estimate (the difference from the
+        march on half as many cells). Tension counts as yield (``Upsilon = inf``).
+        """
+        n = integer(n, "n (grid points per direction)", 4, 2000)
+        method = self._method(method)
+        phi = self.material.phi_deg
+        _, _, rmax, ymax = self.polygon.bounds
+        if method == "march":
+            m, coarse = self._marched_pair()
+            R, Y = np.meshgrid(m.r, m.levels)
+            zz, rz = m.field_szz, m.field_srz
+            st = ConeStress(zz, rz, *m.closures(zz, rz))
+            czz, crz = coarse.at(R, Y)
+            uc = ConeStress(czz, crz, *coarse.closures(czz, crz)).upsilon(phi)
+        else:
+            R, Y = np.meshgrid(np.linspace(0.0, rmax, n), np.linspace(0.0, ymax, n))
+            st = self.stress(R, Y, method=method)
+        ups = st.upsilon(phi)
+        inside = shapely.intersects_xy(self.polygon, R, Y)
+        ups = np.where(inside & (np.abs(st.P) > 1e-10 * self.rho_g * ymax), ups, np.nan)
+        tol = np.full(ups.shape, 1e-6)
+        if method == "march":
+            p, q, _ = self.free_faces()
+            free = shapely.MultiLineString([[tuple(a), tuple(b)] for a, b in zip(p, q)])
+            near = shapely.distance(free, shapely.points(R, Y)) < CONE_SURFACE_CELLS * m.dr
+            ups = np.where(near, np.nan, ups)
+            with np.errstate(invalid="ignore"):
+                tol = CONE_YIELD_TOL + np.nan_to_num(np.abs(ups - uc), nan=0.0, posinf=0.0)
+        if not np.isfinite(np.nan_to_num(ups, nan=np.inf, posinf=1.0)).any():
+            raise SupportedRangeError(
+                "no sample of Upsilon is resolved in this cone (all lie within "
+                f"{CONE_SURFACE_CELLS} cells of a free surface); raise cone.march_nr."
+            )
+        vals = np.nan_to_num(ups, nan=-1.0, posinf=np.inf)
+        beyond = vals > 1.0 + tol
+        stable = not beyond.any()
+        k = int(np.argmax(vals)) if stable else int(np.argmax(np.where(beyond, vals, -np.inf)))
+        where = (float(R.ravel()[k]), float(Y.ravel()[k]))
+        umax = float(vals.ravel()[k])
+        if stable:
+            verdict = (
+                f"stable: Upsilon <= 1 everywhere (largest {umax:.4f} near r = {where[0]:.3g}, "
+                f"y = {where[1]:.3g})"
+            )
+            if method == "march":
+                verdict += (
+                    f" within the march's resolution ({CONE_YIELD_TOL:g} plus its error estimate)"
+                )
+        else:
+            verdict = (
+                f"yields: Upsilon reaches {umax:.4g} near r = {where[0]:.3g}, y = {where[1]:.3g}"
+            )
+            if not math.isfinite(umax):
+                verdict += " (the material is in tension there, which grains cannot carry)"
+        return ConeStability(stable, umax, where, R, Y, ups, verdict)

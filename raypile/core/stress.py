@@ -1,0 +1,173 @@
+"""Stress results and the quantities derived from them: yield function and principal angle.
+
+Conventions (paper Sec. 2.1): ``z`` points down, ``x`` to the right, compression positive.
+``sxz`` is positive under the right flank of a normal pile. The principal angle ``psi`` is
+the angle of the major principal axis to the downward vertical, positive when the axis
+leans towards +x going down; it lies in ``(-90, 90]`` degrees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputTypeError, InvalidInputError
+from .validation import angle_deg
+
+__all__ = ["Stress", "upsilon", "psi", "mohr"]
+
+
+def _components(szz, sxz, sxx):
+    """The three components as float arrays of one broadcast shape (NaN allowed: a pile's
+    stress is NaN outside its material)."""
+    out = []
+    for name, a in (("szz", szz), ("sxz", sxz), ("sxx", sxx)):
+        if isinstance(a, (str, bytes)) or a is None:
+            raise InputTypeError(f"{name} must be a number or an array, got {a!r:.60}.")
+        arr = np.asarray(a)
+        if arr.dtype.kind not in "fiu":
+            raise InputTypeError(
+                f"{name} must be real numbers, got an array of dtype {arr.dtype} "
+                "(complex, boolean or object values are not stresses)."
+            )
+        out.append(arr.astype(float))
+    try:
+        return np.broadcast_arrays(*out)
+    except ValueError:
+        raise InvalidInputError(
+            f"szz, sxz and sxx must broadcast to one shape; got {[a.shape for a in out]}."
+        ) from None
+
+
+def mohr(szz, sxz, sxx):
+    """Mean stress ``P`` and Mohr radius ``R`` (eq. (eqPRPsitosigma))."""
+    szz, sxz, sxx = _components(szz, sxz, sxx)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return 0.5 * (szz + sxx), np.hypot(0.5 * (szz - sxx), sxz)
+
+
+def upsilon(szz, sxz, sxx, phi_deg):
+    """Coulomb yield function ``R / (P sin phi)`` (eq. (eqCoulomb2)); ``<= 1`` is stable.
+
+    A cohesionless material cannot carry tension: where the mean stress ``P`` is negative,
+    or zero with a non-zero Mohr radius, the result is ``inf``. Where the stress vanishes
+    altogether (a free surface, outside the material) it is NaN.
+
+    Parameters
+    ----------
+    szz, sxz, sxx : array_like
+        Stress components (compression positive; broadcast together).
+    phi_deg : float
+        Angle of repose (friction angle) in degrees.
+
+    Returns
+    -------
+    ndarray
+        ``Upsilon`` at each point.
+
+    Examples
+    --------
+    Rankine's active state ``sxx = szz (1 - sin phi)/(1 + sin phi)`` is exactly at yield;
+    an isotropic stress is far from it; tension cannot be carried:
+
+    >>> import raypile as rp
+    >>> round(float(rp.upsilon(1.0, 0.0, 1 / 3, 30)), 12)
+    1.0
+    >>> float(rp.upsilon(1.0, 0.0, 1.0, 30))
+    0.0
+    >>> float(rp.upsilon(-1.0, 0.0, -1.0, 30)), float(rp.upsilon(0.0, 0.0, 0.0, 30))
+    (inf, nan)
+    """
+    phi_deg = angle_deg(phi_deg, "phi_deg", 0.0, 90.0)
+    p, r = mohr(szz, sxz, sxx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = r / (p * np.sin(np.radians(phi_deg)))
+    out = np.where(p > 0, out, np.inf)
+    return np.where((p == 0) & (r == 0) | np.isnan(p), np.nan, out)
+
+
+def psi(szz, sxz, sxx):
+    """Angle (degrees) of the major principal axis to the downward vertical.
+
+    Parameters
+    ----------
+    szz, sxz, sxx : array_like
+        Stress components (compression positive, ``z`` down; broadcast together).
+
+    Returns
+    -------
+    ndarray
+        The angle in degrees, in ``(-90, 90]``; positive when the axis leans towards +x
+        (``sxz > 0``).
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> float(rp.psi(1.0, 0.0, 0.5))  # vertical compression is the major one
+    0.0
+    >>> float(rp.psi(0.5, 0.0, 1.0))  # horizontal
+    90.0
+    >>> float(rp.psi(1.0, 0.5, 1.0)), float(rp.psi(1.0, -0.5, 1.0))  # pure shear
+    (45.0, -45.0)
+    """
+    szz, sxz, sxx = _components(szz, sxz, sxx)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ang = 0.5 * np.degrees(np.arctan2(2.0 * sxz, szz - sxx))
+    return np.where(ang <= -90.0, ang + 180.0, ang)
+
+
+@dataclass(frozen=True)
+class Stress:
+    """Stress components at a set of points (same shape as the query).
+
+    Attributes
+    ----------
+    szz, sxz, sxx : ndarray
+        Vertical normal, shear and horizontal normal stress (units of ``rho_g`` times length;
+        with the default ``rho_g = 1`` the scale is the weight of a unit column).
+    method : str
+        The solver that produced them: ``"rays"`` (the exact ray engine, to rounding) or
+        ``"march"`` (the finite-volume march, :func:`raypile.march`).
+    error : ndarray or None
+        For the march: the estimated discretisation error of ``szz`` at each point, twice
+        the difference from the same march on a grid half as fine (an upper bound wherever
+        the march converges at least like ``dx**0.6``; where it converges at second order,
+        about six times the actual error). ``None`` for the rays.
+
+    Examples
+    --------
+    At ``x = 0.5`` on the base of the normal FPA pile (``phi = 30`` degrees) the major
+    principal axis is at the fixed ``psi = 30`` degrees, below yield:
+
+    >>> import raypile as rp
+    >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
+    >>> st = pile.base_stress([0.5])
+    >>> st.method, st.error is None
+    ('rays', True)
+    >>> [round(float(v[0]), 6) for v in (st.szz, st.sxz, st.sxx)]
+    [0.788675, 0.25, 0.5]
+    >>> round(float(st.psi[0]), 6), round(float(st.upsilon(30)[0]), 6)
+    (30.0, 0.896037)
+    """
+
+    szz: np.ndarray
+    sxz: np.ndarray
+    sxx: np.ndarray
+    method: str = "rays"
+    error: np.ndarray | None = None
+
+    @property
+    def P(self):
+        return mohr(self.szz, self.sxz, self.sxx)[0]
+
+    @property
+    def R(self):
+        return mohr(self.szz, self.sxz, self.sxx)[1]
+
+    def upsilon(self, phi_deg):
+        return upsilon(self.szz, self.sxz, self.sxx, phi_deg)
+
+    @property
+    def psi(self):
+        return psi(self.szz, self.sxz, self.sxx)
