@@ -52,117 +52,39 @@ rst_prolog = r"""
 
 # -- API reference generated from raypile.__all__ -----------------------------------------
 
-# Known names by group. A name not listed here is placed by the rules in _group_of, and
-# anything still unplaced goes to "Other": nothing in __all__ is ever dropped.
-API_GROUPS: list[tuple[str, str, list[str]]] = [
-    (
-        "materials",
-        "Materials, media and closures",
-        ["Material", "Closure", "IFE", "OSL", "BCC", "FPA", "Medium", "Interface"],
-    ),
-    (
-        "histories",
-        "Construction histories and piles",
-        ["History", "NonlinearHistory", "Pile", "Stress", "Rays", "upsilon", "psi"],
-    ),
-    (
-        "profiles",
-        "Normal-pile profiles (radial stress fields)",
-        [
-            "normal_profile",
-            "closed_form",
-            "Profile",
-            "trollope_profile",
-            "edwards_oakeshott_profile",
-            "ComparisonProfile",
-        ],
-    ),
-    (
-        "cones",
-        "Conical piles and secondary closures",
-        [
-            "cone_profile",
-            "ConeProfile",
-            "Secondary",
-            "D1",
-            "D2",
-            "D3",
-            "Cone",
-            "ConeStress",
-            "ConeStability",
-            "crater_repose",
-            "CraterRepose",
-            "load_measurements",
-        ],
-    ),
-    (
-        "solvers",
-        "Finite-volume marches",
-        ["march", "MarchResult", "march_cone", "ConeMarchResult", "march_axisym", "AxisymMarch"],
-    ),
-    (
-        "loads",
-        "Loads and supports",
-        [
-            "PointLoad",
-            "SurfaceLoad",
-            "AreaLoad",
-            "LoadResponse",
-            "Support",
-            "Traction",
-            "tunnel_load",
-            "TunnelLoad",
-        ],
-    ),
-    (
-        "stability",
-        "Stability and repose angles",
-        ["stability", "Stability", "beta_max", "tilted_repose"],
-    ),
-    ("fitting", "Fitting measured profiles", []),
-    ("errors", "Errors and warnings", []),
-    ("other", "Other", []),
+# One group per layer of the package (docs/architecture.rst), in the order the layers
+# build on each other; a public name goes to the layer of the module that defines it, and
+# anything outside the layers to "Other": nothing in __all__ is ever dropped.
+API_GROUPS: list[tuple[str, str]] = [
+    ("core", "Core: errors, warnings and stress results (raypile.core)"),
+    ("constitutive", "Materials, closures and media (raypile.constitutive)"),
+    ("geometry", "Geometry: shapes and supports (raypile.geometry)"),
+    ("fabric", "Construction histories (raypile.fabric)"),
+    ("rays", "The ray engine (raypile.rays)"),
+    ("march", "Finite-volume marches (raypile.march)"),
+    ("rsf", "Radial stress fields of normal piles and cones (raypile.rsf)"),
+    ("analysis", "Stability and loads over any body (raypile.analysis)"),
+    ("bodies", "Bodies: piles and cones (raypile.bodies)"),
+    ("studies", "Studies: repose angles, craters, tunnels (raypile.studies)"),
+    ("fit", "Fitting measured profiles (raypile.fit)"),
+    ("other", "Other"),
 ]
 
 
 def _group_of(name: str) -> str:
-    """The group key of a public name: listed, then by kind or module, else 'other'."""
-    for key, _, names in API_GROUPS:
-        if name in names:
-            return key
-    obj = getattr(raypile, name)
-    if inspect.isclass(obj) and issubclass(obj, (raypile.RaypileError, Warning)):
-        return "errors"
-    module = getattr(obj, "__module__", "") or ""
-    by_module = {
-        "raypile.rsf.cone": "cones",
-        "raypile.bodies.cone": "cones",
-        "raypile.constitutive.secondary": "cones",
-        "raypile.march": "solvers",
-        "raypile.march.axisym": "solvers",
-        "raypile.analysis.loads": "loads",
-        "raypile.geometry.supports": "loads",
-        "raypile.studies.tunnel": "loads",
-        "raypile.analysis.stability": "stability",
-        "raypile.studies.repose": "stability",
-        "raypile.constitutive.material": "materials",
-        "raypile.constitutive.closure": "materials",
-        "raypile.constitutive.medium": "materials",
-        "raypile.bodies.pile": "histories",
-        "raypile.fabric.history": "histories",
-        "raypile.rsf.profile": "profiles",
-        "raypile.rsf.comparison": "profiles",
-        "raypile.fit": "fitting",
-    }
-    return by_module.get(module, "other")
+    """The layer of a public name: the subpackage of the module that defines it."""
+    module = getattr(getattr(raypile, name), "__module__", "") or ""
+    parts = module.split(".")
+    layer = parts[1] if len(parts) > 2 and parts[0] == "raypile" else "other"
+    return layer if layer in {key for key, _ in API_GROUPS} else "other"
 
 
 def api_groups() -> list[tuple[str, list[str]]]:
     """(title, names) for every non-empty group, names in the order of ``__all__``."""
-    placed: dict[str, list[str]] = {key: [] for key, _, _ in API_GROUPS}
+    placed: dict[str, list[str]] = {key: [] for key, _ in API_GROUPS}
     for name in raypile.__all__:
         placed[_group_of(name)].append(name)
-    return [(title, placed[key]) for key, title, _ in API_GROUPS if placed[key]]
+    return [(title, placed[key]) for key, title in API_GROUPS if placed[key]]
 
 
 def write_api_index(path: Path) -> None:

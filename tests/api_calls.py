@@ -1,6 +1,6 @@
 """Typical calls of every public name of raypile, reduced to a few numbers each.
 
-Shared by ``tests/test_public_api.py`` (which recomputes them and compares with the
+Shared by ``tests/package/test_public_api.py`` (which recomputes them and compares with the
 stored snapshot) and ``tests/make_api_snapshot.py`` (which rewrites the snapshot,
 ``tests/data/api_snapshot.json``). Every call goes through ``import raypile as rp`` and
 ``rp.<name>`` only, as a user of the released API would write it.

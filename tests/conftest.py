@@ -1,9 +1,14 @@
 import os
+import sys
 
 import matplotlib
 from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
+
+# the tests live in folders named like the package's layers; their shared helpers
+# (strategies.py, axisym_reference.py, api_calls.py) live here
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 settings.register_profile(
     "dev", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow]

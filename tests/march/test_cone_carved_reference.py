@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 
 import raypile as rp
 
-sys.path.insert(0, os.path.dirname(__file__))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import axisym_reference as ar  # noqa: E402
 
 REF_N = 1200  # reference lattice columns for the carved comparisons

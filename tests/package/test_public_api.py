@@ -27,10 +27,14 @@ import pytest
 
 import raypile as rp
 
-sys.path.insert(0, os.path.dirname(__file__))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import api_calls  # noqa: E402
 
-with open(os.path.join(os.path.dirname(__file__), "data", "api_snapshot.json")) as _f:
+with open(
+    os.path.join(
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data", "api_snapshot.json"
+    )
+) as _f:
     STORED = json.load(_f)
 
 # rp.__all__ of this release, sorted.

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import raypile  # noqa: E402, F401  (imported at collection, as by the other test modules)
 
-DOCS = Path(__file__).resolve().parent.parent / "docs"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 PAGES = sorted(DOCS.glob("*.rst"))
 
 # pages whose examples run in under 0.25 s on a 2-core machine (measured: the slowest of them

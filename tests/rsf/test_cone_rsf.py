@@ -1,10 +1,10 @@
 """IFE cones by the RSF ODE: weight, closure, Upsilon = 1, agreement with the direct march.
 
 What is tested here is the behaviour as it stands: IFE + D1 is solved by the RSF ODE (by
-collocation, raypile.bvp; tests/test_ife_bvp.py compares it with the centre shooter it
+collocation, raypile.bvp; tests/rsf/test_ife_bvp.py compares it with the centre shooter it
 replaced); IFE + D2 and IFE + D3 in two regions joined at a characteristic through the
-apex (tests/test_ife_bvp.py), with the direct march as their fallback
-(tests/test_cone.py, test_ife_pairs_fall_back_to_the_direct_solver).
+apex (tests/rsf/test_ife_bvp.py), with the direct march as their fallback
+(tests/rsf/test_cone.py, test_ife_pairs_fall_back_to_the_direct_solver).
 """
 
 import warnings
@@ -59,7 +59,7 @@ def test_ife_d1_agrees_with_the_direct_march():
 
     Measured at phi = 33 deg with the march of this checkout (Dec 2026): 4.6e-5 (nr = 100)
     and 1.2e-5 (nr = 200), second order. The git-HEAD march is first-order-ish (a few 1e-3,
-    tests/test_cone.py allows 1e-2 max at nr = 300), so the bound 1e-3 at nr = 200 and the
+    tests/rsf/test_cone.py allows 1e-2 max at nr = 300), so the bound 1e-3 at nr = 200 and the
     shrink factor 1.5 hold for either march; the RSF profile is the converged reference.
     """
     cl = rp.IFE(rp.Material(33.0))

@@ -133,7 +133,7 @@ def test_ife_shooting_survives_a_ragged_trajectory(phi, monkeypatch):
     r = rp.march(rp.Pile.normal(rp.IFE(sand)), nx=400)
     exact = np.interp(np.abs(r.x) / sand.c, S, szz, right=0.0)
     assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 5e-4
-    # the shooter near its end: 1.1e-8 at 12 deg, 1e-5 above 50 (see tests/test_ife_bvp.py)
+    # the shooter near its end: 1.1e-8 at 12 deg, 1e-5 above 50 (see tests/rsf/test_ife_bvp.py)
     assert np.max(np.abs(fast.szz - szz)[S < 0.98]) < (3e-8 if phi < 50 else 1e-4)
 
 

@@ -1,6 +1,6 @@
 """The README's Python example runs as written, shows what the code gives, and its links hold.
 
-The tutorials live on the docs pages (``docs/*.rst``); tests/test_docs_pages.py runs their
+The tutorials live on the docs pages (``docs/*.rst``); tests/docs/test_docs_pages.py runs their
 examples.
 """
 
@@ -9,7 +9,7 @@ from pathlib import Path
 
 import raypile  # noqa: F401  (imported at collection, as by the other test modules)
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 README = ROOT / "README.md"
 
 

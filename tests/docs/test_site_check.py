@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 _spec = importlib.util.spec_from_file_location(
-    "check_site", Path(__file__).resolve().parent.parent / "docs" / "check_site.py"
+    "check_site", Path(__file__).resolve().parents[2] / "docs" / "check_site.py"
 )
 check_site = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(check_site)
