@@ -63,6 +63,7 @@ API_GROUPS: list[tuple[str, str]] = [
     ("rays", "The ray engine (raypile.rays)"),
     ("march", "Finite-volume marches (raypile.march)"),
     ("rsf", "Radial stress fields of normal piles and cones (raypile.rsf)"),
+    ("solvers", "Solvers behind one interface (raypile.solvers)"),
     ("analysis", "Stability and loads over any body (raypile.analysis)"),
     ("bodies", "Bodies: piles and cones (raypile.bodies)"),
     ("studies", "Studies: repose angles, craters, tunnels (raypile.studies)"),

@@ -25,7 +25,7 @@ fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), constrained_layout=True)
 ax = axes[0]
 for name, p in profiles.items():
     ax.plot(S, p.szz, color=styles[name], label=f"{name} $s_{{zz}}$")
-    ax.plot(S, p.szr, color=styles[name], ls="--", label=f"{name} $s_{{zr}}$")
+    ax.plot(S, p.sxz, color=styles[name], ls="--", label=f"{name} $s_{{zr}}$")
 ax.set(xlabel="S = r/(c z)", ylabel="reduced stress", title="(a) stresses, $\\phi$ = 30°")
 ax.legend(fontsize=8, ncol=2)
 

@@ -5,12 +5,15 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 """
 
 # the layers, in the order they build on each other (docs/architecture.rst)
-from . import plotting  # noqa: F401, E402  (rp.plotting)
+from . import (
+    plotting,  # noqa: F401, E402  (rp.plotting)
+    solvers,  # noqa: F401  (rp.solvers)
+)
 from ._legacy import MOVED as _legacy_moved
 from ._legacy import install as _install_legacy_modules
 from .analysis.loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .analysis.stability import Stability, stability
-from .bodies.cone import Cone, ConeStability, ConeStress
+from .bodies.cone import Cone, ConeStability
 from .bodies.pile import Pile
 from .constitutive.closure import BCC, FPA, IFE, OSL, Closure
 from .constitutive.material import Material
@@ -38,7 +41,8 @@ from .core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from .core.stress import Stress, psi, upsilon
+from .core.results import Force
+from .core.stress import ConeStress, Stress, psi, upsilon
 from .fabric.history import History, NonlinearHistory
 from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
 from .fit.measured import Quantity, Reference, load_measurements, reference_data
@@ -50,6 +54,7 @@ from .rays.green import Rays
 from .rsf.comparison import ComparisonProfile, edwards_oakeshott_profile, trollope_profile
 from .rsf.cone import ConeProfile, cone_profile
 from .rsf.profile import Profile, closed_form, normal_profile
+from .solvers.base import Solver
 from .studies.crater import CraterRepose, crater_repose
 from .studies.repose import beta_max, tilted_repose
 from .studies.tunnel import TunnelLoad, tunnel_load
@@ -147,4 +152,6 @@ __all__ = [
     "ConvergenceError",
     "SupportedRangeError",
     "WeightBalanceError",
+    "Force",
+    "Solver",
 ]

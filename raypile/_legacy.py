@@ -48,7 +48,12 @@ MOVED = {
     "raypile.stability": ("raypile.analysis.stability",),
     "raypile.loads": ("raypile.analysis.loads",),
     "raypile.pile": ("raypile.bodies.pile", "raypile.geometry.polygons"),
-    "raypile.conepile": ("raypile.bodies.cone", "raypile.studies.crater", "raypile.core.errors"),
+    "raypile.conepile": (
+        "raypile.bodies.cone",
+        "raypile.core.stress",
+        "raypile.studies.crater",
+        "raypile.core.errors",
+    ),
     "raypile.repose": ("raypile.studies.repose",),
     "raypile.tunnel": ("raypile.studies.tunnel",),
     "raypile.measured": ("raypile.fit.measured",),

@@ -626,7 +626,7 @@ def cone_command(args) -> dict:
     table = {
         "r": r.tolist(),
         "szz": st.szz.tolist(),
-        "szr": st.szr.tolist(),
+        "srz": st.srz.tolist(),
         "srr": st.srr.tolist(),
         "scc": st.scc.tolist(),
         "weight": cone.weight,
@@ -648,8 +648,8 @@ def cone_command(args) -> dict:
         if st.error is not None:
             buf.write(f"# estimated error of szz up to {float(np.max(st.error)):.3g}\n")
         w = csv.writer(buf, lineterminator="\n")
-        w.writerow(["r", "szz", "szr", "srr", "scc"])
-        for row in zip(r, st.szz, st.szr, st.srr, st.scc):
+        w.writerow(["r", "szz", "srz", "srr", "scc"])
+        for row in zip(r, st.szz, st.srz, st.srr, st.scc):
             w.writerow([f"{v:.12g}" for v in row])
         text = buf.getvalue()
     figure = _cone_figure(cone) if args.figure else None
@@ -675,7 +675,7 @@ def _cone_figure(cone) -> bytes:
         st = cone.base_stress(r)
         for name, lab in (
             ("szz", r"$\sigma_{zz}$"),
-            ("szr", r"$\sigma_{zr}$"),
+            ("srz", r"$\sigma_{rz}$"),
             ("scc", r"$\sigma_{\chi\chi}$"),
         ):
             a2.plot(r, getattr(st, name), label=lab)

@@ -235,5 +235,5 @@ def _free_surface(pile):
 
 def _resolve(pile, method):
     """The solver ``pile.stress`` uses for ``method``."""
-    resolve = getattr(pile, "_method", None)
-    return resolve(method) if resolve is not None else "rays"
+    solver = getattr(pile, "solver", None)
+    return solver(method).name if solver is not None else "rays"

@@ -18,37 +18,31 @@ march (:func:`~raypile.march_axisym`), which also checks the normal one.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy.integrate import quad
 
 from ..constitutive.closure import OSL, Closure, check_closure
 from ..constitutive.secondary import as_secondary, check_axis_symmetry
 from ..core.errors import (
-    AxisFocusingError,
-    AxisWarning,
-    ConvergenceError,
     InadmissibleShapeError,
     InputTypeError,
     InvalidInputError,
     OutsideMaterialError,
     SupportedRangeError,
-    WeightBalanceError,
 )
-from ..core.stress import mohr
-from ..core.validation import angle_deg, choice, extent, integer, positive_scalar, real_array
+from ..core.stress import ConeStress
+from ..core.validation import angle_deg, extent, integer, positive_scalar, real_array
 from ..core.validation import polygon as _check_geometry
 from ..geometry import shapes
 from ..geometry.polygons import GEOMETRY_RTOL, free_edges
-from ..march.axisym import CONE_NR, march_axisym
-from ..rsf.cone import cone_profile, rsf_expected
+from ..march.axisym import CONE_NR
+from ..solvers.axisym import ConeMarchSolver
+from ..solvers.base import resolve
 
 __all__ = [
     "Cone",
-    "ConeStress",
     "ConeStability",
 ]
 
@@ -57,85 +51,6 @@ __all__ = [
 CONE_YIELD_TOL = 0.03
 #: and is not sampled closer than this many cells to a free surface
 CONE_SURFACE_CELLS = 4
-#: the RSF solution must carry the weight to this (else ``method="auto"`` marches)
-RSF_WEIGHT_RTOL = 1e-6
-#: where the axis stress of the marches on ``march_nr`` and half as many cells differs by
-#: more than this fraction of the largest stress, an :class:`AxisWarning` says so
-AXIS_CONVERGENCE = 0.02
-
-
-@dataclass(frozen=True)
-class ConeStress:
-    """Stress components of an axisymmetric pile at a set of points (the query's shape).
-
-    Attributes
-    ----------
-    szz, szr, srr, scc : ndarray
-        Vertical, shear, radial and hoop stress (units of ``rho_g`` times length). NaN
-        outside the material.
-    method : str
-        ``"rsf"`` (the RSF ODE of the normal cone) or ``"march"`` (the axisymmetric march).
-    error : ndarray or None
-        For the march: the estimated error of ``szz``, twice the difference from the march
-        on half as many cells.
-
-    Examples
-    --------
-    On the base of the normal FPA + D1 cone (``phi = 30`` degrees, height 1) the hoop
-    stress equals the radial one (D1), and the axis carries ``s_zz = 0.384378``, the dip
-    of Fig. 7:
-
-    >>> import numpy as np
-    >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
-    >>> st = cone.base_stress([0.0, 0.5])
-    >>> st.method, [round(float(v), 6) for v in st.szz]
-    ('rsf', [0.384378, 0.562093])
-    >>> bool(np.allclose(st.scc, st.srr))
-    True
-    >>> [round(float(u), 6) for u in st.upsilon(30)]  # isotropic on the axis
-    [0.0, 0.751062]
-    """
-
-    szz: np.ndarray
-    szr: np.ndarray
-    srr: np.ndarray
-    scc: np.ndarray
-    method: str = "rsf"
-    error: np.ndarray | None = None
-
-    @property
-    def P(self):
-        """Mean stress of the r-z plane."""
-        return mohr(self.szz, self.szr, self.srr)[0]
-
-    @property
-    def R(self):
-        """Mohr radius of the r-z plane."""
-        return mohr(self.szz, self.szr, self.srr)[1]
-
-    def upsilon(self, phi_deg, *, three_d=False):
-        """Coulomb yield function ``R / (P sin phi)``: of the r-z plane (as the paper, Fig. 8)
-        or, with ``three_d=True``, of the largest and smallest of the three principal
-        stresses (the hoop stress is the third)."""
-        P, R = mohr(self.szz, self.szr, self.srr)
-        s = math.sin(math.radians(phi_deg))
-        if three_d:
-            hi = np.maximum(P + R, self.scc)
-            lo = np.minimum(P - R, self.scc)
-            P, R = 0.5 * (hi + lo), 0.5 * (hi - lo)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out = R / (P * s)
-        out = np.where(P > 0, out, np.inf)
-        return np.where(((P == 0) & (R == 0)) | np.isnan(P), np.nan, out)
-
-    @property
-    def psi(self):
-        """Angle (degrees) of the major principal axis of the r-z plane to the downward
-        vertical, positive leaning outwards."""
-        with np.errstate(invalid="ignore"):
-            ang = 0.5 * np.degrees(np.arctan2(2.0 * self.szr, self.szz - self.srr))
-        return np.where(ang <= -90.0, ang + 180.0, ang)
 
 
 @dataclass(frozen=True)
@@ -257,12 +172,8 @@ class Cone:
                 f"rho_g = {self.rho_g:g} times the volume is not a finite positive weight."
             )
         self._check_admissible()
-        self._marches = {}
+        self._solvers = {}
         self._march_nr = CONE_NR
-        self._profile = None
-        self._rsf_ok = None
-        self._rsf_checked = False
-        self._pair_checked = False
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -440,156 +351,30 @@ class Cone:
     @march_nr.setter
     def march_nr(self, nr):
         self._march_nr = integer(nr, "march_nr (cells across the base radius)", 32, 100_000)
-        self._pair_checked = False
 
     def march_solution(self, nr: int | None = None):
         """The axisymmetric march on ``nr`` cells (cached): :class:`~raypile.AxisymMarch`.
 
         Here a shape the closures cannot carry is refused
         (:class:`~raypile.InadmissibleShapeError`)."""
-        nr = self._march_nr if nr is None else integer(nr, "nr", 16, 100_000)
-        if nr not in self._marches:
-            self._marches[nr] = march_axisym(self, nr=nr)
-        return self._marches[nr]
+        nr = None if nr is None else integer(nr, "nr", 16, 100_000)
+        return self.cached_solver(ConeMarchSolver).solution(nr)
 
-    def _marched_pair(self):
-        """The marches on :attr:`march_nr` and half as many cells. Where they differ on the
-        axis by more than 2% of the largest stress an :class:`AxisWarning` says so (a crater's
-        tip converges slowly; a hoop source that amplifies shear at the axis may focus
-        stress there); ``.error`` reports the difference in any case."""
-        fine = self.march_solution()
-        coarse = self.march_solution(max(16, self._march_nr // 2))
-        if not self._pair_checked:
-            y = coarse.levels
-            a = fine.at(np.zeros_like(y), y)[0]
-            b = coarse.at(np.zeros_like(y), y)[0]
-            scale = max(float(np.max(fine.field_szz)), 1e-300)
-            gap = np.abs(a - b)
-            k = int(np.argmax(gap))
-            if gap[k] > AXIS_CONVERGENCE * scale:
-                from ..march.axisym import ClosureLaw, hoop_gain
+    def cached_solver(self, cls):
+        """This cone's instance of the solver class ``cls`` (solvers keep their solutions)."""
+        if cls not in self._solvers:
+            self._solvers[cls] = cls(self)
+        return self._solvers[cls]
 
-                law = ClosureLaw(self.closure, np.ones(1), 0.0)
-                u = fine.at(fine.r[:4], np.full(4, y[k]))[1]
-                sign = -1.0 if np.sum(u) < 0 else 1.0
-                K, U = hoop_gain(law, self.closure, self.secondary, sign)
-                hint = (
-                    f" Shear pointing {'inwards' if sign < 0 else 'outwards'} reaches the "
-                    f"axis, where the hoop source amplifies it at up to K / r, K = {K:.3g}: "
-                    "the stress may focus towards the axis (for D3, keep mu_tilde nearer mu)."
-                    if K > 0
-                    else " The corner at the crater's tip converges slowly."
-                )
-                warnings.warn(
-                    f"{self.closure.name} + {self.secondary!r}: the march resolves the axis of "
-                    f"this cone poorly: at y = {y[k]:.4g} it gives s_zz = {a[k]:.4g} on "
-                    f"{self._march_nr} cells and {b[k]:.4g} on half as many "
-                    f"({100 * gap[k] / scale:.2g}% "
-                    f"of the largest stress; .error reports it).{hint} Raise march_nr to check.",
-                    AxisWarning,
-                    stacklevel=3,
-                )
-            self._pair_checked = True
-        return fine, coarse
+    def solver(self, method="auto"):
+        """The solver ``method`` means for this cone (a :class:`~raypile.solvers.Solver`):
+        ``"rsf"`` (the normal cone only), ``"march"``, ``"auto"`` (RSF for the normal cone
+        where it has a solution that carries the weight, else the march) or a Solver
+        subclass."""
+        return self.cached_solver(resolve(method, self, "axisym"))
 
-    # ------------------------------------------------------------------ stresses
     def _method(self, method):
-        choice(method, "method", {"auto", "rsf", "march"})
-        if method == "rsf" and not self.is_normal:
-            raise InvalidInputError(
-                "method='rsf' needs the normal cone (the RSF ODE assumes radial scaling, "
-                "which carving breaks); use method='march' or 'auto'."
-            )
-        if method == "auto":
-            if not self.is_normal:
-                return "march"
-            if not rsf_expected(self.closure, self.secondary):
-                return "march"
-            try:
-                self._rsf()
-            except ConvergenceError:
-                return "march"
-            if self._rsf_ok:
-                self._check_rsf_stable()
-            return "rsf" if self._rsf_ok else "march"
-        if method == "rsf":
-            self._rsf()
-            if not self._rsf_ok:
-                err = self._rsf_force() / self.weight - 1.0
-                raise WeightBalanceError(
-                    f"the RSF solution of {self.closure.name} + {self.secondary!r} carries the "
-                    f"weight only to {err:.2g} (raypile promises {RSF_WEIGHT_RTOL:g}): its "
-                    "shooting loses accuracy at the singular surface of IFE at large phi. Use "
-                    "method='march' (or 'auto', which does)."
-                )
-        return method
-
-    def _check_rsf_stable(self):
-        """Where the hoop source amplifies the normal cone's outward shear at the axis
-        (``K(U) > 0`` for ``U > 0``: D3 with mu~ > mu, for one), the RSF may be a solution
-        the stress equations do not reach: the direct march checks it, and a march that
-        finds the axis unstable is not overruled silently."""
-        from ..march.axisym import ClosureLaw, hoop_gain
-
-        if self._rsf_checked:
-            return
-        law = ClosureLaw(self.closure, np.ones(1), 0.0)
-        K, U = hoop_gain(law, self.closure, self.secondary, 1.0)
-        if K > 0:
-            try:
-                self._marched_pair()
-            except AxisFocusingError as exc:
-                raise AxisFocusingError(
-                    f"{self.closure.name} + {self.secondary!r}: the RSF ODE has a solution for "
-                    "the normal cone, but the direct march of the stress equations does not "
-                    f"reach it: the hoop source amplifies the outward shear at the axis at up "
-                    f"to K / r, K = {K:.3g} (at U = {U:.3g}), and the march's axis blows up "
-                    f"({exc.nr} cells). The RSF state is unstable there, so raypile returns "
-                    "neither. Keep mu_tilde nearer mu (or use D1).",
-                    where=exc.where,
-                    K=K,
-                    amplification=exc.amplification,
-                    nr=exc.nr,
-                ) from None
-        self._rsf_checked = True
-
-    def _rsf(self):
-        """The RSF profile of the normal cone, checked: no tension, and the weight carried
-        to ``RSF_WEIGHT_RTOL`` (else ``self._rsf_ok`` is False and ``'auto'`` marches)."""
-        if self._profile is None:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                prof = cone_profile(
-                    self.closure, self.secondary, np.linspace(0, 1, 801), method="rsf"
-                )
-            top = float(np.max(prof.szz))
-            for name, a in (("s_zz", prof.szz), ("s_cc (the hoop stress)", prof.scc)):
-                k = int(np.argmin(a[:-1]))
-                if a[k] < -1e-9 * top:
-                    raise InadmissibleShapeError(
-                        f"{self.closure.name} + {self.secondary!r} puts the normal cone in "
-                        f"tension: {name}/(rho g z) = {a[k]:.3g} at r/(c z) = {prof.S[k]:.3g} "
-                        "(RSF); cohesionless grains cannot carry it, so this closure pair "
-                        "cannot describe the cone (for D3, keep mu_tilde nearer mu).",
-                        where=(float(prof.S[k] * self.material.c * self.parent_height), 0.0),
-                    )
-            self._profile = prof
-            self._rsf_ok = abs(self._rsf_force() / self.weight - 1.0) <= RSF_WEIGHT_RTOL
-        return self._profile
-
-    def _stress_rsf(self, r, y):
-        H, c = self.parent_height, self.material.c
-        z = H - y
-        with np.errstate(divide="ignore", invalid="ignore"):
-            S = np.where(z > 0, r / (c * np.where(z > 0, z, 1.0)), np.inf)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            prof = cone_profile(
-                self.closure, self.secondary, np.clip(S, 0, 2).ravel(), warn=False, method="rsf"
-            )
-        g = self.rho_g * np.clip(z, 0, None).ravel()
-        out = [g * a for a in (prof.szz, prof.szr, prof.srr, prof.scc)]
-        return [a.reshape(r.shape) for a in out]
+        return self.solver(method).name
 
     def _feet(self):
         """Radii where a free face meets the base (the stress vanishes there)."""
@@ -614,18 +399,6 @@ class Cone:
             out.append(np.interp(r, nodes[order], vals[order], right=0.0))
         return out[0], out[1]
 
-    def _stress_march(self, r, y):
-        fine, coarse = self._marched_pair()
-        res = []
-        for m in (fine, coarse):
-            if y is None:
-                zz, rz = self.base_march(m, r)
-            else:
-                zz, rz = m.at(r, y)
-            srr, scc = m.closures(zz, rz)
-            res.append((zz, rz, srr, scc))
-        return res[0], 2.0 * np.abs(res[0][0] - res[1][0])
-
     def stress(self, r, y, *, method="auto") -> ConeStress:
         """Stresses at points ``(r, y)`` (broadcast) of the meridional half-plane; NaN outside
         the material.
@@ -647,33 +420,24 @@ class Cone:
                 "r must be >= 0: it is the distance from the axis (the stress is the same at "
                 "every azimuth)."
             )
-        method = self._method(method)
+        solver = self.solver(method)
         inside = shapely.intersects_xy(self.polygon, r, y)
-        if method == "rsf":
-            comps, err = self._stress_rsf(r, y), None
-        else:
-            comps, err = self._stress_march(r, y)
-        comps = [np.where(inside, a, np.nan) for a in comps]
-        if err is not None:
-            err = np.where(inside, err, np.nan)
-        return ConeStress(*comps, method=method, error=err)
+        st = solver.stress(r, y)
+        comps = [np.where(inside, a, np.nan) for a in (st.szz, st.srz, st.srr, st.scc)]
+        err = None if st.error is None else np.where(inside, st.error, np.nan)
+        return ConeStress(*comps, method=st.method, error=err)
 
     def base_stress(self, r, *, method="auto") -> ConeStress:
         """Stresses on the base ``y = 0`` at radii ``r`` (zero off the footprint)."""
         r = real_array(r, "r").astype(float)
         if np.any(r < 0):
             raise InvalidInputError("r must be >= 0: it is the distance from the axis.")
-        method = self._method(method)
-        y = np.zeros_like(r)
-        on = shapely.intersects_xy(self.polygon, r, y)
-        if method == "rsf":
-            comps, err = self._stress_rsf(r, y), None
-        else:
-            comps, err = self._stress_march(r, None)
-        comps = [np.where(on, a, 0.0) for a in comps]
-        if err is not None:
-            err = np.where(on, err, 0.0)
-        return ConeStress(*comps, method=method, error=err)
+        solver = self.solver(method)
+        on = shapely.intersects_xy(self.polygon, r, np.zeros_like(r))
+        st = solver.base_stress(r)
+        comps = [np.where(on, a, 0.0) for a in (st.szz, st.srz, st.srr, st.scc)]
+        err = None if st.error is None else np.where(on, st.error, 0.0)
+        return ConeStress(*comps, method=st.method, error=err)
 
     def upsilon(self, r, y, *, method="auto", three_d=False):
         """Coulomb yield function at ``(r, y)`` (of the r-z plane unless ``three_d``)."""
@@ -685,22 +449,7 @@ class Cone:
 
     def base_force(self, *, method="auto") -> float:
         """``2 pi int r s_zz dr`` over the base: the weight, if the solver carries it."""
-        method = self._method(method)
-        if method == "march":
-            return self._marched_pair()[0].force()
-        return self._rsf_force()
-
-    def _rsf_force(self):
-        from ..rsf.profile import evaluate_pieces, ode_solution
-
-        c, H = self.material.c, self.parent_height
-        pieces, S0, _ = ode_solution(self.closure, 1.0, self.secondary)
-
-        def f(s):
-            return 2.0 * s * evaluate_pieces(pieces, np.atleast_1d(float(s)))[0][0]
-
-        val = quad(f, 0.0, 1.0, points=[S0] if S0 else None, limit=400, epsabs=0, epsrel=1e-12)[0]
-        return float(self.rho_g * math.pi * (c * H) ** 2 * H * val)
+        return self.solver(method).base_force().fz
 
     def base_map(self, n: int = 201, *, method="auto"):
         """The base pressure over the plane: ``(x, y, p)`` on an ``n x n`` grid covering the
@@ -727,7 +476,7 @@ class Cone:
         phi = self.material.phi_deg
         _, _, rmax, ymax = self.polygon.bounds
         if method == "march":
-            m, coarse = self._marched_pair()
+            m, coarse = self.cached_solver(ConeMarchSolver).pair()
             R, Y = np.meshgrid(m.r, m.levels)
             zz, rz = m.field_szz, m.field_srz
             st = ConeStress(zz, rz, *m.closures(zz, rz))

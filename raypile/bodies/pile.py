@@ -29,10 +29,10 @@ from ..core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
+from ..core.results import Force
 from ..core.stress import Stress, psi, upsilon
 from ..core.validation import (
     angle_deg,
-    choice,
     extent,
     integer,
     length,
@@ -50,6 +50,8 @@ from ..march.plane import march
 from ..rays.engine import RayEngine
 from ..rays.engine import balanced as balanced_rays
 from ..rays.green import Rays
+from ..solvers.base import resolve
+from ..solvers.plane import RaySolver
 
 __all__ = ["Pile"]
 
@@ -183,6 +185,7 @@ class Pile:
         self._check_admissible()
         #: marches of this pile, by grid (solved at the first query that needs one)
         self._marches = {}
+        self._solvers = {}
         self._march_nx = MARCH_NX
         if self.nonlinear:
             self.engine = None  # checked by the march (at the first stress query)
@@ -512,12 +515,13 @@ class Pile:
         return int(i)
 
     def support_force(self, i):
-        """``(Fx, Fz)``: the force of the material on support ``i`` (``Fz > 0`` pushes it
-        down), integrated exactly over its contact. With the base force, the supports
-        carry the weight: ``sum Fz = weight``, ``sum Fx = 0`` (checked to 1e-9)."""
+        """The force of the material on support ``i``, a :class:`~raypile.Force` ``(fx, fz)``
+        (``fz > 0`` pushes it down), integrated exactly over its contact. With the base
+        force, the supports carry the weight: ``sum fz = weight``, ``sum fx = 0`` (checked
+        to 1e-9)."""
         self._rays_only("support_force")
         fx, fz = self.engine.support_force(self._support_index(i))
-        return self.rho_g * fx, self.rho_g * fz
+        return Force(self.rho_g * fx, self.rho_g * fz)
 
     def support_traction(self, i, n: int = 200) -> Traction:
         """Traction of the material on support ``i`` at ``n`` points along its contact
@@ -625,7 +629,7 @@ class Pile:
         k = np.clip(np.searchsorted(ss, s, side="right") - 1, 0, lo.size - 1)
         fx, fz, normal, shear = self._traction_at(pts, nx_[k], ny_[k])
         return Traction(
-            s, pts[:, 0], pts[:, 1], fx, fz, normal, shear, nx_[k], ny_[k], (fx_tot, fz_tot)
+            s, pts[:, 0], pts[:, 1], fx, fz, normal, shear, nx_[k], ny_[k], Force(fx_tot, fz_tot)
         )
 
     def _traction_at(self, pts, nx, ny):
@@ -837,7 +841,7 @@ class Pile:
 
     def _rays_only(self, what):
         """Refuse ``what`` on a pile of a non-linear closure (it needs the ray engine)."""
-        if self.nonlinear:
+        if RaySolver.refusal(self) is not None:
             raise HistoryError(
                 f"{what} needs the exact ray engine, which needs a linear closure; this pile's "
                 f"closure {self.history.closure!r} is non-linear (solved by the march). Use "
@@ -878,19 +882,17 @@ class Pile:
         )
 
     # ------------------------------------------------------------------ stresses
+    def solver(self, method="auto"):
+        """The solver ``method`` means for this pile (a :class:`~raypile.solvers.Solver`):
+        a name (``"auto"``, ``"rays"``, ``"march"``) or a Solver subclass. ``"auto"`` is the
+        rays for a linear closure and the march for a non-linear one. Cached per pile."""
+        cls = resolve(method, self, "plane")
+        if cls not in self._solvers:
+            self._solvers[cls] = cls(self)
+        return self._solvers[cls]
+
     def _method(self, method):
-        """The solver for ``method``: ``'auto'`` is the rays for a linear closure and the
-        march for a non-linear one."""
-        choice(method, "method", {"auto", "rays", "march"})
-        if method == "auto":
-            return "march" if self.nonlinear else "rays"
-        if method == "rays" and self.nonlinear:
-            raise HistoryError(
-                f"method='rays' needs a linear closure; {self.history.closure!r} is "
-                "non-linear, so stress does not travel along straight rays. Use "
-                "method='march' (or 'auto')."
-            )
-        return method
+        return self.solver(method).name
 
     @property
     def march_nx(self) -> int:
@@ -915,32 +917,9 @@ class Pile:
             self._marches[nx] = march(self, nx=nx)
         return self._marches[nx]
 
-    def _marched(self, x, y):
-        """Stress from the march at the default grid, with the error estimated from a
-        grid half as fine (twice the difference: an upper bound wherever the march
-        converges at least like dx^0.6, as it does even at jumps of the stress)."""
-        fine = self.march_solution()
-        coarse = self.march_solution(self.march_nx // 2)
-        if y is None:
-            a, b = fine.base_stress(x), coarse.base_stress(x)
-            # cell averages reach half a cell past the foot: zero off the footprint
-            on = shapely.intersects_xy(self.polygon, x, np.zeros_like(x))
-            a, b = (Stress(*(np.where(on, c, 0.0) for c in (t.szz, t.sxz, t.sxx))) for t in (a, b))
-        else:
-            a, b = fine.stress(x, y), coarse.stress(x, y)
-        return Stress(a.szz, a.sxz, a.sxx, method="march", error=2.0 * np.abs(a.szz - b.szz))
-
     def _stress(self, x, y, method="rays"):
-        if method == "march":
-            return self._marched(x, y)
-        if y is None:
-            szz, sxz, sxx = self.engine.evaluate_base(x)
-        else:
-            szz, sxz, sxx = self.engine.evaluate(x, y)
-        g = self.rho_g
-        if g != 1.0:
-            szz, sxz, sxx = g * szz, g * sxz, g * sxx
-        return Stress(szz, sxz, sxx)
+        solver = self.solver(method)
+        return solver.base_stress(x) if y is None else solver.stress(x, y)
 
     def base_stress(self, x, *, sources=None, loads=(), method="auto") -> Stress:
         """Stress on the base ``y = 0`` at positions ``x`` (zero off the footprint).
@@ -1062,10 +1041,8 @@ class Pile:
     def base_force(self, *, method="auto"):
         """``(int szz dx, int sxz dx)`` over the base: integrated exactly piece by piece
         (rays), or summed over the cells of the march (which conserves both)."""
-        if self._method(method) == "march":
-            return self.march_solution().force()
-        fz, fx = self.engine.force()  # direct evaluation, not the table
-        return self.rho_g * fz, self.rho_g * fx
+        f = self.solver(method).base_force()
+        return f.fz, f.fx
 
     def load_response(self, *loads):
         """Base response to external loads, superposed on nothing (add ``base_stress``).

@@ -8,6 +8,8 @@ leans towards +x going down; it lies in ``(-90, 90]`` degrees.
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,7 +17,7 @@ import numpy as np
 from .errors import InputTypeError, InvalidInputError
 from .validation import angle_deg
 
-__all__ = ["Stress", "upsilon", "psi", "mohr"]
+__all__ = ["Stress", "ConeStress", "upsilon", "psi", "mohr"]
 
 
 def _components(szz, sxz, sxx):
@@ -171,3 +173,88 @@ class Stress:
     @property
     def psi(self):
         return psi(self.szz, self.sxz, self.sxx)
+
+
+@dataclass(frozen=True)
+class ConeStress:
+    """Stress components of an axisymmetric pile at a set of points (the query's shape).
+
+    Attributes
+    ----------
+    szz, srz, srr, scc : ndarray
+        Vertical, shear, radial and hoop stress (units of ``rho_g`` times length). NaN
+        outside the material.
+    method : str
+        ``"rsf"`` (the RSF ODE of the normal cone) or ``"march"`` (the axisymmetric march).
+    error : ndarray or None
+        For the march: the estimated error of ``szz``, twice the difference from the march
+        on half as many cells.
+
+    Examples
+    --------
+    On the base of the normal FPA + D1 cone (``phi = 30`` degrees, height 1) the hoop
+    stress equals the radial one (D1), and the axis carries ``s_zz = 0.384378``, the dip
+    of Fig. 7:
+
+    >>> import numpy as np
+    >>> import raypile as rp
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> st = cone.base_stress([0.0, 0.5])
+    >>> st.method, [round(float(v), 6) for v in st.szz]
+    ('rsf', [0.384378, 0.562093])
+    >>> bool(np.allclose(st.scc, st.srr))
+    True
+    >>> [round(float(u), 6) for u in st.upsilon(30)]  # isotropic on the axis
+    [0.0, 0.751062]
+    """
+
+    szz: np.ndarray
+    srz: np.ndarray
+    srr: np.ndarray
+    scc: np.ndarray
+    method: str = "rsf"
+    error: np.ndarray | None = None
+
+    @property
+    def szr(self):
+        """Deprecated spelling of :attr:`srz` (raypile 0.2); it goes in the next release."""
+        warnings.warn(
+            "ConeStress.szr is now ConeStress.srz (one shear name per geometry: "
+            "sxz for plane piles, srz for solids of revolution).",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.srz
+
+    @property
+    def P(self):
+        """Mean stress of the r-z plane."""
+        return mohr(self.szz, self.srz, self.srr)[0]
+
+    @property
+    def R(self):
+        """Mohr radius of the r-z plane."""
+        return mohr(self.szz, self.srz, self.srr)[1]
+
+    def upsilon(self, phi_deg, *, three_d=False):
+        """Coulomb yield function ``R / (P sin phi)``: of the r-z plane (as the paper, Fig. 8)
+        or, with ``three_d=True``, of the largest and smallest of the three principal
+        stresses (the hoop stress is the third)."""
+        P, R = mohr(self.szz, self.srz, self.srr)
+        s = math.sin(math.radians(phi_deg))
+        if three_d:
+            hi = np.maximum(P + R, self.scc)
+            lo = np.minimum(P - R, self.scc)
+            P, R = 0.5 * (hi + lo), 0.5 * (hi - lo)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = R / (P * s)
+        out = np.where(P > 0, out, np.inf)
+        return np.where(((P == 0) & (R == 0)) | np.isnan(P), np.nan, out)
+
+    @property
+    def psi(self):
+        """Angle (degrees) of the major principal axis of the r-z plane to the downward
+        vertical, positive leaning outwards."""
+        with np.errstate(invalid="ignore"):
+            ang = 0.5 * np.degrees(np.arctan2(2.0 * self.srz, self.szz - self.srr))
+        return np.where(ang <= -90.0, ang + 180.0, ang)

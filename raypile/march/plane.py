@@ -26,6 +26,7 @@ from ..core.errors import (
     InvalidInputError,
     SupportedRangeError,
 )
+from ..core.results import Force
 from ..core.validation import integer, real_array, real_scalar
 from ..fabric.maps import FabricMap
 from ..geometry.polygons import rings_of
@@ -743,7 +744,7 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
         fz = float(np.sum(szz) * dx + np.sum(absorbed[:, 1]))
         fxs = float(np.sum(sxz) * dx + np.sum(absorbed[:, 0]))
         check.balance(fz, fxs, rho_g * pile.polygon.area, leak_at, nx)
-    forces = tuple((float(a), float(b)) for a, b in absorbed)
+    forces = tuple(Force(float(a), float(b)) for a, b in absorbed)
     fx, _, _ = law.step(nz - 1, szz, sxz)
     return MarchResult(
         xm,

@@ -41,7 +41,7 @@ class ConeProfile:
 
     Attributes
     ----------
-    S, szz, szr, srr, scc : ndarray
+    S, szz, srz, srr, scc : ndarray
         ``s_ij = sigma_ij / (rho g z)``; ``scc`` is the hoop stress.
     upsilon : ndarray
         Coulomb yield function in the r-z plane, ``R/(P sin phi)``.
@@ -84,7 +84,7 @@ class ConeProfile:
 
     S: np.ndarray
     szz: np.ndarray
-    szr: np.ndarray
+    srz: np.ndarray
     srr: np.ndarray
     scc: np.ndarray
     upsilon: np.ndarray
@@ -95,6 +95,17 @@ class ConeProfile:
     label: str = ""
     c: float = 1.0
     error: float = 0.0
+
+    @property
+    def szr(self):
+        """Deprecated spelling of :attr:`srz` (raypile 0.2); it goes in the next release."""
+        warnings.warn(
+            "ConeProfile.szr is now ConeProfile.srz (one shear name per geometry: "
+            "sxz for plane piles, srz for solids of revolution).",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.srz
 
     def normalised(self):
         """Base pressure divided by the mean base pressure, ``3 s_zz`` (as in Figs. 6-7:

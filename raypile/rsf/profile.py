@@ -54,8 +54,10 @@ class Profile:
 
     Attributes
     ----------
-    S, szz, szr, srr : ndarray
-        ``s_ij = sigma_ij / (rho g z)``. ``szr >= 0`` in the right half (r = x).
+    S, szz, sxz, srr : ndarray
+        ``s_ij = sigma_ij / (rho g z)``, with ``r = x`` on the right of the centreline and
+        ``srr`` the horizontal stress ``sxx``. ``sxz >= 0`` in the right half (the shear
+        of :class:`~raypile.Stress`; ``szr`` is its deprecated spelling).
     upsilon : ndarray
         Coulomb yield function ``R/(P sin phi)``.
     psi : ndarray
@@ -91,13 +93,24 @@ class Profile:
 
     S: np.ndarray
     szz: np.ndarray
-    szr: np.ndarray
+    sxz: np.ndarray
     srr: np.ndarray
     upsilon: np.ndarray
     psi: np.ndarray
     S0: float | None
     b0: float
     error: float = 0.0
+
+    @property
+    def szr(self):
+        """Deprecated spelling of :attr:`sxz` (raypile 0.2); it goes in the next release."""
+        warnings.warn(
+            "Profile.szr is now Profile.sxz (one shear name per geometry: "
+            "sxz for plane piles, srz for solids of revolution).",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.sxz
 
 
 def check_args(closure, S):

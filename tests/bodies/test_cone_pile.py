@@ -79,7 +79,7 @@ def test_interior_stress_matches_rsf():
     inside = ~np.isnan(a.szz)
     assert inside.sum() > 300
     scale = 3.0 * 2.0
-    for name in ("szz", "szr", "srr", "scc"):
+    for name in ("szz", "srz", "srr", "scc"):
         da = np.abs(getattr(a, name) - getattr(b, name))[inside]
         assert np.mean(da) / scale < 1e-3, name
     # radial scaling of the RSF: s/z depends on r/z only
@@ -93,7 +93,7 @@ def test_interior_stress_matches_rsf():
 def test_stress_conventions_and_outside():
     cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
     st_ = cone.stress([0.5, 5.0], [0.2, 0.2])
-    assert st_.szr[0] > 0  # shear outward under the flank
+    assert st_.srz[0] > 0  # shear outward under the flank
     assert np.isnan(st_.szz[1])  # outside the material
     b = cone.base_stress([0.0, cone.polygon.bounds[2], 10.0], method="march")
     assert b.szz[1] == 0 and b.szz[2] == 0 and b.szz[0] > 0
@@ -364,7 +364,7 @@ def test_cli_cone_writes_table_and_figure(tmp_path, capsys):
     # a carving given as WKT in the (r, y) half-plane
     wkt = "POLYGON ((0 0, 1.2 0, 0.6 0.3, 0 0.45, 0 0))"
     assert main(["cone", wkt, "--points", "5"]) == 0
-    assert "r,szz,szr,srr,scc" in capsys.readouterr().out
+    assert "r,szz,srz,srr,scc" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(

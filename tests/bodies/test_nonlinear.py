@@ -49,7 +49,7 @@ def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
         r = pile.march_solution(nx)
         exact = np.interp(np.abs(r.x) / sand.c, prof.S, prof.szz, right=0.0)
         errs.append(_l1(r.szz, exact))
-        shear = np.sign(r.x) * np.interp(np.abs(r.x) / sand.c, prof.S, prof.szr, right=0.0)
+        shear = np.sign(r.x) * np.interp(np.abs(r.x) / sand.c, prof.S, prof.sxz, right=0.0)
         assert np.sum(np.abs(r.sxz - shear)) / np.sum(exact) < 3 * errs[-1] + 1e-4
     assert errs[1] < 2e-4  # the issue asks for 1e-3
     assert errs[1] < errs[0] / 4  # converging (order ~1.4 in L1, limited at the surface)

@@ -138,7 +138,7 @@ def test_normal_pile_equals_closed_form_everywhere(cl, height, apex):
     prof = rp.closed_form(cl, r[ok] / (c * z[ok]))
     assert np.all(np.isnan(st_.szz[~ok & (r > c * z * (1 + 1e-9))]))
     assert_allclose(st_.szz[ok], z[ok] * prof.szz, atol=1e-12 * height)
-    assert_allclose(st_.sxz[ok], np.sign(x[ok] - apex) * z[ok] * prof.szr, atol=1e-12 * height)
+    assert_allclose(st_.sxz[ok], np.sign(x[ok] - apex) * z[ok] * prof.sxz, atol=1e-12 * height)
     assert_allclose(st_.sxx[ok], z[ok] * prof.srr, atol=1e-12 * height)
 
 

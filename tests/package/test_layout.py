@@ -2,7 +2,7 @@
 (imports inside functions count), and no private name of one module used by another.
 
 The layers, in order (docs/architecture.rst): core, constitutive, geometry, fabric, rays,
-march, rsf, analysis, bodies, studies, fit; then the top-level modules (cli, plotting, the
+march, rsf, solvers, analysis, bodies, studies, fit; then the top-level modules (cli, plotting, the
 package itself) that may use any of them.
 """
 
@@ -22,6 +22,7 @@ LAYERS = [
     "rays",
     "march",
     "rsf",
+    "solvers",
     "analysis",
     "bodies",
     "studies",

@@ -50,7 +50,7 @@ def test_cone_carries_its_weight(prim, sec):
         warnings.simplefilter("ignore", rp.CoulombWarning)
         prof = rp.cone_profile(closure(prim), sec, fine)
     assert_allclose(_weight(prof), 1 / 3, rtol=2e-7)  # int 2 S s_zz dS = 1/3
-    assert_allclose(prof.szr[0], 0.0, atol=1e-5)
+    assert_allclose(prof.srz[0], 0.0, atol=1e-5)
     assert_allclose(prof.srr[0], prof.scc[0], rtol=1e-5)  # axial symmetry, eq. (eqcylindrical)
     assert prof.szz[-1] == 0
     assert_allclose(np.trapezoid(fine * prof.normalised() * 2, fine), 1.0, rtol=1e-5)
@@ -74,7 +74,7 @@ def test_cone_matches_axisymmetric_finite_volumes(prim, sec, nr, tol):
     res = rp.march_cone(cl, sec, nr=nr)
     prof = rp.cone_profile(cl, sec, res.r / cl.material.c, warn=False)
     assert np.max(np.abs(res.szz - prof.szz)) < tol
-    assert np.max(np.abs(res.srz - prof.szr)) < tol
+    assert np.max(np.abs(res.srz - prof.srz)) < tol
 
 
 @pytest.mark.slow
@@ -99,9 +99,9 @@ def test_secondary_limits_coincide():
         assert_allclose(p.scc[0], p.srr[0], rtol=1e-6)
     # D2 is the minor principal stress of the r-z plane: never above the others
     for p in (d1, d2):
-        P, R = 0.5 * (p.szz + p.srr), np.hypot(0.5 * (p.szz - p.srr), p.szr)
+        P, R = 0.5 * (p.szz + p.srr), np.hypot(0.5 * (p.szz - p.srr), p.srz)
         assert np.all(p.scc[:-1] <= np.maximum(p.szz, p.srr)[:-1] + 1e-12)
-    P, R = 0.5 * (d2.szz + d2.srr), np.hypot(0.5 * (d2.szz - d2.srr), d2.szr)
+    P, R = 0.5 * (d2.szz + d2.srr), np.hypot(0.5 * (d2.szz - d2.srr), d2.srz)
     assert_allclose(d2.scc, P - R, atol=1e-12)
 
 
@@ -286,3 +286,22 @@ def test_the_ife_shooter_behind_the_collocation_says_what_it_loses(monkeypatch):
     with warnings.catch_warnings():
         warnings.simplefilter("error", rp.AccuracyWarning)
         rp.cone_profile(cl, "D1", S_fine, warn=False)  # warn=False: .error only
+
+
+def test_one_shear_name_per_geometry_and_the_old_spelling_still_reads():
+    """``sxz`` for plane results, ``srz`` for solids of revolution; raypile 0.2's ``szr``
+    gives the same array with a DeprecationWarning naming the new one."""
+    S = np.linspace(0.0, 1.0, 5)
+    fpa = rp.FPA(rp.Material(30))
+    cone = rp.Cone.normal(fpa, "D1")
+    results = {
+        "sxz": [rp.normal_profile(fpa, S), rp.closed_form(fpa, S)],
+        "srz": [rp.cone_profile(fpa, "D1", S), cone.base_stress([0.0, 0.5])],
+    }
+    assert rp.Pile.normal(fpa).base_stress([0.5]).sxz.shape == (1,)
+    assert rp.march_cone(fpa, "D1", nr=32).srz.shape == (32,)
+    for name, objs in results.items():
+        for obj in objs:
+            with pytest.warns(DeprecationWarning, match=f"szr is now .*{name}"):
+                old = obj.szr
+            assert old is getattr(obj, name)

@@ -45,11 +45,11 @@ def test_ife_d1_obeys_its_closure_and_is_at_yield_everywhere():
     cl = rp.IFE(rp.Material(33.0))
     p = rp.cone_profile(cl, "D1", S)
     inside = S < 1.0
-    U = p.szr[inside] / p.szz[inside]
+    U = p.srz[inside] / p.szz[inside]
     assert_allclose(p.srr[inside], p.szz[inside] * cl.C(U), rtol=1e-12)
     assert_allclose(p.scc, p.srr, rtol=1e-12)  # D1
     assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-8)  # IFE: Upsilon = 1 in the r-z plane
-    assert_allclose(p.szr[0], 0.0, atol=1e-5)
+    assert_allclose(p.srz[0], 0.0, atol=1e-5)
     assert p.label == "IFE + D1"  # the RSF ODE, not the march
 
 
@@ -72,7 +72,7 @@ def test_ife_d1_agrees_with_the_direct_march():
         errs.append(
             max(
                 np.mean(np.abs(res.szz - np.interp(s, fine, prof.szz))),
-                np.mean(np.abs(res.srz - np.interp(s, fine, prof.szr))),
+                np.mean(np.abs(res.srz - np.interp(s, fine, prof.srz))),
             )
         )
     assert errs[1] < 1e-3

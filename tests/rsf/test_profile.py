@@ -21,7 +21,7 @@ def test_ode_agrees_with_closed_form(cl):
     a = rp.normal_profile(cl, S)
     b = rp.closed_form(cl, S)
     assert_allclose(a.S0, cl.c1 / cl.material.c, rtol=1e-10)
-    for name in ("szz", "szr", "srr"):
+    for name in ("szz", "sxz", "srr"):
         assert_allclose(getattr(a, name), getattr(b, name), rtol=0, atol=1e-9)
 
 
@@ -60,7 +60,7 @@ def test_ife_shooting(phi):
     p = rp.normal_profile(rp.IFE(sand), S)
     assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-9)  # incipient failure everywhere
     assert_allclose(np.trapezoid(p.szz, S), 0.5, rtol=1e-6)  # force balance
-    assert_allclose(p.szr[0], 0.0, atol=1e-12)
+    assert_allclose(p.sxz[0], 0.0, atol=1e-12)
     assert p.szz[0] == pytest.approx(p.szz.max())  # a hump, no dip
     # IFS surface asymptotics (eq. (eqabdonslope)) and Psi -> psi (eq. (eqPsionslope))
     i = np.searchsorted(S, 0.99)
@@ -93,7 +93,7 @@ def test_profile_matches_ray_engine(phi):
     st_ = pile.base_stress(x)
     prof = rp.normal_profile(cl, S)
     assert_allclose(st_.szz, 2.0 * prof.szz, atol=1e-9)
-    assert_allclose(st_.sxz, 2.0 * prof.szr, atol=1e-9)
+    assert_allclose(st_.sxz, 2.0 * prof.sxz, atol=1e-9)
     assert_allclose(st_.sxx, 2.0 * prof.srr, atol=1e-9)
 
 
