@@ -31,7 +31,7 @@ def main():
         (rp.IFE(m), "D2"),
     ]
     for cl, sec in pairs:
-        cone = rp.Cone.normal(cl, sec)
+        cone = rp.Cone.normal(cl, secondary=sec)
         part = (
             cone.crater(0.4, 15) if not (cl.name == "FPA" and sec == "D2") else cone.truncate(0.6)
         )
@@ -51,7 +51,7 @@ def main():
                 ref = cone.base_stress(r, method="rsf").szz
             got = cone.base_stress(r, method="march").szz
             print(f"     normal cone: march (400 cells) vs RSF, L1 = {l1(got, ref, r):.2e}")
-    part = rp.Cone.normal(rp.FPA(m), "D1").truncate(0.6).crater(0.3, 15)
+    part = rp.Cone.normal(rp.FPA(m), secondary="D1").truncate(0.6).crater(0.3, 15)
     r = np.linspace(0, part.polygon.bounds[2], 100_000)
     t = time.perf_counter()
     part.base_stress(r)

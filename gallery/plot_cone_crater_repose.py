@@ -33,7 +33,7 @@ walls = np.arange(12.0, 30.0, 1.5)
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 4.8), constrained_layout=True)
 for k, (name, (cl, sec)) in enumerate(pairs.items()):
     for depth, ls in ((0.3, "-"), (0.6, "--")):
-        cone = rp.Cone.normal(cl, sec)
+        cone = rp.Cone.normal(cl, secondary=sec)
         cone.march_nr = 200
         top = [cone.crater(depth, w).stability().max_upsilon for w in walls]
         ax.plot(walls, top, ls, color=f"C{k}", label=f"{name}, crater depth {depth}")
@@ -78,7 +78,7 @@ for k, sgn in enumerate((-1.0, 1.0)):
 bx.axhline(0.0, color="k", lw=0.8)
 bx.set_xticks(range(len(names)), names, fontsize=8)
 try:
-    rp.Cone.normal(rp.FPA(sand), "D2").crater(0.3, 15).base_force()
+    rp.Cone.normal(rp.FPA(sand), secondary="D2").crater(0.3, 15).base_force()
     note = "FPA + D2 under a crater: regular?"
 except rp.AxisFocusingError as exc:
     note = (

@@ -41,7 +41,7 @@ ax1.set(
 phis = np.linspace(10, 50, 41)
 ax2.plot(phis, [rp.beta_max(p) for p in phis], label=r"closed form $\tan(\psi-\beta)=\tan^3\psi$")
 phis_e = phis[::4]
-ax2.plot(phis_e, [rp.beta_max(p, method="engine") for p in phis_e], "o", label="ray engine")
+ax2.plot(phis_e, [rp.beta_max(p, method="rays") for p in phis_e], "o", label="ray engine")
 ax2.plot(phis, phis, "k:", label=r"$\beta = \phi$")
 ax2.set(
     xlabel=r"$\phi$ (degrees)", ylabel=r"$\beta_{max}$ (degrees)", title="(b) steepest stable face"

@@ -582,7 +582,7 @@ def cone_command(args) -> dict:
     if args.mu_tilde is not None and args.secondary != "D3":
         raise InvalidInputError("--mu-tilde goes with --secondary D3.")
     cone = Cone.normal(
-        primary, args.secondary, args.height, mu_tilde=args.mu_tilde, rho_g=args.rho_g
+        primary, args.height, secondary=args.secondary, mu_tilde=args.mu_tilde, rho_g=args.rho_g
     )
     if args.nr is not None:
         cone.march_nr = args.nr

@@ -18,13 +18,14 @@ march (:func:`~raypile.march_axisym`), which also checks the normal one.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
 from ..constitutive.closure import OSL, Closure, check_closure
-from ..constitutive.secondary import as_secondary, check_axis_symmetry
+from ..constitutive.secondary import Secondary, as_secondary, check_axis_symmetry
 from ..core.errors import (
     InadmissibleShapeError,
     InputTypeError,
@@ -73,7 +74,7 @@ class ConeStability:
     The normal FPA + D1 cone is stable, at incipient failure along its surface:
 
     >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> report = cone.stability(n=20)
     >>> report.stable, round(report.max_upsilon, 3)
     (True, 1.0)
@@ -177,11 +178,38 @@ class Cone:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def normal(
-        cls, closure: Closure, secondary="D1", height: float = 1.0, *, mu_tilde=None, rho_g=1.0
-    ) -> Cone:
+    def normal(cls, closure: Closure, *args, height=None, secondary=None, mu_tilde=None, rho_g=1.0):
         """The conical pile poured from a point source on its axis: apex ``(0, height)``,
-        flanks at the angle of repose, ``r = cot(phi) (height - y)``."""
+        flanks at the angle of repose, ``r = cot(phi) (height - y)``.
+
+        Call it as ``Cone.normal(closure, height=1.0, secondary="D1")``: the arguments of
+        :meth:`Pile.normal <raypile.Pile.normal>`, in its order (``closure, height``), then
+        the secondary closure (``"D1"``, ``"D2"``, ``"D3"`` or a :class:`~raypile.Secondary`).
+        raypile 0.2's order, ``Cone.normal(closure, secondary, height)``, still works with
+        a ``DeprecationWarning``.
+        """
+        if len(args) > 2:
+            raise InputTypeError(
+                f"Cone.normal takes closure, height and secondary; got {1 + len(args)} "
+                "positional arguments."
+            )
+        legacy = bool(args) and isinstance(args[0], (str, Secondary))
+        if legacy:  # raypile 0.2: (closure, secondary, height)
+            warnings.warn(
+                "Cone.normal(closure, secondary, height) is now Cone.normal(closure, height, "
+                "secondary=...), in the order of Pile.normal; pass secondary by keyword.",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+            args = tuple(reversed(args)) if len(args) == 2 else (None, args[0])
+        given = dict(zip(("height", "secondary"), args))
+        for name, kw in (("height", height), ("secondary", secondary)):
+            if given.get(name) is not None and kw is not None:
+                raise InputTypeError(f"Cone.normal got {name} twice (by position and keyword).")
+        height = given.get("height") if given.get("height") is not None else height
+        secondary = given.get("secondary") if given.get("secondary") is not None else secondary
+        height = 1.0 if height is None else height
+        secondary = "D1" if secondary is None else secondary
         height = positive_scalar(height, "height")
         if not isinstance(closure, Closure):
             raise InputTypeError(
@@ -243,9 +271,20 @@ class Cone:
     def _parent_args(self):
         return 0.0, self.parent_height, self.closure.material.c
 
-    def truncate(self, h: float) -> Cone:
-        """Remove everything above ``y = h`` (a flat-topped heap)."""
-        h = positive_scalar(h, "h (the height of the cut)")
+    def truncate(self, top: float | None = None, *, h=None) -> Cone:
+        """Remove everything above ``y = top`` (a flat-topped heap), as
+        :meth:`Pile.truncate <raypile.Pile.truncate>`. raypile 0.2's keyword ``h`` still
+        works, with a ``DeprecationWarning``."""
+        if h is not None:
+            warnings.warn(
+                "Cone.truncate(h=...) is now Cone.truncate(top=...), as Pile.truncate.",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+            top = h if top is None else top
+        if top is None:
+            raise InvalidInputError("truncate needs top, the height of the cut (y = top).")
+        h = positive_scalar(top, "top (the height of the cut)")
         return self._carved(f"truncate({h!r})", shapes.truncated(*self._parent_args(), h))
 
     def crater(self, depth: float, wall_deg: float) -> Cone:
@@ -289,7 +328,7 @@ class Cone:
             if ny_ < -tilt:
                 reason = "it overhangs: its outward normal points down"
             elif math.isfinite(getattr(cl, "U_max", math.inf)) and (
-                math.atan2(abs(nx_), ny_) > cl.material.phi + tilt
+                math.atan2(abs(nx_), ny_) > cl.material.phi_rad + tilt
             ):
                 reason = (
                     f"it is steeper ({math.degrees(math.atan2(abs(nx_), ny_)):.4g} deg) than "

@@ -9,6 +9,7 @@ normal pile. Stresses are in units of ``rho_g`` times length (``rho_g = 1`` by d
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import shapely
@@ -684,10 +685,21 @@ class Pile:
         )
         return self._carved(f"asymmetric({alpha_left_deg!r}, {alpha_right_deg!r})", geom)
 
-    def crater(self, depth: float, inner_deg: float) -> Pile:
-        """Open a V-shaped crater under the apex with inner walls at ``inner_deg``."""
-        geom = shapes.crater(*self._parent_geometry("crater"), depth, inner_deg)
-        return self._carved(f"crater(depth={depth!r}, inner_deg={inner_deg!r})", geom)
+    def crater(self, depth: float, wall_deg: float | None = None, *, inner_deg=None) -> Pile:
+        """Open a V-shaped crater under the apex with inner walls at ``wall_deg``, as
+        :meth:`Cone.crater <raypile.Cone.crater>`. raypile 0.2's keyword ``inner_deg``
+        still works, with a ``DeprecationWarning``."""
+        if inner_deg is not None:
+            warnings.warn(
+                "Pile.crater(inner_deg=...) is now Pile.crater(wall_deg=...), as Cone.crater.",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+            wall_deg = inner_deg if wall_deg is None else wall_deg
+        if wall_deg is None:
+            raise InvalidInputError("crater needs wall_deg, the angle of its inner walls.")
+        geom = shapes.crater(*self._parent_geometry("crater"), depth, wall_deg)
+        return self._carved(f"crater(depth={depth!r}, wall_deg={wall_deg!r})", geom)
 
     def terraced(self, levels, bench: float) -> Pile:
         """Cut benches of width ``bench`` at heights ``levels`` into both flanks."""
@@ -748,7 +760,7 @@ class Pile:
         """
         p, q, n = free_edges(self.polygon, None, self.tol)
         closure = self.history.closure
-        phi = self.material.phi
+        phi = self.material.phi_rad
         tilt = 1e-9
         for i in range(len(p)):
             nx_, ny_ = n[i]

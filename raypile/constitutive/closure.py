@@ -143,7 +143,7 @@ class IFE(Closure):
 
     def C(self, U):
         m = self.material
-        return (1.0 + m.sin_phi**2 - 2.0 * m.sin_phi * self._root(U)) / math.cos(m.phi) ** 2
+        return (1.0 + m.sin_phi**2 - 2.0 * m.sin_phi * self._root(U)) / math.cos(m.phi_rad) ** 2
 
     def dC(self, U):
         m = self.material

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 from ..core.validation import phi_deg as _phi_deg
@@ -25,11 +26,12 @@ class Material:
 
     Attributes
     ----------
-    phi : float
-        Angle of repose in radians.
-    psi : float
-        ``(pi - 2 phi)/4`` in radians: the angle of the major principal axis to the
-        vertical at an IFS free surface (eq. (eqPsionslope)).
+    phi_rad : float
+        Angle of repose in radians (public angles are in degrees; radians carry ``_rad``).
+    psi_deg, psi_rad : float
+        ``(pi - 2 phi)/4``: the angle of the major principal axis to the vertical at an IFS
+        free surface (eq. (eqPsionslope)), in degrees and radians. raypile 0.2's ``phi``
+        and ``psi`` (radians) still read, with a ``DeprecationWarning``.
     c : float
         ``cot(phi)``: the free surface of a normal pile is ``r = c z``.
     eta0 : float
@@ -46,32 +48,54 @@ class Material:
     """
 
     phi_deg: float
-    phi: float = field(init=False, repr=False)
+    phi_rad: float = field(init=False, repr=False)
 
     def __post_init__(self):
         phi_deg = _phi_deg(self.phi_deg)
         object.__setattr__(self, "phi_deg", phi_deg)
-        object.__setattr__(self, "phi", math.radians(phi_deg))
+        object.__setattr__(self, "phi_rad", math.radians(phi_deg))
 
     @property
-    def tan_phi(self) -> float:
-        return math.tan(self.phi)
-
-    @property
-    def sin_phi(self) -> float:
-        return math.sin(self.phi)
-
-    @property
-    def c(self) -> float:
-        return 1.0 / math.tan(self.phi)
+    def phi(self) -> float:
+        """Deprecated: the angle of repose in radians; use ``phi_rad`` (or ``phi_deg``)."""
+        warnings.warn(
+            "Material.phi (radians) is now Material.phi_rad: public angles are in degrees "
+            "(phi_deg) and radians carry the suffix _rad.",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.phi_rad
 
     @property
     def psi(self) -> float:
-        return (math.pi - 2.0 * self.phi) / 4.0
+        """Deprecated: ``psi_rad`` (radians); ``psi_deg`` gives degrees."""
+        warnings.warn(
+            "Material.psi (radians) is now Material.psi_rad: public angles are in degrees "
+            "(psi_deg) and radians carry the suffix _rad.",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return self.psi_rad
+
+    @property
+    def tan_phi(self) -> float:
+        return math.tan(self.phi_rad)
+
+    @property
+    def sin_phi(self) -> float:
+        return math.sin(self.phi_rad)
+
+    @property
+    def c(self) -> float:
+        return 1.0 / math.tan(self.phi_rad)
+
+    @property
+    def psi_rad(self) -> float:
+        return (math.pi - 2.0 * self.phi_rad) / 4.0
 
     @property
     def psi_deg(self) -> float:
-        return math.degrees(self.psi)
+        return math.degrees(self.psi_rad)
 
     @property
     def eta0(self) -> float:

@@ -57,7 +57,7 @@ class D1(Secondary):
     >>> fpa = rp.FPA(rp.Material(30))
     >>> round(float(rp.D1().D(0.2, fpa)), 6), round(float(fpa.C(0.2)), 6)
     (0.76906, 0.76906)
-    >>> rp.Cone.normal(fpa, "D1").secondary  # a cone takes the name or the instance
+    >>> rp.Cone.normal(fpa, secondary="D1").secondary  # a cone takes the name or the instance
     D1
     """
 

@@ -313,7 +313,7 @@ class AxisFocusingError(InadmissibleShapeError):
 
     >>> import math
     >>> import raypile as rp
-    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2").crater(0.3, 15)
+    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D2").crater(0.3, 15)
     >>> try:
     ...     rp.march_axisym(crater, nr=32)
     ... except rp.AxisFocusingError as exc:
@@ -349,7 +349,7 @@ class ConvergenceError(RaypileError, ValueError, ArithmeticError):
     >>> import raypile as rp
     >>> sand = rp.Material(30)
     >>> at_limit = rp.OSL(sand, eta=sand.eta_min)
-    >>> rp.beta_max(30, method="engine", closure=at_limit)  # doctest: +ELLIPSIS
+    >>> rp.beta_max(30, method="rays", closure=at_limit)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     raypile.core.errors.ConvergenceError: under OSL(...) even a face at 1 deg yields, so no ...
@@ -451,7 +451,7 @@ class AxisWarning(UserWarning):
 
     >>> import warnings
     >>> import raypile as rp
-    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").crater(0.3, 15)
+    >>> crater = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1").crater(0.3, 15)
     >>> crater.march_nr = 32
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")

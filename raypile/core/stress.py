@@ -198,7 +198,7 @@ class ConeStress:
 
     >>> import numpy as np
     >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> st = cone.base_stress([0.0, 0.5])
     >>> st.method, [round(float(v), 6) for v in st.szz]
     ('rsf', [0.384378, 0.562093])

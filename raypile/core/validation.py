@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import numbers
+import warnings
 
 import numpy as np
 import shapely
@@ -174,6 +175,22 @@ def choice(value, name, options):
     if not ok:
         raise InvalidInputError(f"{name} must be one of {sorted(options)!r}, got {value!r:.60}.")
     return value
+
+
+def method_name(method, options, renamed=None):
+    """``method`` checked against ``options`` (a set of names); a name of raypile 0.2 in
+    ``renamed`` (old -> new) is mapped to the new one with a ``DeprecationWarning``."""
+    renamed = renamed or {}
+    if isinstance(method, str) and method in renamed:
+        new = renamed[method]
+        warnings.warn(
+            f"method={method!r} is now method={new!r} (one method vocabulary across raypile: "
+            "'auto', 'rays', 'march', 'rsf', 'closed').",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        return new
+    return choice(method, "method", options)
 
 
 def two_columns(text, where, exact=False):

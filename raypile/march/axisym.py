@@ -97,7 +97,7 @@ class AxisymMarch:
     Examples
     --------
     >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> res = rp.march_axisym(cone, nr=50)
     >>> res.law, len(res.r), len(res.edges), float(res.edges[0])
     ('FPA + D1', 50, 51, 0.0)
@@ -407,7 +407,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     value ``s_zz = 0.384378``:
 
     >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> res = rp.march_axisym(cone, nr=50)
     >>> round(res.force() / cone.weight, 9)
     1.0
@@ -671,7 +671,7 @@ class ConeMarchResult:
 def march_cone(primary, secondary="D1", nr: int = 400, *, mu_tilde=None, cfl: float = 0.45):
     """Direct solution of the axisymmetric stress equations of a normal cone of unit height,
     without the RSF ODE: the march of :func:`raypile.march.axisym.march_axisym` on
-    ``rp.Cone.normal(primary, secondary)`` (second order where the stress is smooth; about
+    ``rp.Cone.normal(primary, secondary=secondary)`` (second order where the stress is smooth; about
     2e-5 (L1) on 400 cells for FPA + D1).
 
     Parameters

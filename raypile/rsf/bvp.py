@@ -130,7 +130,7 @@ class Model:
         m = closure.material
         self.s, self.c = m.sin_phi, m.c
         self.kappa = float(kappa)
-        self.psi_star = 0.25 * math.pi + 0.5 * m.phi  # the largest U: the branch's edge
+        self.psi_star = 0.25 * math.pi + 0.5 * m.phi_rad  # the largest U: the branch's edge
         self.kind = "D1"  # s_cc = s_rr: no hoop source (also the plane pile)
         if self.kappa and type(secondary) is D2:
             self.kind = "D2"  # s_cc = the minor principal stress, t P (1 - s)

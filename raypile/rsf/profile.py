@@ -41,7 +41,7 @@ from ..core.errors import (
 )
 from ..core.stress import psi as _psi
 from ..core.stress import upsilon as _upsilon
-from ..core.validation import choice, real_array
+from ..core.validation import method_name, real_array
 from . import bvp
 from .system import RSF, RTOL, surface_slopes
 
@@ -633,7 +633,7 @@ def shoot_from_centre(sys_, b1):
     return [(0.0, 1.0, sol)], None, 0.5 * (lo + hi)
 
 
-def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
+def normal_profile(closure: Closure, S, *, method: str = "rsf") -> Profile:
     """Stresses of the normal 2D pile of ``closure`` as functions of ``S = r/(c z)``.
 
     Parameters
@@ -643,9 +643,9 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
     S : array_like
         Points ``S >= 0``; for ``S > 1`` (outside the pile) stresses are 0 and ``upsilon``,
         ``psi`` NaN.
-    method : {'ode', 'closed'}
-        ``'ode'`` solves the RSF ODEs numerically (any closure); ``'closed'`` uses the exact
-        OSL formulas.
+    method : {'rsf', 'closed'}
+        ``'rsf'`` solves the RSF ODEs numerically (any closure); ``'closed'`` uses the exact
+        OSL formulas. raypile 0.2's ``'ode'`` means ``'rsf'`` (with a DeprecationWarning).
 
     Returns
     -------
@@ -659,7 +659,7 @@ def normal_profile(closure: Closure, S, *, method: str = "ode") -> Profile:
     [0.5, 0.833333333]
     """
     S = check_args(closure, S)
-    choice(method, "method", {"ode", "closed"})
+    method = method_name(method, {"rsf", "closed"}, {"ode": "rsf"})
     if method == "closed":
         return closed_form(closure, S)
     sol = ode_solution(closure)

@@ -58,7 +58,7 @@ def _scalar_closures(closure, secondary):
             return mu
     elif type(closure) is IFE:
         m = closure.material
-        s, c2, cot = m.sin_phi, math.cos(m.phi) ** 2, m.c
+        s, c2, cot = m.sin_phi, math.cos(m.phi_rad) ** 2, m.c
 
         def C(U):
             return (1.0 + s * s - 2.0 * s * math.sqrt(max(1.0 - (cot * U) ** 2, 0.0))) / c2

@@ -51,7 +51,7 @@ class ConeRSFSolver(Solver):
     Examples
     --------
     >>> import raypile as rp
-    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1")
+    >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> solver = cone.solver("auto")
     >>> solver.name, round(solver.base_force().fz / cone.weight, 9)
     ('rsf', 1.0)
@@ -198,7 +198,7 @@ class ConeMarchSolver(Solver):
     Examples
     --------
     >>> import raypile as rp
-    >>> part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").truncate(0.5)
+    >>> part = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1").truncate(0.5)
     >>> part.march_nr = 64
     >>> solver = part.solver("auto")
     >>> solver.name, round(solver.base_force().fz / part.weight, 9)

@@ -154,12 +154,12 @@ def crater_repose(
     xtol = positive_scalar(xtol, "xtol")
     if not isinstance(full, (bool, np.bool_)):
         raise InputTypeError(f"full must be True or False, got {full!r:.40}.")
-    parent = Cone.normal(closure, secondary, 1.0, mu_tilde=mu_tilde)
+    parent = Cone.normal(closure, 1.0, secondary=secondary, mu_tilde=mu_tilde)
     if nr is not None:
         parent.march_nr = nr
     phi = closure.material.phi_deg
     if isinstance(closure, OSL):
-        face = float(beta_max(phi, method="engine", closure=closure))
+        face = float(beta_max(phi, method="rays", closure=closure))
     else:
         face = float(phi)
     face = min(face, _wall_limit(closure) - 1e-9)

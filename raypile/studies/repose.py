@@ -13,7 +13,7 @@ from ..bodies.pile import Pile
 from ..constitutive.closure import FPA, OSL
 from ..constitutive.material import Material
 from ..core.errors import ConvergenceError, InputTypeError, InvalidInputError
-from ..core.validation import angle_deg, choice
+from ..core.validation import angle_deg, method_name
 
 __all__ = ["beta_max", "tilted_repose"]
 
@@ -67,12 +67,12 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     ----------
     phi_deg : float
         Angle of repose of the parent pile, degrees.
-    method : {'closed', 'engine'}
+    method : {'closed', 'rays'}
         ``'closed'``: the FPA result ``tan(psi - beta) = tan^3 psi`` (eq. (tangent)).
         ``'engine'``: the largest beta for which the ray engine finds ``Upsilon <= 1``
         throughout the carved pile (any OSL closure).
     closure : OSL, optional
-        For ``method='engine'``; FPA of the material by default.
+        For ``method='rays'``; FPA of the material by default.
 
     Returns
     -------
@@ -93,14 +93,14 @@ def beta_max(phi_deg, *, method: str = "closed", closure=None) -> float:
     >>> round(math.tan(psi - math.radians(beta)), 9), round(math.tan(psi) ** 3, 9)
     (0.19245009, 0.19245009)
     """
-    choice(method, "method", {"closed", "engine"})
+    method = method_name(method, {"closed", "rays"}, {"engine": "rays"})
     m = _material(phi_deg, closure)
     if method == "closed":
         if closure is not None and not isinstance(closure, FPA):
             raise InputTypeError(
-                "the closed form of beta_max holds for FPA only; use method='engine'."
+                "the closed form of beta_max holds for FPA only; use method='rays'."
             )
-        psi = m.psi
+        psi = m.psi_rad
         return math.degrees(psi - math.atan(math.tan(psi) ** 3))
     closure = FPA(m) if closure is None else closure
     parent = Pile.normal(closure, 1.0)

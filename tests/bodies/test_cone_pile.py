@@ -45,7 +45,7 @@ PAIRS = [
 def test_normal_cone_march_matches_rsf(prim, sec):
     """The march on the default grid against the RSF ODE (an independent route): L1 well
     below the 1e-3 the march promises, and the weight to rounding."""
-    cone = rp.Cone.normal(closure(prim), sec, height=1.0)
+    cone = rp.Cone.normal(closure(prim), secondary=sec, height=1.0)
     r = np.linspace(0.0, cone.polygon.bounds[2], 801)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", rp.CoulombWarning)
@@ -60,7 +60,7 @@ def test_normal_cone_march_matches_rsf(prim, sec):
 
 @pytest.mark.slow
 def test_march_converges_at_second_order_on_the_normal_cone():
-    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
     r = np.linspace(0, cone.polygon.bounds[2], 1001)
     ref = cone.base_stress(r, method="rsf").szz
     errs = []
@@ -72,7 +72,7 @@ def test_march_converges_at_second_order_on_the_normal_cone():
 
 
 def test_interior_stress_matches_rsf():
-    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), "D2", height=2.0, rho_g=3.0)
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), secondary="D2", height=2.0, rho_g=3.0)
     R, Y = np.meshgrid(np.linspace(0, 3.0, 40), np.linspace(0.05, 1.8, 30))
     a = cone.stress(R, Y, method="rsf")
     b = cone.stress(R, Y, method="march")
@@ -91,7 +91,7 @@ def test_interior_stress_matches_rsf():
 
 @pytest.mark.slow
 def test_stress_conventions_and_outside():
-    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
     st_ = cone.stress([0.5, 5.0], [0.2, 0.2])
     assert st_.srz[0] > 0  # shear outward under the flank
     assert np.isnan(st_.szz[1])  # outside the material
@@ -128,9 +128,9 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
     cl = closure(prim, phi)
     if sec == "D2" and cl.eta > 1:
         with pytest.raises(rp.InvalidInputError, match="passive centre"):
-            rp.Cone.normal(cl, sec)
+            rp.Cone.normal(cl, secondary=sec)
         return
-    cone = rp.Cone.normal(cl, sec, height=1.5)
+    cone = rp.Cone.normal(cl, secondary=sec, height=1.5)
     cone.march_nr = 200
     part = _carved(cone, kind, a, b)
     try:
@@ -151,7 +151,7 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
 def test_carved_cone_converges_on_refinement():
     """Self-convergence on a cone with a crater (kinks where the characteristics from the
     rim and the tip cross): the differences between successive grids shrink."""
-    part = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1").crater(0.4, 15)
+    part = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1").crater(0.4, 15)
     r = np.linspace(0, part.polygon.bounds[2], 1001)
     prof = [part.base_march(part.march_solution(n), r)[0] for n in (100, 200, 400, 800)]
     d = [l1(prof[i], prof[-1], r) for i in range(3)]
@@ -160,7 +160,7 @@ def test_carved_cone_converges_on_refinement():
 
 
 def test_weight_and_volume():
-    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1", height=2.0, rho_g=10.0)
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1", height=2.0, rho_g=10.0)
     c = rp.Material(33).c
     assert_allclose(cone.volume, math.pi * (2 * c) ** 2 * 2.0 / 3.0, rtol=1e-12)
     assert_allclose(cone.weight, 10.0 * cone.volume)
@@ -172,7 +172,7 @@ def test_weight_and_volume():
 
 
 def test_carving_composes_and_keeps_fabric():
-    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), "D3", mu_tilde=0.1)
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), secondary="D3", mu_tilde=0.1)
     part = cone.truncate(0.7).crater(0.5, 10)
     assert part.secondary.mu_tilde == 0.1
     assert part.closure is cone.closure
@@ -184,7 +184,7 @@ def test_carving_composes_and_keeps_fabric():
 
 
 def test_base_map():
-    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1")
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
     X, Y, p = cone.base_map(101)
     R = np.hypot(X, Y)
     assert p.shape == (101, 101)
@@ -200,7 +200,7 @@ def test_base_map():
 # ---------------------------------------------------------------------- refusals
 def test_bad_input_is_refused():
     fpa = rp.FPA(rp.Material(33))
-    cone = rp.Cone.normal(fpa, "D1")
+    cone = rp.Cone.normal(fpa, secondary="D1")
     with pytest.raises(rp.InputTypeError):
         rp.Cone.normal("FPA")
     with pytest.raises(rp.OutsideMaterialError, match="r >= 0"):
@@ -217,7 +217,7 @@ def test_bad_input_is_refused():
         )
         cone.carve(ring)
     with pytest.raises(rp.InvalidInputError, match="passive centre"):
-        rp.Cone.normal(rp.OSL(rp.Material(33), eta=1.2), "D2")
+        rp.Cone.normal(rp.OSL(rp.Material(33), eta=1.2), secondary="D2")
     with pytest.raises(rp.InvalidInputError, match="r must be >= 0"):
         cone.stress(-1.0, 0.1)
     with pytest.raises(rp.NonFiniteInputError):
@@ -232,7 +232,7 @@ def test_bad_input_is_refused():
 
 def test_faces_that_cannot_stand_are_refused_naming_the_face():
     fpa = rp.FPA(rp.Material(30))
-    cone = rp.Cone.normal(fpa, "D1")
+    cone = rp.Cone.normal(fpa, secondary="D1")
     # a crater wall steeper than the inward characteristic (30 deg for FPA at 30 deg)
     with pytest.raises(rp.InadmissibleShapeError, match="characteristic") as exc:
         cone.crater(0.4, 40)
@@ -245,7 +245,7 @@ def test_faces_that_cannot_stand_are_refused_naming_the_face():
     with pytest.raises(rp.InadmissibleShapeError, match="overhang"):
         cone.carve(shapely.Polygon([(0, 0), (0.5, 0), (0.9, 0.2), (0, 0.4)]))
     # IFE cannot carry a face steeper than its repose angle
-    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), "D1")
+    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), secondary="D1")
     with pytest.raises(rp.InadmissibleShapeError, match="steeper"):
         ife.crater(0.4, 31)
 
@@ -253,7 +253,7 @@ def test_faces_that_cannot_stand_are_refused_naming_the_face():
 def test_march_refuses_a_lost_weight(monkeypatch):
     """The march's own balance check stays behind the geometric one."""
     fpa = rp.FPA(rp.Material(30))
-    cone = rp.Cone.normal(fpa, "D1")
+    cone = rp.Cone.normal(fpa, secondary="D1")
     monkeypatch.setattr(rp.Cone, "_check_admissible", lambda self: None)
     bad = cone.carve(shapely.Polygon([(0, 0), (0.6, 0), (0.6, 0.6), (0, 0.6)]))
     with pytest.raises(rp.InadmissibleShapeError, match="weight|left"):
@@ -267,7 +267,7 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     (tan phi + sec phi)/r and damps outward shear; under a crater inward shear reaches the
     axis at its tip, and it is reported there on every grid, never smoothed away."""
     phi = math.radians(30)
-    part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2").crater(0.3, 15)
+    part = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D2").crater(0.3, 15)
     for nr in (50, 100, 200):
         with pytest.raises(rp.AxisFocusingError, match="line load") as exc:
             march_axisym(part, nr=nr)
@@ -275,11 +275,11 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
         r, y = exc.value.where
         assert r < 3.5 * part.polygon.bounds[2] / nr and abs(y - 0.7) < 0.05  # the tip
     # the same march without the hoop source's corner (D1) is regular there
-    d1 = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").crater(0.3, 15)
+    d1 = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1").crater(0.3, 15)
     res = march_axisym(d1, nr=100)
     assert np.min(res.field_srz[:, 0]) < 0  # inward shear does reach the axis
     # outward shear at the axis (the normal cone, a low terrace) is regular under D2
-    normal = rp.Cone.normal(rp.FPA(rp.Material(30)), "D2")
+    normal = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D2")
     assert abs(normal.base_force(method="march") / normal.weight - 1) < 1e-9
     low = normal.terraced([0.3], 0.2)
     assert abs(low.base_force() / low.weight - 1) < 1e-9
@@ -296,7 +296,7 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     with pytest.raises(rp.AxisFocusingError):
         rp.crater_repose(rp.FPA(rp.Material(30)), "D2", nr=100)
     # a smooth hoop source with a positive rate (D3, mu~ > mu) is not a corner: regular
-    d3 = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(rp.FPA(rp.Material(30)).mu + 0.3))
+    d3 = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary=rp.D3(rp.FPA(rp.Material(30)).mu + 0.3))
     assert abs(d3.crater(0.3, 15).base_force() / d3.crater(0.3, 15).weight - 1) < 1e-9
 
 
@@ -308,7 +308,7 @@ def test_crater_repose_fpa_d1_is_beta_max_at_every_depth():
         assert res.interior is None and res.angle == res.face
         assert_allclose(res.angle, b, atol=1e-6)
     # and the march sees the yield just beyond it, in the interior beside the wall
-    part = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1", height=1.0).crater(0.5, b + 2.0)
+    part = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1", height=1.0).crater(0.5, b + 2.0)
     part.march_nr = 200
     assert not part.stability().stable
 
@@ -323,7 +323,7 @@ def test_crater_repose_bcc_d2_is_set_by_the_axis():
         assert r.interior is not None and r.angle < r.face - 2.0
     assert abs(res[0].angle - res[1].angle) < 1.0
     # just below the angle the crater stands; well above it, it yields
-    cone = rp.Cone.normal(bcc, "D2")
+    cone = rp.Cone.normal(bcc, secondary="D2")
     cone.march_nr = 200
     assert cone.crater(0.3, res[0].angle - 0.5).stability().stable
     assert not cone.crater(0.3, res[0].angle + 2.0).stability().stable
@@ -353,7 +353,7 @@ def test_cli_cone_writes_table_and_figure(tmp_path, capsys):
     table = json.loads(out.read_text())
     assert table["method"] == "march" and "error" in table
     assert table["base_force"] == pytest.approx(table["weight"], rel=1e-9)
-    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), "D1").crater(0.4, 15)
+    cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1").crater(0.4, 15)
     assert table["weight"] == pytest.approx(cone.weight, rel=1e-12)
     assert fig.stat().st_size > 5000
     assert capsys.readouterr().out == ""
@@ -396,7 +396,7 @@ def test_cli_cone_errors_are_one_line(tmp_path, capsys, monkeypatch, argv, text)
 def test_a_pair_that_puts_the_cone_in_tension_is_refused():
     """FPA + D3(mu~ = 0): the RSF has s_zz < 0 on the axis. It is refused by both solvers,
     never returned."""
-    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(0.0))
+    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary=rp.D3(0.0))
     with pytest.raises(rp.InadmissibleShapeError, match="tension"):
         cone.base_stress([0.0, 0.5])
     with pytest.raises(rp.InadmissibleShapeError):
@@ -413,7 +413,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     method='rsf' is refused."""
     from raypile.rsf import bvp, profile
 
-    cone = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
+    cone = rp.Cone.normal(rp.IFE(rp.Material(55)), secondary="D1")
     r = np.linspace(0.0, cone.polygon.bounds[2], 201)
     b = cone.base_stress(r)
     assert b.method == "rsf"
@@ -421,7 +421,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 1e-4
     profile.clear_cache()
     monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
-    shot = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
+    shot = rp.Cone.normal(rp.IFE(rp.Material(55)), secondary="D1")
     assert shot.base_stress([0.0, 0.3]).method == "march"
     assert abs(shot.base_force() / shot.weight - 1) < 1e-9
     with pytest.raises(rp.WeightBalanceError, match="carries the weight only"):
@@ -433,7 +433,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
 def test_a_strongly_damping_hoop_source_is_marched_not_refused():
     """BCC + D3(mu~ = -1): the hoop source damps shear at 1/r next to the axis; the depth
     step resolves it (it used to blow up and be refused as focusing)."""
-    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), rp.D3(-1.0))
+    cone = rp.Cone.normal(rp.BCC(rp.Material(30)), secondary=rp.D3(-1.0))
     r = np.linspace(0, cone.polygon.bounds[2], 401)
     a = cone.base_stress(r, method="rsf").szz
     b = cone.base_stress(r, method="march").szz
@@ -442,7 +442,7 @@ def test_a_strongly_damping_hoop_source_is_marched_not_refused():
     assert abs(part.base_force() / part.weight - 1) < 1e-9
     # at mu~ = -2 the explicit step used to blow up next to the axis (refused as focusing);
     # now the march runs and finds what the RSF finds: hoop tension near the surface
-    strong = rp.Cone.normal(rp.BCC(rp.Material(30)), rp.D3(-2.0))
+    strong = rp.Cone.normal(rp.BCC(rp.Material(30)), secondary=rp.D3(-2.0))
     for method in ("rsf", "march"):
         with pytest.raises(rp.InadmissibleShapeError, match="tension") as exc:
             strong.base_stress([0.0], method=method)
@@ -453,7 +453,7 @@ def test_a_strongly_damping_hoop_source_is_marched_not_refused():
 def test_finite_inward_shear_focuses_under_a_smooth_d2():
     """OSL eta = 0.9 + D2: D2 is smooth at the axis (no corner), but for inward shear of a
     few tenths its hoop source amplifies at K(U) > 1, and under a crater that is refused."""
-    cone = rp.Cone.normal(rp.OSL(rp.Material(30), eta=0.9), "D2")
+    cone = rp.Cone.normal(rp.OSL(rp.Material(30), eta=0.9), secondary="D2")
     with pytest.raises(rp.AxisFocusingError) as exc:
         cone.crater(0.3, 15).base_force()
     assert exc.value.K > 1.0
@@ -484,7 +484,7 @@ def test_an_axis_artefact_is_not_taken_for_tension():
     """FPA + D3(mu~ = -0.2): the march's first cells next to the axis overshoot below zero
     by an amount that halves with the grid; carved cones of this pair are marched, not
     refused for tension, and the normal cone agrees with the RSF."""
-    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), rp.D3(-0.2))
+    cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary=rp.D3(-0.2))
     part = cone.crater(0.3, 15)
     assert abs(part.base_force() / part.weight - 1) < 1e-9
     r = np.linspace(0, cone.polygon.bounds[2], 401)
@@ -497,7 +497,7 @@ def test_an_unstable_rsf_is_not_returned_over_the_march():
     """BCC (phi = 10) + D3(mu~ = 1.5): the hoop source amplifies the normal cone's outward
     shear at the axis; the march blows up there, and the normal cone is refused whichever
     solver is asked."""
-    cone = rp.Cone.normal(rp.BCC(rp.Material(10)), rp.D3(1.5))
+    cone = rp.Cone.normal(rp.BCC(rp.Material(10)), secondary=rp.D3(1.5))
     with pytest.raises(rp.AxisFocusingError):
         cone.base_stress([0.0])
     with pytest.raises(rp.AxisFocusingError):
@@ -509,7 +509,7 @@ def test_a_terraced_ife_cone_is_carried():
     """The faces of a terrace stand at the repose angle, which IFE carries (as in 2D); the
     march checks IFE's domain only several cells from every free surface, below a bench as
     well as beside a face (the corner where a bench meets the face above it is not)."""
-    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), "D1")
+    ife = rp.Cone.normal(rp.IFE(rp.Material(30)), secondary="D1")
     for part in (ife.terraced([0.3], 0.2), ife.terraced([0.3, 0.6], 0.1)):
         assert abs(part.base_force() / part.weight - 1) < 1e-9
         assert part.stability().stable

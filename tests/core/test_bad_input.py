@@ -367,7 +367,7 @@ CASES = [
     ("stability-fn-str", lambda: rp.stability("pile"), E.InputTypeError, "Pile"),
     (
         "beta-mismatch",
-        lambda: rp.beta_max(30, method="engine", closure=rp.FPA(rp.Material(40))),
+        lambda: rp.beta_max(30, method="rays", closure=rp.FPA(rp.Material(40))),
         E.InvalidInputError,
         "phi = 40",
     ),
@@ -380,7 +380,7 @@ CASES = [
     ),
     (
         "beta-ife",
-        lambda: rp.beta_max(30, method="engine", closure=rp.IFE(SAND)),
+        lambda: rp.beta_max(30, method="rays", closure=rp.IFE(SAND)),
         E.InputTypeError,
         "linear closure",
     ),
@@ -529,7 +529,7 @@ def test_zero_loads_are_allowed_and_carry_nothing():
 
 @pytest.mark.parametrize("phi", [1, 2, 4, 30, 60, 89])
 def test_beta_max_engine_matches_the_closed_form_over_the_whole_range(phi):
-    assert rp.beta_max(phi, method="engine") == pytest.approx(rp.beta_max(phi), abs=1e-7)
+    assert rp.beta_max(phi, method="rays") == pytest.approx(rp.beta_max(phi), abs=1e-7)
 
 
 @pytest.mark.parametrize("phi", [1, 89])

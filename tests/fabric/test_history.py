@@ -52,7 +52,7 @@ def test_beta_max_closed_form_equals_engine(phi):
     closed = rp.beta_max(phi)
     psi = np.radians(rp.Material(phi).psi_deg)
     assert_allclose(np.tan(psi - np.radians(closed)), np.tan(psi) ** 3, rtol=1e-12)
-    assert_allclose(rp.beta_max(phi, method="engine"), closed, atol=1e-6)
+    assert_allclose(rp.beta_max(phi, method="rays"), closed, atol=1e-6)
 
 
 def test_beta_max_paper_value_and_stability_verdicts():

@@ -121,7 +121,7 @@ def test_reference_converges_on_the_normal_cone(key):
     """Second order against the RSF ODE (accurate to ~1e-9), and the base carries the
     cone's weight (Pappus) to a few 1e-6 and better as the lattice is refined."""
     cl, sec = CLOSURES[key]
-    cone = rp.Cone.normal(cl, sec)
+    cone = rp.Cone.normal(cl, secondary=sec)
     errs = []
     for n in (200, 800):
         ref = ar.solve(cone.polygon, cl, cone.secondary, n)
@@ -142,7 +142,7 @@ def test_reference_converges_on_the_normal_cone(key):
 @pytest.mark.parametrize("key", list(CLOSURES))
 def test_march_matches_reference_on_carved_cones(key, shape):
     cl, sec = CLOSURES[key]
-    part = _shape(rp.Cone.normal(cl, sec), shape)
+    part = _shape(rp.Cone.normal(cl, secondary=sec), shape)
     l1, ref = _march_l1(part)
     assert abs(ref.base_force() / part.weight - 1) < 1e-5  # the reference carries the weight
     assert l1 < L1_TOL, f"{key} {shape}: L1 = {l1:.3g}"
@@ -167,7 +167,7 @@ def test_march_matches_reference_on_random_carvings(key, top, depth, wall_frac):
     (median) .. 3.6e-4 and the reference's (at 800 columns) below 2e-5."""
     cl, sec = CLOSURES[key]
     wall = wall_frac * _crater_limit_deg(cl)
-    part = rp.Cone.normal(cl, sec).crater(depth, wall)
+    part = rp.Cone.normal(cl, secondary=sec).crater(depth, wall)
     if top < part.height:
         part = part.truncate(top)
     l1, ref = _march_l1(part, n=800)

@@ -21,6 +21,7 @@ import builtins
 import json
 import os
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -213,7 +214,9 @@ def test_error_and_warning_hierarchy(name):
 
 @pytest.mark.parametrize("name", sorted(api_calls.REFUSALS))
 def test_documented_refusal_still_raises(name):
-    with pytest.raises(getattr(rp, name)):
+    # the calls are written in raypile 0.2's spelling, which may be deprecated now
+    with warnings.catch_warnings(), pytest.raises(getattr(rp, name)):
+        warnings.simplefilter("ignore", DeprecationWarning)
         api_calls.REFUSALS[name]()
 
 

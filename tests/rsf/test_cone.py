@@ -293,7 +293,7 @@ def test_one_shear_name_per_geometry_and_the_old_spelling_still_reads():
     gives the same array with a DeprecationWarning naming the new one."""
     S = np.linspace(0.0, 1.0, 5)
     fpa = rp.FPA(rp.Material(30))
-    cone = rp.Cone.normal(fpa, "D1")
+    cone = rp.Cone.normal(fpa, secondary="D1")
     results = {
         "sxz": [rp.normal_profile(fpa, S), rp.closed_form(fpa, S)],
         "srz": [rp.cone_profile(fpa, "D1", S), cone.base_stress([0.0, 0.5])],
