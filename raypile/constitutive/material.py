@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
 
+from ..core.deprecation import renamed
 from ..core.validation import phi_deg as _phi_deg
 
 __all__ = ["Material"]
@@ -55,27 +55,8 @@ class Material:
         object.__setattr__(self, "phi_deg", phi_deg)
         object.__setattr__(self, "phi_rad", math.radians(phi_deg))
 
-    @property
-    def phi(self) -> float:
-        """Deprecated: the angle of repose in radians; use ``phi_rad`` (or ``phi_deg``)."""
-        warnings.warn(
-            "Material.phi (radians) is now Material.phi_rad: public angles are in degrees "
-            "(phi_deg) and radians carry the suffix _rad.",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.phi_rad
-
-    @property
-    def psi(self) -> float:
-        """Deprecated: ``psi_rad`` (radians); ``psi_deg`` gives degrees."""
-        warnings.warn(
-            "Material.psi (radians) is now Material.psi_rad: public angles are in degrees "
-            "(psi_deg) and radians carry the suffix _rad.",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.psi_rad
+    phi = renamed("phi_rad", "public angles are in degrees, radians carry the suffix _rad")
+    psi = renamed("psi_rad", "public angles are in degrees, radians carry the suffix _rad")
 
     @property
     def tan_phi(self) -> float:

@@ -9,11 +9,11 @@ leans towards +x going down; it lies in ``(-90, 90]`` degrees.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
+from .deprecation import renamed
 from .errors import InputTypeError, InvalidInputError
 from .validation import angle_deg
 
@@ -215,16 +215,9 @@ class ConeStress:
     method: str = "rsf"
     error: np.ndarray | None = None
 
-    @property
-    def szr(self):
-        """Deprecated spelling of :attr:`srz` (raypile 0.2); it goes in the next release."""
-        warnings.warn(
-            "ConeStress.szr is now ConeStress.srz (one shear name per geometry: "
-            "sxz for plane piles, srz for solids of revolution).",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.srz
+    szr = renamed(
+        "srz", "one shear name per geometry: sxz for plane piles, srz for solids of revolution"
+    )
 
     @property
     def P(self):

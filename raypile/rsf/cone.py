@@ -22,6 +22,7 @@ import numpy as np
 
 from ..constitutive.closure import Closure
 from ..constitutive.secondary import as_secondary, check_axis_symmetry
+from ..core.deprecation import renamed
 from ..core.errors import (
     ConvergenceError,
     CoulombWarning,
@@ -96,16 +97,9 @@ class ConeProfile:
     c: float = 1.0
     error: float = 0.0
 
-    @property
-    def szr(self):
-        """Deprecated spelling of :attr:`srz` (raypile 0.2); it goes in the next release."""
-        warnings.warn(
-            "ConeProfile.szr is now ConeProfile.srz (one shear name per geometry: "
-            "sxz for plane piles, srz for solids of revolution).",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.srz
+    szr = renamed(
+        "srz", "one shear name per geometry: sxz for plane piles, srz for solids of revolution"
+    )
 
     def normalised(self):
         """Base pressure divided by the mean base pressure, ``3 s_zz`` (as in Figs. 6-7:

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constitutive.closure import FPA, OSL, Closure, is_plain_osl
+from ..core.deprecation import renamed
 from ..core.errors import (
     WEIGHT_TOL,
     AccuracyWarning,
@@ -101,16 +102,9 @@ class Profile:
     b0: float
     error: float = 0.0
 
-    @property
-    def szr(self):
-        """Deprecated spelling of :attr:`sxz` (raypile 0.2); it goes in the next release."""
-        warnings.warn(
-            "Profile.szr is now Profile.sxz (one shear name per geometry: "
-            "sxz for plane piles, srz for solids of revolution).",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.sxz
+    szr = renamed(
+        "sxz", "one shear name per geometry: sxz for plane piles, srz for solids of revolution"
+    )
 
 
 def check_args(closure, S):

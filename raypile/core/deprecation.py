@@ -1,0 +1,52 @@
+"""raypile 0.2's spellings that still read in this release: one mechanism for all of them.
+
+A renamed attribute is a :class:`renamed` descriptor on its class; reading the old name
+returns the new one's value with a ``DeprecationWarning`` that names the new one.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+__all__ = ["renamed", "warn_renamed"]
+
+
+def warn_renamed(old: str, new: str, why: str = "", stacklevel: int = 3) -> None:
+    """Say that ``old`` (raypile 0.2's spelling) is now ``new``."""
+    warnings.warn(
+        f"{old} is now {new}{f' ({why})' if why else ''}; the old spelling goes in the next "
+        "release.",
+        DeprecationWarning,
+        stacklevel=stacklevel,
+    )
+
+
+class renamed:  # noqa: N801  (used like property)
+    """A read-only attribute under its raypile 0.2 name that forwards to ``new``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> class Point:
+    ...     def __init__(self):
+    ...         self.x_new = 1.0
+    ...     x_old = renamed("x_new", "one name for it")
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     value = Point().x_old
+    >>> value, str(w[0].message).split(";")[0]
+    (1.0, 'Point.x_old is now Point.x_new (one name for it)')
+    """
+
+    def __init__(self, new: str, why: str = ""):
+        self.new, self.why = new, why
+
+    def __set_name__(self, owner, name):
+        self.owner, self.old = owner.__name__, name
+        self.__doc__ = f"Deprecated spelling of ``{self.new}`` (raypile 0.2)."
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return self
+        warn_renamed(f"{self.owner}.{self.old}", f"{self.owner}.{self.new}", self.why)
+        return getattr(obj, self.new)
