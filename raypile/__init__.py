@@ -42,7 +42,7 @@ from .core.errors import (
     WeightBalanceError,
 )
 from .core.results import Force
-from .core.stress import ConeStress, Stress, psi, upsilon
+from .core.stress import ConeStress, Stress, StressField, psi, upsilon
 from .fabric.history import History, NonlinearHistory
 from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
 from .fit.measured import Quantity, Reference, load_measurements, reference_data
@@ -134,6 +134,7 @@ __all__ = [
     "stability",
     "beta_max",
     "tilted_repose",
+    "StressField",
     "Stress",
     "upsilon",
     "psi",

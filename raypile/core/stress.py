@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from .deprecation import renamed
 from .errors import InputTypeError, InvalidInputError
 from .validation import angle_deg
 
-__all__ = ["Stress", "ConeStress", "upsilon", "psi", "mohr"]
+__all__ = ["StressField", "Stress", "ConeStress", "upsilon", "psi", "mohr"]
 
 
 def _components(szz, sxz, sxx):
@@ -119,8 +120,54 @@ def psi(szz, sxz, sxx):
     return np.where(ang <= -90.0, ang + 180.0, ang)
 
 
+class StressField:
+    """Base of the stress results, :class:`Stress` (plane piles) and :class:`ConeStress`
+    (solids of revolution): the vertical stress ``szz``, the shear and the horizontal
+    normal stress of the plane of the section (``sxz``, ``sxx`` for a plane pile; ``srz``,
+    ``srr`` in a cone's meridian), the solver that produced them (``method``) and its error
+    estimate (``error``, ``None`` for the exact solvers).
+
+    ``shear`` and ``horizontal`` name the section's components whatever the geometry, and
+    ``P``, ``R`` are the mean stress and the Mohr radius of that plane.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> plane = rp.Pile.normal(fpa).base_stress([0.5])
+    >>> cone = rp.Cone.normal(fpa).base_stress([0.5])
+    >>> isinstance(plane, rp.StressField), isinstance(cone, rp.StressField)
+    (True, True)
+    >>> plane.shear is plane.sxz, cone.shear is cone.srz, round(float(plane.P[0]), 6)
+    (True, True, 0.644338)
+    """
+
+    shear_name: ClassVar[str] = "sxz"
+    horizontal_name: ClassVar[str] = "sxx"
+
+    @property
+    def shear(self):
+        """The shear of the section: ``sxz`` (plane) or ``srz`` (meridian of a cone)."""
+        return getattr(self, self.shear_name)
+
+    @property
+    def horizontal(self):
+        """The horizontal normal stress of the section: ``sxx`` or ``srr``."""
+        return getattr(self, self.horizontal_name)
+
+    @property
+    def P(self):
+        """Mean stress of the section's plane."""
+        return mohr(self.szz, self.shear, self.horizontal)[0]
+
+    @property
+    def R(self):
+        """Mohr radius of the section's plane."""
+        return mohr(self.szz, self.shear, self.horizontal)[1]
+
+
 @dataclass(frozen=True)
-class Stress:
+class Stress(StressField):
     """Stress components at a set of points (same shape as the query).
 
     Attributes
@@ -159,14 +206,6 @@ class Stress:
     method: str = "rays"
     error: np.ndarray | None = None
 
-    @property
-    def P(self):
-        return mohr(self.szz, self.sxz, self.sxx)[0]
-
-    @property
-    def R(self):
-        return mohr(self.szz, self.sxz, self.sxx)[1]
-
     def upsilon(self, phi_deg):
         return upsilon(self.szz, self.sxz, self.sxx, phi_deg)
 
@@ -176,7 +215,7 @@ class Stress:
 
 
 @dataclass(frozen=True)
-class ConeStress:
+class ConeStress(StressField):
     """Stress components of an axisymmetric pile at a set of points (the query's shape).
 
     Attributes
@@ -208,6 +247,9 @@ class ConeStress:
     [0.0, 0.751062]
     """
 
+    shear_name: ClassVar[str] = "srz"
+    horizontal_name: ClassVar[str] = "srr"
+
     szz: np.ndarray
     srz: np.ndarray
     srr: np.ndarray
@@ -218,16 +260,6 @@ class ConeStress:
     szr = renamed(
         "srz", "one shear name per geometry: sxz for plane piles, srz for solids of revolution"
     )
-
-    @property
-    def P(self):
-        """Mean stress of the r-z plane."""
-        return mohr(self.szz, self.srz, self.srr)[0]
-
-    @property
-    def R(self):
-        """Mohr radius of the r-z plane."""
-        return mohr(self.szz, self.srz, self.srr)[1]
 
     def upsilon(self, phi_deg, *, three_d=False):
         """Coulomb yield function ``R / (P sin phi)``: of the r-z plane (as the paper, Fig. 8)
