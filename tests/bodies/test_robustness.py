@@ -8,7 +8,7 @@ shapes are admissible by construction, so they must be accepted and exact.
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from shapely import affinity
@@ -124,9 +124,24 @@ def test_near_degenerate_vertices_change_nothing(piles, seed):
     assert_allclose(b.sxz, a.sxz, atol=1e-9 * scale)
 
 
+def _flat_pile_far_away():
+    """Found by ``HYPOTHESIS_PROFILE=dev``: a flat pile (0.04 high, 1.23 wide) 1.1e6 away.
+    Its coordinates near 1.1e6 are rounded to eps 1.1e6 = 2.5e-10 whatever its height."""
+    closure = rp.FPA(rp.Material(39.0))
+    poly = shapely.from_wkt(
+        "POLYGON ((1.2348971565350515 0, 0 0, 0.0848991795117848 0.0404948313732703, "
+        "1.1848902044178335 0.0404948313732703, 1.2348971565350515 0))"
+    )
+    lam, offset = 1.0, 1111407.4408815464
+    far = rp.Pile.normal(closure, lam, offset * lam)
+    moved = affinity.affine_transform(poly, [lam, 0.0, 0.0, lam, offset * lam, 0.0])
+    return rp.Pile.normal(closure, 1.0).carve(poly), far.carve(moved), lam, offset
+
+
 @pytest.mark.slow
 @settings(max_examples=60)
 @given(extreme_piles())
+@example(_flat_pile_far_away())
 def test_extreme_scales_and_far_offsets(piles):
     unit, far, lam, offset = piles
     _balanced(far)
@@ -134,15 +149,22 @@ def test_extreme_scales_and_far_offsets(piles):
     a = unit.base_stress(x)
     b = far.base_stress(lam * x + offset * lam)
     scale = np.max(np.abs(a.szz))
-    # the far pile's positions are rounded to eps |offset| of its size: where the stress
-    # is steep (beside a face parallel to a ray) that rounding moves it by slope x shift
-    size = unit.height
+    # Rounding: in the unit pile's lengths the far pile's coordinates lam (x + offset) are
+    # rounded to eps (|offset| + |x|) each (the absolute offset's own rounding, whatever the
+    # pile's height), and the engine works on lengths up to the pile's size max(width,
+    # height) (its own scale); 8 eps covers the handful of roundings (the shift, the scaling,
+    # the evaluation points). Where the stress is steep (beside a face parallel to a ray)
+    # that moves it by slope x shift. Was size = height, which shrank the offset's rounding
+    # for a flat pile (the example above: 1.70e-10 against an allowance of 1.31e-10; now
+    # 0.075 of the allowance).
+    minx, _, maxx, maxy = unit.polygon.bounds
+    size = max(maxx - minx, maxy)
     h = 1e-9 * size
     slope = [
         np.abs(getattr(unit.base_stress(x + h), f) - getattr(unit.base_stress(x - h), f)) / (2 * h)
         for f in ("szz", "sxz", "sxx")
     ]
-    shift = 8.0 * np.finfo(float).eps * (abs(offset) + np.abs(x) / size + 1.0) * size
+    shift = 8.0 * np.finfo(float).eps * (abs(offset) + np.abs(x) + size)
     # stresses scale with the length (rho g = 1): the same pile at any size and place
     for f, s in zip(("szz", "sxz", "sxx"), slope):
         assert np.all(np.abs(getattr(b, f) / lam - getattr(a, f)) <= RTOL * scale + s * shift), f
