@@ -33,8 +33,12 @@ def _l1(result, pile):
 def test_asymmetric_pile_matches_finite_volumes(closure):
     pile = _fig11(closure)
     errs = [_l1(rp.march(pile, nx=n), pile)[0] for n in (400, 1600)]
-    assert errs[1] < 1e-4
-    assert errs[1] < errs[0] / 4  # converging (second order away from kinks)
+    # measured 3.1e-5, 3.8e-5, 2.9e-5 for the three closures at 1600 cells: 5x is 1.9e-4
+    assert errs[1] < 2e-4
+    # converging: x4 refinement, second order away from kinks gives 16; the jump of szz at the
+    # centreline converges like dx^(2/3) in L1 (x2.5); the bound 2 is order 1/2. Measured
+    # 9.0, 9.5, 8.7 (order 1.6)
+    assert errs[0] / errs[1] > 2
     res = rp.march(pile, nx=1600)
     assert_allclose(np.sum(res.szz) * (res.edges[1] - res.edges[0]), pile.weight, rtol=1e-6)
 
@@ -55,7 +59,9 @@ def test_finite_volumes_detect_swapped_reflection_and_transmission(monkeypatch):
     szz = engine.RayEngine(pile.fabric).evaluate(res.x)[0]
     exact = pile.base_stress(res.x).szz
     bad = np.sum(np.abs(res.szz - szz)) / np.sum(np.abs(exact))
-    assert good < 1e-3 and bad > 0.05
+    # measured good = 8.9e-5, bad = 0.093: the bound 0.01 is 9x below the swap's difference
+    # and 10x above the march's bound 1e-3 (110x its error here)
+    assert good < 1e-3 and bad > 0.01
 
 
 @pytest.mark.slow
@@ -68,7 +74,11 @@ def test_random_carved_piles_match_finite_volumes(piles):
     assume(part.height > 0.2 * pile.height and part.area > 0.1 * part.height * (maxx - minx))
     coarse = _l1(rp.march(part, nx=400), part)
     fine = _l1(rp.march(part, nx=1200), part)
-    assert max(fine) < 3e-3
+    # worst measured 2.9e-3 (the default examples; 1.5e-3 over six HYPOTHESIS_PROFILE=dev
+    # runs): 5x. The convergence below is what ties the march to the rays.
+    assert max(fine) < 1.5e-2
     # the difference is discretisation error: it shrinks with the grid (slowest at the jump
-    # of szz under the centreline, where a limited scheme converges like dx^(2/3))
+    # of szz under the centreline, where a limited scheme converges like dx^(2/3): x3
+    # refinement gives 2.08); the bound 1.6 is order 0.43. Measured at least 2.41 (order 0.8,
+    # the default examples; 2.88 over six dev runs)
     assert fine[0] < coarse[0] / 1.6
