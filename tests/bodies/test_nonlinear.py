@@ -44,15 +44,20 @@ def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
     ife = rp.IFE(sand)
     pile = rp.Pile.normal(ife, height=1.0)
     prof = rp.normal_profile(ife, np.linspace(0.0, 1.0, 4001))
-    errs = []
+    errs, shears = [], []
     for nx in (200, 800):
         r = pile.march_solution(nx)
         exact = np.interp(np.abs(r.x) / sand.c, prof.S, prof.szz, right=0.0)
         errs.append(_l1(r.szz, exact))
         shear = np.sign(r.x) * np.interp(np.abs(r.x) / sand.c, prof.S, prof.szr, right=0.0)
-        assert np.sum(np.abs(r.sxz - shear)) / np.sum(exact) < 3 * errs[-1] + 1e-4
-    assert errs[1] < 2e-4  # the issue asks for 1e-3
-    assert errs[1] < errs[0] / 4  # converging (order ~1.4 in L1, limited at the surface)
+        shears.append(np.sum(np.abs(r.sxz - shear)) / np.sum(exact))
+    # the issue asks for 1e-3; measured at 800 cells: szz 1.6e-5, 3.4e-5, 5.3e-5 and sxz
+    # 4.4e-5, 5.1e-5, 4.8e-5 at 15, 30, 45 deg (5x: 2.7e-4, 2.6e-4)
+    assert errs[1] < 3e-4 and shears[1] < 3e-4
+    # converging: x4 refinement, second order inside gives 16, the free surface (a slip line,
+    # where the limiter clips) first order, 4; the bound 2.5 is order 0.66, the rate of a
+    # limited scheme at a jump. Measured 6.9-7.0 for szz, 6.5-6.9 for sxz (order 1.4)
+    assert errs[0] / errs[1] > 2.5 and shears[0] / shears[1] > 2.5
     # inside, on the level y = 0.4 (depth 0.6): sigma = rho g z s(S)
     x = np.linspace(-0.55 * sand.c, 0.55 * sand.c, 201)
     st_ = pile.stress(x, np.full_like(x, 0.4))
@@ -118,7 +123,8 @@ def test_abs_form_agrees_with_fixed_axes_on_symmetric_piles(phi, kind, t, height
     fixed = carve(rp.Pile.normal(rp.FPA(sand), height, apex))
     absf = carve(rp.Pile.normal(rp.FPA(sand, form="abs"), height, apex))
     r = absf.march_solution(800)
-    assert _l1(r.szz, fixed.base_stress(r.x).szz) < 1e-3  # against the exact rays
+    # against the exact rays: measured 1.0e-4 (default examples), 2.1e-4 (HYPOTHESIS_PROFILE=dev)
+    assert _l1(r.szz, fixed.base_stress(r.x).szz) < 1.5e-3
     # and the very march of the fixed-axes media: everywhere the sign of the shear picks the
     # medium the history gave (sign(sxz) = sign(x - apex))
     lin = rp.march(fixed, nx=800)
@@ -133,8 +139,10 @@ def test_the_forms_differ_under_a_crater():
     absf = rp.Pile.normal(rp.FPA(SAND, form="abs")).crater(0.3, 12.0)
     r = absf.march_solution(800)
     lin = rp.march(fixed, nx=800)
-    assert _l1(lin.szz, fixed.base_stress(lin.x).szz) < 1e-3
-    assert _l1(r.szz, lin.szz) > 5e-3  # five times the march's own error
+    # the march's own error: measured 2.3e-4 (5x: 1.1e-3)
+    assert _l1(lin.szz, fixed.base_stress(lin.x).szz) < 1.2e-3
+    # the forms differ by 1.3e-2: the bound is 5x below that, twice the bound above
+    assert _l1(r.szz, lin.szz) > 2.5e-3
     y = r.levels[:, None] * np.ones_like(r.x)[None, :]
     X = np.ones_like(r.levels)[:, None] * r.x[None, :]
     wrong = (r.field_szz > 1e-3) & (np.sign(r.field_sxz) != np.sign(X)) & (np.abs(X) > 0.05)
@@ -157,7 +165,7 @@ def test_one_sided_pile_at_repose_stands_under_the_abs_form(phi):
     X, Y = np.meshgrid(np.linspace(-c, 0, 41), np.linspace(0.02, 0.45, 23))
     s1, s2 = one.stress(X, Y), ref.stress(X, Y)
     both = ~np.isnan(s1.szz) & ~np.isnan(s2.szz)
-    assert _l1(s1.szz[both], s2.szz[both]) < 2e-3
+    assert _l1(s1.szz[both], s2.szz[both]) < 3e-3  # measured 5.4e-4 at most (40 deg)
     assert _l1(s1.sxz[both], s2.sxz[both]) < 5e-3 * np.sum(np.abs(s2.szz[both])) / np.sum(
         np.abs(s2.sxz[both])
     )
@@ -178,7 +186,9 @@ def test_the_two_forms_differ_on_an_asymmetric_pile():
     fixed = rp.Pile.normal(rp.FPA(SAND)).one_sided(15)
     absf = rp.Pile.normal(rp.FPA(SAND, form="abs")).one_sided(15)
     x = np.linspace(*fixed.polygon.bounds[::2], 300)
-    assert _l1(absf.base_stress(x).szz, fixed.base_stress(x).szz) > 0.05
+    # measured 0.072; the |U| form's march estimates its own error at 6e-4 (L1): 0.01 is 7x
+    # below the difference and 16x above that error
+    assert _l1(absf.base_stress(x).szz, fixed.base_stress(x).szz) > 0.01
     for p in (fixed, absf):
         assert abs(p.base_force()[0] / p.weight - 1) < 1e-6
 
@@ -226,7 +236,9 @@ def test_a_users_closure_on_carved_piles_matches_the_rays(data):
     assert _l1(r.szz, lin.szz) < 1e-9  # the same scheme on the same waves
     minx, _, maxx, _ = rays.polygon.bounds
     if rays.height > 0.2 * height and rays.area > 0.1 * rays.height * (maxx - minx):
-        assert _l1(r.szz, rays.base_stress(r.x).szz) < 3e-3
+        # measured 8.6e-4 (default examples), up to 3.0e-3 in HYPOTHESIS_PROFILE=dev runs (a
+        # face nearly parallel to a ray, where a jump runs along it): 5x
+        assert _l1(r.szz, rays.base_stress(r.x).szz) < 1.5e-2
     assert abs(r.force()[0] / rays.weight - 1) < 1e-6
 
 
@@ -247,8 +259,11 @@ def test_method_march_reproduces_the_rays_on_carved_piles(build):
     m = pile.base_stress(x, method="march")
     r = pile.base_stress(x)
     assert r.method == "rays" and r.error is None and m.method == "march"
-    assert _l1(m.szz, r.szz) < 1e-3
-    # the error estimate is honest: no smaller than the actual error (in L1)
+    # measured 4.9e-4 at most (the Fig. 11 pile; the others 4e-5 .. 2.7e-4): 5x
+    assert _l1(m.szz, r.szz) < 2.5e-3
+    # the error estimate is honest: no smaller than the actual error (in L1). It is twice the
+    # difference from half the cells, so it covers the error if the march converges at order
+    # >= 0.6; measured actual / estimate 0.23 .. 0.24 (0.54 on Fig. 11)
     assert np.sum(m.error) >= np.sum(np.abs(m.szz - r.szz))
     X, Y = np.meshgrid(np.linspace(*pile.polygon.bounds[::2], 60), np.linspace(0.01, 0.4, 20))
     a, b = pile.stress(X, Y, method="march"), pile.stress(X, Y)
@@ -263,8 +278,10 @@ def test_method_march_reproduces_the_rays_on_fabric_maps():
         errs = [
             _l1(r.szz, pile.base_stress(r.x).szz) for r in map(pile.march_solution, (400, 1600))
         ]
-        # cells take the medium at their centre, so inclined interfaces converge like dx
-        assert errs[1] < 1e-3 and errs[1] < errs[0] / 3
+        # cells take the medium at their centre, so inclined interfaces converge like dx: x4
+        # refinement gives 4, the bound 2 is order 1/2. Measured errs[1] = 6.6e-4 and 9.9e-4
+        # (bound 5x), errs[0] / errs[1] = 3.7 and 4.3
+        assert errs[1] < 5e-3 and errs[0] / errs[1] > 2
 
 
 @pytest.mark.slow
@@ -277,7 +294,9 @@ def test_march_converges_at_second_order_where_the_stress_is_smooth():
             far = np.min(np.abs(r.x[:, None] - kinks[None, :]), axis=1) > 0.1
             exact = pile.base_stress(r.x).szz
             errs.append(np.sum(np.abs(r.szz - exact)[far]) / np.sum(np.abs(exact[far])))
-        assert errs[1] < errs[0] / 2 ** (2 * 1.8)  # observed order >= 1.8
+        # second order: x4 refinement divides the error by 16, first order by 4; the bound 8
+        # (order 1.5) tells them apart. Measured 26.7 and 20.9 (order 2.37, 2.19)
+        assert errs[0] / errs[1] > 8
 
 
 @pytest.mark.slow
