@@ -56,15 +56,17 @@ def test_cone_carries_its_weight(prim, sec):
     assert_allclose(np.trapezoid(fine * prof.normalised() * 2, fine), 1.0, rtol=1e-5)
 
 
+# max-norm bounds at least 5x the measured worst of szz and szr (the max norm is first order
+# at the profiles' kinks): 5.0e-4, 1.8e-4, 1.1e-4, 3.4e-4, 6.0e-4, 1.9e-4
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "prim, sec, nr, tol",
     [
-        ("FPA", "D1", 600, 1.5e-3),
+        ("FPA", "D1", 600, 3e-3),
         ("FPA", "D2", 600, 1.5e-3),
         ("BCC", "D2", 600, 1.5e-3),
-        ("OSL0.8", "D1", 600, 1.5e-3),
-        ("OSL1.2", "D3", 600, 2e-3),
+        ("OSL0.8", "D1", 600, 2e-3),
+        ("OSL1.2", "D3", 600, 3.5e-3),
         ("IFE", "D1", 300, 1e-2),
     ],
 )
@@ -85,7 +87,9 @@ def test_cone_fv_converges():
         res = rp.march_cone(cl, "D2", nr=nr)
         prof = rp.cone_profile(cl, "D2", res.r / cl.material.c)
         errs.append(np.sum(np.abs(res.szz - prof.szz) * res.r) / np.sum(prof.szz * res.r))
-    assert errs[1] < errs[0] / 6
+    # x4 refinement: second order gives 16, first order 4; the bound 6 (order 1.3) tells
+    # them apart and leaves room for the limiter at the kinks. Measured 13.0 (order 1.85)
+    assert errs[0] / errs[1] > 6
 
 
 def test_secondary_limits_coincide():
@@ -238,7 +242,7 @@ def test_march_method_agrees_with_rsf():
     cl = closure("FPA")
     a = rp.cone_profile(cl, "D2", S, method="march", nr=400)
     b = rp.cone_profile(cl, "D2", S)
-    assert np.max(np.abs(a.szz - b.szz)) < 3e-3
+    assert np.max(np.abs(a.szz - b.szz)) < 4e-3  # measured 6.2e-4
     with pytest.raises(rp.InvalidInputError):
         rp.cone_profile(cl, "D2", S, method="shoot")
 

@@ -75,8 +75,10 @@ def test_ife_d1_agrees_with_the_direct_march():
                 np.mean(np.abs(res.srz - np.interp(s, fine, prof.szr))),
             )
         )
-    assert errs[1] < 1e-3
-    assert errs[1] < errs[0] / 1.5
+    assert errs[1] < 1e-3  # measured 1.4e-5
+    # halving the cells: second order gives 4, first order 2; the bound 1.5 (order 0.58)
+    # holds for a first-order march too. Measured 3.8 (order 1.9)
+    assert errs[0] / errs[1] > 1.5
 
 
 def test_plane_ife_still_solved():

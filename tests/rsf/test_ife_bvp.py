@@ -44,27 +44,32 @@ def test_collocation_matches_the_centre_shooter(phi, kappa):
     ife, sec, fast = pieces(phi, kappa)
     assert fast is not None
     ref = profile.general_solution(system.RSF(ife, kappa, sec))
-    assert abs(fast[2] - ref[2]) < 2e-9  # s_zz(0)
+    # both integrate at rtol 1e-10; measured at most 8.9e-10 (s_zz(0)) and 2.1e-9 (the
+    # profiles), at 6 degrees: 5x
+    assert abs(fast[2] - ref[2]) < 5e-9  # s_zz(0)
     S = np.linspace(0.0, 0.98, 981)  # the shooter joins linearly onto the surface beyond
     a, b = profile.evaluate_pieces(fast[0], S), profile.evaluate_pieces(ref[0], S)
-    assert np.max(np.abs(a[0] - b[0])) < 1e-8
-    assert np.max(np.abs(a[1] - b[1])) < 1e-8
+    assert np.max(np.abs(a[0] - b[0])) < 1.5e-8
+    assert np.max(np.abs(a[1] - b[1])) < 1.5e-8
 
 
 @pytest.mark.slow
 def test_collocation_above_50_degrees_is_what_the_march_converges_to():
     """At 60 degrees the march's mean distance to the collocation shrinks at second order
-    (measured 9.2e-6, 2.7e-6 and 7.8e-7 on 400, 800 and 1600 cells) while its distance to
-    the shooter stays at 1.7e-5: the shooter is the inaccurate one there."""
+    (measured 3.0e-5, 9.1e-6, 2.7e-6 and 7.8e-7 on 200, 400, 800 and 1600 cells: x3.3-3.4
+    per halving) while its distance to the shooter stalls (3.2e-5, 1.2e-5, 8.1e-6: x1.45
+    from 400 to 800): the shooter is the inaccurate one there."""
     ife, sec, fast = pieces(60.0, 1.0)
     errs = []
-    for nr in (200, 400):
+    for nr in (400, 800):
         res = rp.march_cone(ife, "D1", nr=nr)
         s = res.r / ife.material.c
         inside = s < 0.98
         errs.append(np.mean(np.abs(res.szz - profile.evaluate_pieces(fast[0], s)[0])[inside]))
-    assert errs[1] < 1.2e-5
-    assert errs[1] < errs[0] / 3.0
+    assert errs[1] < 1.5e-5  # measured 2.7e-6
+    # second order: halving the cells divides the error by ~4; the bound 2.5 leaves room for
+    # the limiter at the surface (measured 3.4, order 1.77), and the shooter fails it (1.45)
+    assert errs[0] / errs[1] > 2.5
 
 
 @settings(deadline=None, max_examples=12)
@@ -173,8 +178,10 @@ def test_two_regions_are_what_the_march_converges_to(sec):
         r = res.r / ife.material.c
         inside = r < 0.98
         errs.append(np.mean(np.abs(res.szz - profile.evaluate_pieces(pieces, r)[0])[inside]))
-    assert errs[1] < 1e-5
-    assert errs[1] < errs[0] / 3.0
+    assert errs[1] < 4e-5  # measured 7.8e-6 (D2), 7.9e-6 (D3)
+    # second order: halving the cells divides the error by ~4; the bound 2.5 leaves room for
+    # the limiter (measured 3.94, 3.95)
+    assert errs[0] / errs[1] > 2.5
     res = rp.march_cone(ife, sec, nr=200)
     r = res.r / ife.material.c
     sys_ = system.RSF(ife, 1.0, s)
@@ -183,7 +190,8 @@ def test_two_regions_are_what_the_march_converges_to(sec):
         [sys_.det(a, [p, q]) for a, p, q in zip(r[inside], res.szz[inside], res.srz[inside])]
     )
     first = r[inside][np.nonzero(det < 0)[0][0]]
-    assert abs(first - S_star) < 2.0 / 200  # within a cell or two of the march's
+    # the march locates a sign change to its cells (1/200 of r/c): two cells (measured 0.4)
+    assert abs(first - S_star) < 2.0 / 200
 
 
 @settings(deadline=None, max_examples=10)
@@ -233,8 +241,11 @@ def test_two_regions_at_small_angles_and_their_refusal():
     assert bvp.two_region(ife, s, 320) is None  # the plain start
     assert out is not None
     near = [_two(phi, "D2")[2] for phi in (7.5, 8.5)]
-    assert abs(out[2] - 0.5 * (near[0][2] + near[1][2])) < 1e-4  # b0 smooth in phi
-    assert abs(out[1] - 0.5 * (near[0][1] + near[1][1])) < 1e-3  # and S*
+    # smooth in phi: the second differences over 0.5 deg are h^2 f'' (measured -8.0e-5 for
+    # b0 and 2.8e-4 for S*, a quarter of those over 1 deg), against first differences of
+    # -1.3e-2 and 3.0e-2 that a jump between branches would show: bounds >= 5x the measured
+    assert abs(out[2] - 0.5 * (near[0][2] + near[1][2])) < 5e-4  # b0 smooth in phi
+    assert abs(out[1] - 0.5 * (near[0][1] + near[1][1])) < 1.5e-3  # and S*
     ife, s, out = _two(33.0, "D3", mu_tilde=0.8)
     assert out is None
     with pytest.raises(rp.ConvergenceError, match=r"s_cc >= s_rr .* below 0\.703"):

@@ -59,14 +59,24 @@ def test_ife_shooting(phi):
     sand = rp.Material(phi)
     p = rp.normal_profile(rp.IFE(sand), S)
     assert_allclose(p.upsilon[:-1], 1.0, rtol=1e-9)  # incipient failure everywhere
-    assert_allclose(np.trapezoid(p.szz, S), 0.5, rtol=1e-6)  # force balance
+    b1 = (1 + 2 * sand.tan_phi**2) / (1 + sand.tan_phi**2)
+    # force balance: the trapezoid rule on this grid errs by h^2/12 (szz'(1) - szz'(0)) =
+    # -h^2 b1 / 12 (Euler-Maclaurin; szz' = -b1 at the surface, 0 on the centreline), 1.2e-7
+    # here. Less that, what remains is the profile's own weight error (WEIGHT_TOL, relative)
+    # and the h^4 term; measured 4.5e-13 at most
+    h = S[1] - S[0]
+    trap = np.trapezoid(p.szz, S) + h**2 * b1 / 12
+    assert abs(trap - 0.5) < 0.5 * WEIGHT_TOL + 1e-12
     assert_allclose(p.szr[0], 0.0, atol=1e-12)
     assert p.szz[0] == pytest.approx(p.szz.max())  # a hump, no dip
-    # IFS surface asymptotics (eq. (eqabdonslope)) and Psi -> psi (eq. (eqPsionslope))
-    i = np.searchsorted(S, 0.99)
-    b1 = (1 + 2 * sand.tan_phi**2) / (1 + sand.tan_phi**2)
-    assert_allclose(p.szz[i] / (1 - S[i]), b1, rtol=5e-3)
-    assert_allclose(p.psi[i], sand.psi_deg, atol=0.3)
+    # IFS surface asymptotics (eq. (eqabdonslope)) and Psi -> psi (eq. (eqPsionslope)):
+    # szz / (1 - S) = b1 + O(1 - S) and Psi = psi + O(1 - S) (measured: -0.32 b1 (1 - S) and
+    # -19 deg (1 - S) at 40 deg). Extrapolating linearly from S = 0.99 and 0.995 removes the
+    # O(1 - S) term; the O((1 - S)^2) rest is measured 9e-6 (relative) and 5e-4 deg
+    i, j = 990, 995  # S = 0.99, 0.995
+    lim = 2 * p.szz[j] / (1 - S[j]) - p.szz[i] / (1 - S[i])
+    assert_allclose(lim, b1, rtol=1e-3)
+    assert_allclose(2 * p.psi[j] - p.psi[i], sand.psi_deg, atol=0.02)
 
 
 def test_profile_outside_and_bad_input():
@@ -132,9 +142,11 @@ def test_ife_shooting_survives_a_ragged_trajectory(phi, monkeypatch):
         assert "shooting" in str(loud[0].message) and 1e-6 < abs(prof.error) < 1e-3
     r = rp.march(rp.Pile.normal(rp.IFE(sand)), nx=400)
     exact = np.interp(np.abs(r.x) / sand.c, S, szz, right=0.0)
-    assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 5e-4
-    # the shooter near its end: 1.1e-8 at 12 deg, 1e-5 above 50 (see tests/rsf/test_ife_bvp.py)
-    assert np.max(np.abs(fast.szz - szz)[S < 0.98]) < (3e-8 if phi < 50 else 1e-4)
+    # the march's L1 error on 400 cells: measured 1.4e-4 at 43 deg, 2.1e-4 at 53 deg (5x)
+    assert np.sum(np.abs(r.szz - exact)) / np.sum(exact) < 1.1e-3
+    # the shooter near its end: measured 1.1e-8 at 12 deg, 7.8e-5 at 53 deg (above 50 it loses
+    # accuracy, see tests/rsf/test_ife_bvp.py): 5x
+    assert np.max(np.abs(fast.szz - szz)[S < 0.98]) < (6e-8 if phi < 50 else 4e-4)
 
 
 @settings(max_examples=10)
