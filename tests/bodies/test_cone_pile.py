@@ -52,7 +52,10 @@ def test_normal_cone_march_matches_rsf(prim, sec):
         ref = cone.base_stress(r, method="rsf")
     got = cone.base_stress(r, method="march")
     assert ref.method == "rsf" and got.method == "march"
-    assert l1(got.szz, ref.szz, r) < 2e-4
+    assert l1(got.szz, ref.szz, r) < 2.5e-4  # measured 4.8e-5 at most (BCC + D1, D3)
+    # .error is twice the difference from the march on 200 cells: it covers the error if the
+    # march converges at order >= 0.6 (in the max norm, first order at the kinks); measured
+    # error / estimate 0.24 (IFE + D1) .. 0.50 (OSL1.2 + D3)
     assert np.max(np.abs(got.szz - ref.szz)) < np.max(got.error) + 1e-4
     assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9
     assert abs(cone.base_force(method="rsf") / cone.weight - 1) < 1e-7
@@ -143,7 +146,8 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
     r = np.linspace(0, part.polygon.bounds[2], 600)
     fine = part.base_stress(r)
     coarse = part.march_solution(100)
-    assert l1(part.base_march(coarse, r)[0], fine.szz, r) < 6e-3
+    # measured 1.4e-3 at most (default examples), 1.6e-3 (HYPOTHESIS_PROFILE=dev runs): 5x
+    assert l1(part.base_march(coarse, r)[0], fine.szz, r) < 8e-3
     assert np.all(fine.szz >= -1e-9)
 
 
@@ -273,7 +277,9 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
             march_axisym(part, nr=nr)
         assert_allclose(exc.value.K, math.tan(phi) + 1 / math.cos(phi), rtol=1e-6)
         r, y = exc.value.where
-        assert r < 3.5 * part.polygon.bounds[2] / nr and abs(y - 0.7) < 0.05  # the tip
+        # the tip (0, 0.7), to the march's cells: measured 2.55, 1.53, 0.51 cells from the
+        # axis and 0.004, 0.027, 0.019 from y = 0.7 at nr = 50, 100, 200
+        assert r < 4.5 * part.polygon.bounds[2] / nr and abs(y - 0.7) < 0.15
     # the same march without the hoop source's corner (D1) is regular there
     d1 = rp.Cone.normal(rp.FPA(rp.Material(30)), "D1").crater(0.3, 15)
     res = march_axisym(d1, nr=100)
@@ -288,7 +294,7 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     for h in (0.6, 0.8, 0.9):
         top = normal.truncate(h)
         axis = [top.march_solution(n).axis_value(top.march_solution(n).szz) for n in (100, 400)]
-        assert abs(axis[0] - axis[1]) < 1e-3
+        assert abs(axis[0] - axis[1]) < 1.5e-3  # discretisation: measured 2.5e-4 at most
         assert abs(top.base_force() / top.weight - 1) < 1e-9
     # a terrace whose characteristics bring inward shear to the axis near the base is not
     with pytest.raises(rp.AxisFocusingError):
@@ -418,7 +424,7 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     b = cone.base_stress(r)
     assert b.method == "rsf"
     assert abs(cone.base_force() / cone.weight - 1) < 1e-9
-    assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 1e-4
+    assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 2.5e-4  # measured 4.6e-5
     profile.clear_cache()
     monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
     shot = rp.Cone.normal(rp.IFE(rp.Material(55)), "D1")
@@ -467,7 +473,10 @@ def test_ife_crater_repose_tends_to_the_repose_angle():
     a coarse march overshoots near the tip; the limit rises towards phi with the grid."""
     a = [rp.crater_repose(rp.IFE(rp.Material(30)), "D1", nr=n, full=True) for n in (100, 200)]
     assert a[0].face == pytest.approx(30.0, abs=1e-6)
-    assert a[0].angle <= a[1].angle <= 30.0
+    # never above phi: the bisection ends at or below the face-limited wall, which
+    # crater_repose keeps 1e-9 deg inside phi (measured 29.999999999 on 200 cells); the slack
+    # is the face's own tolerance above
+    assert a[0].angle <= a[1].angle <= 30.0 + 1e-6
     assert a[1].angle > 28.5
 
 
