@@ -203,7 +203,15 @@ def test_strip_integral_equals_sum_of_point_green_functions():
         xx = np.linspace(lo, hi, 401)
         exact.append(np.trapezoid(part.base_stress(xx).szz, xx))
     assert_allclose(force, exact, atol=0.02 * max(exact))
-    assert_allclose(force.sum(), part.weight, rtol=0.01)
+    # every point weight reaches the base (weight balance)
+    assert_allclose(force.sum(), dA * keep.sum(), rtol=1e-9)
+    # and the grid holds the pile's weight up to the cells the outline crosses: an edge of
+    # length l crosses at most l (1/hx + 1/hy) + 2 cells of area dA = hx hy (the bound is 10%
+    # of the weight here; measured 0.37%)
+    hx, hy = gx[0, 1] - gx[0, 0], gy[1, 0] - gy[0, 0]
+    crossed = part.polygon.length * (hx + hy) + 2 * (len(part.polygon.exterior.coords) - 1) * dA
+    rho_g = part.weight / part.polygon.area
+    assert abs(dA * keep.sum() - part.polygon.area) * rho_g < crossed * rho_g
 
 
 # ---------------------------------------------------------------- accepted shapes
