@@ -44,8 +44,11 @@ def test_vertical_interface_reproduces_reflection_and_transmission(closure):
     c1, c2 = closure.c1, closure.c2
     R, T = (1 - abs(c2 / c1)) / 2, (1 + abs(c2 / c1)) / 2  # eq. (reftrans)
     r, t = split(c2, c1, -c1)  # incoming inward ray -> reflected (c1), transmitted (-c1)
-    assert r == pytest.approx(R, abs=1e-15) and t == pytest.approx(T, abs=1e-15)
-    assert closure.R == pytest.approx(R, abs=1e-15) and closure.T == pytest.approx(T, abs=1e-15)
+    # the same numbers by other roundings: a few operations on values of order 1, each
+    # within eps/2; 16 eps is that with room (measured 2 eps)
+    tol = 16 * np.finfo(float).eps
+    assert r == pytest.approx(R, abs=tol) and t == pytest.approx(T, abs=tol)
+    assert closure.R == pytest.approx(R, abs=tol) and closure.T == pytest.approx(T, abs=tol)
 
 
 def test_a_layer_on_an_older_surface_sends_both_rays_down():
@@ -278,6 +281,8 @@ def test_surface_load_is_the_limit_of_a_thin_loaded_layer(make):
         f = np.array([r.force(a, c) - rl.force(a, c) for a, c in zip(edges[:-1], edges[1:])])
         inner = pile.stress(pts[:, 0], pts[:, 1], loads=thin).szz - pile.stress(*pts.T).szz
         errs.append((np.max(np.abs(f)), np.median(np.abs(inner - inside))))
+    # O(d): a quarter of the thickness divides the difference by 4 (measured 4.0 for the
+    # base forces); the bound 2 is order 1/2
     assert errs[1][0] < 0.5 * errs[0][0] and errs[1][0] < 0.02 * load.weight
     assert errs[1][1] < 0.5 * errs[0][1] + 1e-12 and errs[1][1] < 0.02 * load.q
     assert np.all(np.isfinite(b.szz))
@@ -359,8 +364,11 @@ def _l1(res, pile):
 def test_fabric_maps_match_the_direct_march_and_converge(make):
     pile = make()
     coarse, fine = (_l1(rp.march(pile, nx=n), pile) for n in (300, 1200))
-    # interfaces cut the grid at any angle, so the march converges at first order there
-    assert fine < 1e-2
+    # measured 5.7e-4 (leaning), 3.2e-4 (rained shell), 8.7e-4 (two pours), 7.8e-3 (windrow):
+    # 5x the windrow's
+    assert fine < 4e-2
+    # interfaces cut the grid at any angle, so the march converges at first order there: x4
+    # refinement gives 4, the bound 1.8 is order 0.42. Measured 3.4, 3.9, 3.2, 3.3
     assert fine < coarse / 1.8
 
 

@@ -56,6 +56,7 @@ def test_beta_max_closed_form_equals_engine(phi):
 
 
 def test_beta_max_paper_value_and_stability_verdicts():
+    # the paper's value to three decimals: its rounding alone is up to 5e-4 (measured 3.9e-4)
     assert rp.beta_max(30) == pytest.approx(19.107, abs=1e-3)
     b = rp.beta_max(30)
     assert PILE.one_sided(b - 0.5).stability(60).stable
@@ -71,7 +72,8 @@ def test_fig10c_one_sided_pile_has_lopsided_hump():
     apex = max(part.polygon.exterior.coords, key=lambda p: p[1])
     # the maximum sits where the outgoing (leftmost) ray from the new apex meets the base
     c1 = rp.FPA(SAND).c1
-    assert_allclose(x[np.argmax(szz)], apex[0] - c1 * apex[1], atol=2e-4)
+    # the argmax on the grid finds the peak to half a step (measured 4.4e-5, half of 8.7e-5)
+    assert_allclose(x[np.argmax(szz)], apex[0] - c1 * apex[1], atol=2 * (x[1] - x[0]))
     assert szz.max() > part.base_stress([apex[0]]).szz[0]
     assert_allclose(part.base_force()[0], part.weight, rtol=1e-10)
 
