@@ -50,7 +50,10 @@ def test_plane_recovers_eta_within_its_error(phi, frac, scale, n, noise, seed):
     x, p, sigma = plane_data(phi, eta, scale, n, noise, seed)
     res = rp.fit_profile(x, p, family="OSL", phi=phi, sigma=sigma)
     assert not res.at_bound
-    # a 5-sigma miss has probability 6e-7: a failure here is a wrong error bar or a bad fit
+    # a 5-sigma miss has probability 6e-7 for a Gaussian error: a failure here is a wrong
+    # error bar or a bad fit. The fitted eta's tails are somewhat heavier at the noisy end
+    # (n = 15-20, 2-3% noise: |z| > 4 in 3e-4 of 7000 fits, 5x the Gaussian rate; none
+    # beyond 5, the largest 4.6); the worst of the default examples is 3.6 sigma
     assert abs(res.params["eta"] - eta) < 5 * res.stderr["eta"]
     assert abs(res.params["scale"] - scale) < 5 * res.stderr["scale"]
     assert res.closure.name == "OSL" and math.isclose(res.closure.eta, res.params["eta"])
@@ -78,7 +81,9 @@ def test_plane_recovers_eta_and_phi_together(phi, frac, seed):
 @pytest.mark.slow
 def test_plane_error_bars_cover_at_the_promised_rate():
     """Over 150 noisy profiles the 1-sigma error bar covers the true eta about 68.3 % of the
-    time and the 2-sigma one about 95.4 % (binomial sd 3.8 % and 1.7 %)."""
+    time and the 2-sigma one about 95.4 % (binomial sd 3.8 % and 1.7 %). The bounds are about
+    4 sd from those rates (each side missed with probability 3e-5 if the error bars are right);
+    measured 69.3 % and 97.3 %."""
     rng = np.random.default_rng(20261213)
     hits1 = hits2 = 0
     trials = 150
@@ -90,8 +95,8 @@ def test_plane_error_bars_cover_at_the_promised_rate():
         z = abs(res.params["eta"] - eta) / res.stderr["eta"]
         hits1 += z <= 1.0
         hits2 += z <= 2.0
-    assert 0.56 <= hits1 / trials <= 0.80
-    assert hits2 / trials >= 0.90
+    assert 0.53 <= hits1 / trials <= 0.83
+    assert hits2 / trials >= 0.88
 
 
 def test_without_sigma_the_scatter_sets_the_error():
@@ -175,7 +180,9 @@ def test_cone_d2_bound_is_where_its_radial_stress_field_ends():
         res = rp.fit_profile(r, p, geometry="cone", secondary="D2", phi=33.0)
     lo = res.params["eta"]
     assert "no radial stress field" in res.at_bound["eta"]
-    assert 0.43 < lo < 0.45 and m.eta_min < lo
+    # the 0.438 of the docstring (measured 0.4384; the two lines below pin lo to the edge
+    # within 1e-4 from above)
+    assert abs(lo - 0.438) < 3e-3 and m.eta_min < lo
     rp.cone_profile(rp.OSL(m, eta=lo), "D2", r, method="rsf")  # solvable on the bound
     with pytest.raises(rp.RaypileError):
         rp.cone_profile(rp.OSL(m, eta=lo - 1e-4), "D2", r, method="rsf")
@@ -243,14 +250,16 @@ def test_compare_models_ranks_the_generating_pair_first():
     text = cmp.table()
     assert "weight" in text and labels[0] in text.splitlines()[1]
     # BCC data: OSL (which contains BCC at eta = eta0) may win by chance, never by much:
-    # its Delta chi^2 is chi^2(1) distributed, P(> 16) = 6e-5
+    # its Delta chi^2 is chi^2(1) distributed, P(> 25) = 6e-7 (5 sigma; Delta AIC = Delta
+    # chi^2 - 2 for the one parameter more). This noise happens to be a 3.2-sigma draw:
+    # Delta AIC = 8.5, |eta - eta0| = 3.2 stderr
     bcc = rp.closed_form(rp.BCC(rp.Material(33)), r).szz
     noisy = bcc + np.random.default_rng(8).normal(0, 0.004, r.size)
     plane = rp.compare_models(r, noisy, phi=33.0, sigma=0.004)
     by = {res.family: res for res in plane.results}
-    assert by["BCC"].aic <= plane.best.aic + 14.0
+    assert by["BCC"].aic <= plane.best.aic + 23.0
     osl = by["OSL"]
-    assert abs(osl.params["eta"] - rp.Material(33).eta0) < 4 * osl.stderr["eta"]
+    assert abs(osl.params["eta"] - rp.Material(33).eta0) < 5 * osl.stderr["eta"]
     assert plane.results[-1].family == "FPA"
     assert rp.compare_models(r, p, geometry="cone", phi=33.0, criterion="bic").criterion == "bic"
 
@@ -268,7 +277,8 @@ def test_fit_and_cli_with_reference_data_angle(tmp_path):
     argv = ["fit", str(data), "--geometry", "cone", "--secondary", "D1", "--phi", str(phi)]
     assert main(argv + ["--figure", str(fig), "--out", str(out)]) == 0
     got = json.loads(out.read_text())[0]
-    assert got["model"] == "OSL + D1" and abs(got["params"]["eta"] - 0.9) < 0.02
+    # the 1% ripple (no noise) pulls eta off by 0.0125: 5x
+    assert got["model"] == "OSL + D1" and abs(got["params"]["eta"] - 0.9) < 0.065
     assert fig.stat().st_size > 10000
     assert (
         main(
@@ -377,6 +387,7 @@ def test_with_phi_free_eta_reaches_the_coulomb_bounds_at_the_fitted_phi():
     assert not res.at_bound and res.vary["eta"]
     assert abs(res.params["eta"] - 3.0) < 5 * res.stderr["eta"]
     assert abs(res.params["phi"] - 40.0) < 5 * res.stderr["phi"]
+    # chi^2 / 37 has mean 1 and sd 0.23: 2.0 is 4.3 sd above (measured 0.95)
     assert res.redchi < 2.0
     prof = rp.fit_profile(x, p, family="OSL", sigma=sigma, intervals="profile")
     lo, hi = prof.intervals["eta"]
