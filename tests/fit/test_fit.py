@@ -73,7 +73,7 @@ def test_plane_recovers_eta_and_phi_together(phi, frac, seed):
     x, p, sigma = plane_data(phi, eta, 1.0, 40, 0.005, seed)
     res = rp.fit_profile(x, p, family="OSL", sigma=sigma)
     assert res.vary["phi"] and res.vary["eta"]
-    for name, true in (("eta", eta), ("phi", phi)):
+    for name, true in (("eta", eta), ("phi", phi)):  # 5 sigma, as above (measured 2.9)
         assert abs(res.params[name] - true) < 5 * res.stderr[name], name
     assert -1.0 < res.correl["eta"]["phi"] < 1.0
 
