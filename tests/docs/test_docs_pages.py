@@ -58,31 +58,28 @@ def _indented_block(lines, start, indent):
     return first, textwrap.dedent("\n".join(body))
 
 
-def python_blocks(path):
-    """``[(line number, code)]`` of the ``.. code-block:: python`` blocks of a page, in order
-    (line numbers 0-based, so that tracebacks point at the page's lines)."""
-    lines = path.read_text(encoding="utf-8").splitlines()
-    blocks = []
-    for i, line in enumerate(lines):
-        m = DIRECTIVE.match(line)
-        if m:
-            first, code = _indented_block(lines, i, m.group(1))
-            if first is not None:
-                blocks.append((first, code))
-    return blocks
-
-
-def literal_blocks(path):
-    """``[(line number, text)]`` of the ``::`` literal blocks of a page."""
+def _blocks(path, pattern):
+    """``[(line number, text)]`` of the indented blocks under each line matching
+    ``pattern`` (line numbers 0-based, so that tracebacks point at the page's lines)."""
     lines = path.read_text(encoding="utf-8").splitlines()
     out = []
     for i, line in enumerate(lines):
-        m = LITERAL.match(line)
+        m = pattern.match(line)
         if m:
             first, text = _indented_block(lines, i, m.group(1))
             if first is not None:
                 out.append((first, text))
     return out
+
+
+def python_blocks(path):
+    """The ``.. code-block:: python`` blocks of a page, in order."""
+    return _blocks(path, DIRECTIVE)
+
+
+def literal_blocks(path):
+    """The ``::`` literal blocks of a page."""
+    return _blocks(path, LITERAL)
 
 
 def _near(value, shown, tol):
