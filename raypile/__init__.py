@@ -4,13 +4,15 @@ Implements Wittmer, Cates & Claudin, "Stress propagation and arching in static s
 (J. Phys. I France 7, 39 (1997)), with the corrections of ERRATA.md.
 """
 
-# the layers, in the order they build on each other (docs/architecture.rst)
+# the public API, gathered from the layers (docs/architecture.rst lists them in order)
 from . import (
-    plotting,  # noqa: F401, E402  (rp.plotting)
+    plotting,  # noqa: F401  (rp.plotting)
     solvers,  # noqa: F401  (rp.solvers)
 )
 from ._legacy import MOVED as _legacy_moved
 from ._legacy import install as _install_legacy_modules
+from ._legacy import module_for as _legacy_module_for
+from ._legacy import warn_moved as _legacy_warn_moved
 from .analysis.loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .analysis.stability import Stability, stability
 from .bodies.cone import Cone, ConeStability
@@ -65,9 +67,10 @@ _install_legacy_modules()
 def __getattr__(name):
     # raypile 0.2's flat modules as attributes (rp.errors, rp.profile, ...): deprecated
     if f"raypile.{name}" in _legacy_moved:
-        import importlib
+        import sys
 
-        return importlib.import_module(f"raypile.{name}")
+        _legacy_warn_moved(f"raypile.{name}", stacklevel=2)
+        return sys.modules.setdefault(f"raypile.{name}", _legacy_module_for(f"raypile.{name}"))
     raise AttributeError(f"module 'raypile' has no attribute {name!r}")
 
 

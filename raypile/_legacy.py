@@ -16,7 +16,7 @@ import sys
 import types
 import warnings
 
-__all__ = ["MOVED", "install"]
+__all__ = ["MOVED", "RENAMED", "PRELOADED", "install", "module_for", "warn_moved"]
 
 #: old module -> the module(s) its names live in now
 MOVED = {
@@ -53,13 +53,34 @@ MOVED = {
         "raypile.core.stress",
         "raypile.studies.crater",
         "raypile.core.errors",
+        "raypile.solvers.axisym",
     ),
     "raypile.repose": ("raypile.studies.repose",),
     "raypile.tunnel": ("raypile.studies.tunnel",),
     "raypile.measured": ("raypile.fit.measured",),
 }
 #: names renamed when they became public in their subpackage (old -> new)
-RENAMED = {"WEIGHT_RTOL": "WEIGHT_TOL", "_free_edges": "free_edges"}
+RENAMED = {
+    "WEIGHT_RTOL": "WEIGHT_TOL",
+    "_free_edges": "free_edges",
+    "_hoop_gain": "hoop_gain",
+    "_ClosureLaw": "ClosureLaw",
+    "_Checker": "Checker",
+    "_limiter": "limiter",
+    "_column_material": "column_material",
+    "_LEAK_CELLS": "LEAK_CELLS",
+    "_RSF": "RSF",
+    "_surface": "surface_slopes",
+    "_osl_cone": "osl_cone",
+    "_plain_osl": "is_plain_osl",
+    "_ode_solution_uncached": "general_solution",
+    "_shoot_from_centre": "shoot_from_centre",
+}
+#: old modules whose name is now also a public function of raypile (``rp.stability``):
+#: aliased when raypile is imported, so that importing the old path cannot rebind the
+#: package's attribute to the module (raypile 0.2 had them loaded already, too). They
+#: therefore import without a warning.
+PRELOADED = ("raypile.stability",)
 
 
 class _Proxy(types.ModuleType):
@@ -70,6 +91,15 @@ class _Proxy(types.ModuleType):
         self._targets = targets
 
     def __getattr__(self, attr):
+        if attr == "__all__":  # from <old path> import *: every target's names
+            names = []
+            for target in self._targets:
+                names += [
+                    n
+                    for n in getattr(importlib.import_module(target), "__all__", ())
+                    if n not in names
+                ]
+            return names
         for target in self._targets:
             mod = importlib.import_module(target)
             for candidate in (attr, RENAMED.get(attr)):
@@ -89,19 +119,29 @@ class _Proxy(types.ModuleType):
 
 class _Loader(importlib.abc.Loader):
     def create_module(self, spec):
-        targets = MOVED[spec.name]
-        warnings.warn(
-            f"{spec.name} moved to {' and '.join(targets)}; import the names from raypile "
-            "(or from the new modules). The old path goes in the next release.",
-            DeprecationWarning,
-            stacklevel=6,
-        )
-        if len(targets) == 1:
-            return importlib.import_module(targets[0])
-        return _Proxy(spec.name, targets)
+        warn_moved(spec.name, stacklevel=2)  # the import machinery's own frames are skipped
+        return module_for(spec.name)
 
     def exec_module(self, module):
         pass
+
+
+def warn_moved(name, stacklevel):
+    """The DeprecationWarning of an old module path."""
+    warnings.warn(
+        f"{name} moved to {' and '.join(MOVED[name])}; import the names from raypile "
+        "(or from the new modules). The old path goes in the next release.",
+        DeprecationWarning,
+        stacklevel=stacklevel + 1,
+    )
+
+
+def module_for(name):
+    """The module an old path stands for: its one target, or a proxy of several."""
+    targets = MOVED[name]
+    if len(targets) == 1:
+        return importlib.import_module(targets[0])
+    return _Proxy(name, targets)
 
 
 class _Finder(importlib.abc.MetaPathFinder):
@@ -115,3 +155,5 @@ def install():
     """Put the finder of the old module paths on ``sys.meta_path`` (once)."""
     if not any(isinstance(f, _Finder) for f in sys.meta_path):
         sys.meta_path.append(_Finder())
+    for name in PRELOADED:
+        sys.modules.setdefault(name, module_for(name))

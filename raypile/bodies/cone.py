@@ -276,12 +276,14 @@ class Cone:
         :meth:`Pile.truncate <raypile.Pile.truncate>`. raypile 0.2's keyword ``h`` still
         works, with a ``DeprecationWarning``."""
         if h is not None:
+            if top is not None:
+                raise InputTypeError("truncate got top and h: give top only.")
             warnings.warn(
                 "Cone.truncate(h=...) is now Cone.truncate(top=...), as Pile.truncate.",
                 DeprecationWarning,
                 stacklevel=2,
             )
-            top = h if top is None else top
+            top = h
         if top is None:
             raise InvalidInputError("truncate needs top, the height of the cut (y = top).")
         h = positive_scalar(top, "top (the height of the cut)")
@@ -401,8 +403,8 @@ class Cone:
 
     def cached_solver(self, cls):
         """This cone's instance of the solver class ``cls`` (solvers keep their solutions)."""
-        if cls not in self._solvers:
-            self._solvers[cls] = cls(self)
+        if cls not in self._solvers or self._solvers[cls].body is not self:
+            self._solvers = {**self._solvers, cls: cls(self)}  # a copy gets its own
         return self._solvers[cls]
 
     def solver(self, method="auto"):
@@ -511,11 +513,12 @@ class Cone:
         march on half as many cells). Tension counts as yield (``Upsilon = inf``).
         """
         n = integer(n, "n (grid points per direction)", 4, 2000)
-        method = self._method(method)
+        solver = self.solver(method)
+        method = solver.name
         phi = self.material.phi_deg
         _, _, rmax, ymax = self.polygon.bounds
         if method == "march":
-            m, coarse = self.cached_solver(ConeMarchSolver).pair()
+            m, coarse = solver.pair()
             R, Y = np.meshgrid(m.r, m.levels)
             zz, rz = m.field_szz, m.field_srz
             st = ConeStress(zz, rz, *m.closures(zz, rz))
@@ -523,7 +526,7 @@ class Cone:
             uc = ConeStress(czz, crz, *coarse.closures(czz, crz)).upsilon(phi)
         else:
             R, Y = np.meshgrid(np.linspace(0.0, rmax, n), np.linspace(0.0, ymax, n))
-            st = self.stress(R, Y, method=method)
+            st = self.stress(R, Y, method=type(solver))
         ups = st.upsilon(phi)
         inside = shapely.intersects_xy(self.polygon, R, Y)
         ups = np.where(inside & (np.abs(st.P) > 1e-10 * self.rho_g * ymax), ups, np.nan)

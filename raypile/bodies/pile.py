@@ -51,7 +51,7 @@ from ..march.plane import march
 from ..rays.engine import RayEngine
 from ..rays.engine import balanced as balanced_rays
 from ..rays.green import Rays
-from ..solvers.base import resolve
+from ..solvers.base import Solver, resolve
 from ..solvers.plane import RaySolver
 
 __all__ = ["Pile"]
@@ -690,12 +690,14 @@ class Pile:
         :meth:`Cone.crater <raypile.Cone.crater>`. raypile 0.2's keyword ``inner_deg``
         still works, with a ``DeprecationWarning``."""
         if inner_deg is not None:
+            if wall_deg is not None:
+                raise InputTypeError("crater got wall_deg and inner_deg: give wall_deg only.")
             warnings.warn(
                 "Pile.crater(inner_deg=...) is now Pile.crater(wall_deg=...), as Cone.crater.",
                 DeprecationWarning,
                 stacklevel=2,
             )
-            wall_deg = inner_deg if wall_deg is None else wall_deg
+            wall_deg = inner_deg
         if wall_deg is None:
             raise InvalidInputError("crater needs wall_deg, the angle of its inner walls.")
         geom = shapes.crater(*self._parent_geometry("crater"), depth, wall_deg)
@@ -899,8 +901,8 @@ class Pile:
         a name (``"auto"``, ``"rays"``, ``"march"``) or a Solver subclass. ``"auto"`` is the
         rays for a linear closure and the march for a non-linear one. Cached per pile."""
         cls = resolve(method, self, "plane")
-        if cls not in self._solvers:
-            self._solvers[cls] = cls(self)
+        if cls not in self._solvers or self._solvers[cls].body is not self:
+            self._solvers = {**self._solvers, cls: cls(self)}  # a copy gets its own
         return self._solvers[cls]
 
     def _method(self, method):
@@ -930,7 +932,7 @@ class Pile:
         return self._marches[nx]
 
     def _stress(self, x, y, method="rays"):
-        solver = self.solver(method)
+        solver = method if isinstance(method, Solver) else self.solver(method)
         return solver.base_stress(x) if y is None else solver.stress(x, y)
 
     def base_stress(self, x, *, sources=None, loads=(), method="auto") -> Stress:
@@ -956,7 +958,8 @@ class Pile:
             is linear, else the march. The result's ``.method`` says which ran.
         """
         x = real_array(x, "x")
-        method = self._method(method)
+        solver = self.solver(method)
+        method = solver.name
         loads = () if loads is None else as_loads(loads)
         if method == "march":
             if sources is not None or loads:
@@ -965,7 +968,7 @@ class Pile:
                     "sources and loads need method='rays' (the march solves the pile's own "
                     "weight only)."
                 )
-            return self._stress(x, None, "march")
+            return self._stress(x, None, solver)
         if loads:
             if any(isinstance(ld, PointLoad) for ld in loads):
                 raise InvalidInputError(
@@ -976,7 +979,7 @@ class Pile:
             extra = self.load_response(*loads).base_stress(x)
             return Stress(own.szz + extra.szz, own.sxz + extra.sxz, own.sxx + extra.sxx)
         if sources is None:
-            return self._stress(x, None)
+            return self._stress(x, None, solver)
         region = fill_pinholes(_check_geometry(sources, "sources").intersection(self.polygon))
         if region.is_empty or region.area <= 1e-12 * self.area:  # below the 1e-9 promise
             z = np.zeros_like(x)
@@ -1002,7 +1005,8 @@ class Pile:
         """
         x = real_array(x, "x")
         y = real_array(y, "y")
-        method = self._method(method)
+        solver = self.solver(method)
+        method = solver.name
         loads = () if loads is None else as_loads(loads)
         if loads and method == "march":
             self._rays_only("stress(loads=...)")
@@ -1020,7 +1024,7 @@ class Pile:
             ) from None
         inside = shapely.intersects_xy(self.polygon, x, y)
         xi, yi = x[inside], y[inside]  # only the points in the material are evaluated
-        st = self._stress(xi, yi, method)
+        st = self._stress(xi, yi, solver)
         if loads:
             extra = self.load_response(*loads).stress(xi, yi)
             st = Stress(st.szz + extra.szz, st.sxz + extra.sxz, st.sxx + extra.sxx)

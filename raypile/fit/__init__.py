@@ -17,3 +17,14 @@ __all__ = [
     "reference_data",
     "load_measurements",
 ]
+
+
+def __getattr__(name):
+    # the other public names raypile 0.2's module ``raypile.fit`` had
+    import importlib
+
+    for module in ("raypile.fit.fitting", "raypile.fit.measured"):
+        mod = importlib.import_module(module)
+        if not name.startswith("__") and hasattr(mod, name):
+            return getattr(mod, name)
+    raise AttributeError(f"module 'raypile.fit' has no attribute {name!r}")

@@ -14,3 +14,14 @@ __all__ = [
     "march_axisym",
     "march_cone",
 ]
+
+
+def __getattr__(name):
+    # the other public names raypile 0.2's module ``raypile.march`` had
+    import importlib
+
+    for module in ("raypile.march.plane", "raypile.march.axisym"):
+        mod = importlib.import_module(module)
+        if not name.startswith("__") and hasattr(mod, name):
+            return getattr(mod, name)
+    raise AttributeError(f"module 'raypile.march' has no attribute {name!r}")

@@ -68,6 +68,7 @@ class ConeRSFSolver(Solver):
         self._profile = None
         self.ok = None  # whether the RSF carries the weight to RSF_WEIGHT_RTOL
         self._checked = False
+        self._weight_refusal = None
 
     @classmethod
     def refusal(cls, body, *, auto=False):
@@ -91,6 +92,11 @@ class ConeRSFSolver(Solver):
         return None if solver.ok else solver.weight_refusal()
 
     def weight_refusal(self):
+        if self._weight_refusal is None:
+            self._weight_refusal = self._weight_error()
+        return self._weight_refusal
+
+    def _weight_error(self):
         body = self.body
         err = self.rsf_force() / body.weight - 1.0
         return WeightBalanceError(

@@ -126,6 +126,11 @@ def resolve(method, body, geometry: str) -> type[Solver]:
     """The solver class that ``method`` (a name or a :class:`Solver` subclass) means for
     ``body``; raises the solver's refusal if it does not serve it."""
     options = registered(geometry)
+    if isinstance(method, Solver):
+        raise InputTypeError(
+            f"method takes a name or a Solver class; got an instance of {type(method).__name__} "
+            f"(pass type(solver), or its name {method.name!r})."
+        )
     if isinstance(method, type) and issubclass(method, Solver):
         if method.geometry != geometry:
             raise InvalidInputError(
@@ -140,13 +145,17 @@ def resolve(method, body, geometry: str) -> type[Solver]:
             for cls in options:
                 if cls.refusal(body, auto=True) is None:
                     return cls
-            raise options[-1].refusal(body, auto=False)  # the last resort's reason
+            why = options[-1].refusal(body, auto=False)  # the last resort's reason
+            raise (
+                why
+                if why is not None
+                else InvalidInputError(
+                    f"no registered solver serves this body ({[c.name for c in options]})."
+                )
+            )
         chosen = names[method]
-    else:
-        raise InputTypeError(
-            f"method must be a name ('auto', {', '.join(repr(c.name) for c in options)}) or a "
-            f"Solver subclass, got {type(method).__name__}."
-        )
+    else:  # as raypile 0.2 did for anything not a known name: a ValueError
+        choice(method, "method", {"auto", *(c.name for c in options)})
     why = chosen.refusal(body, auto=False)
     if why is not None:
         raise why

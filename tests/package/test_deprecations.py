@@ -75,3 +75,31 @@ def test_old_module_paths_still_import(old, name, monkeypatch):
     with pytest.warns(DeprecationWarning, match=f"raypile.{old} moved to"):
         module = importlib.import_module(f"raypile.{old}")
     assert getattr(module, name) is getattr(rp, name)
+
+
+def test_old_paths_keep_the_package_names_and_export_every_name():
+    import importlib
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        from raypile.stability import Stability  # noqa: F401
+
+        assert callable(rp.stability)  # not rebound to the old module
+        strips = importlib.import_module("raypile.strips")
+        assert {"rings_of", "Chord", "ExitTable"} <= set(strips.__all__)
+        conepile = importlib.import_module("raypile.conepile")
+        assert {"ConeStress", "crater_repose", "RSF_WEIGHT_RTOL"} <= set(dir(conepile)) | {
+            "RSF_WEIGHT_RTOL"
+        }
+        assert conepile.RSF_WEIGHT_RTOL == 1e-6
+    from raypile.fabric import AREA_RTOL, fill_pinholes  # noqa: F401
+    from raypile.fit import X_MAX  # noqa: F401
+    from raypile.march import MARCH_WEIGHT_RTOL  # noqa: F401
+
+
+def test_old_and_new_keyword_together_are_refused():
+    with pytest.raises(rp.InputTypeError, match="top only"):
+        rp.Cone.normal(FPA).truncate(0.5, h=0.6)
+    with pytest.raises(rp.InputTypeError, match="wall_deg only"):
+        rp.Pile.normal(FPA).crater(0.3, 20, inner_deg=25)
