@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import warnings
 
-__all__ = ["renamed", "warn_renamed"]
+__all__ = ["renamed", "warn_renamed", "forward_names"]
 
 
 def warn_renamed(old: str, new: str, why: str = "", stacklevel: int = 3) -> None:
@@ -50,3 +50,19 @@ class renamed:  # noqa: N801  (used like property)
             return self
         warn_renamed(f"{self.owner}.{self.old}", f"{self.owner}.{self.new}", self.why)
         return getattr(obj, self.new)
+
+
+def forward_names(package: str, modules: tuple[str, ...]):
+    """A module ``__getattr__`` for a package that was a module in raypile 0.2: its other
+    public names are looked up, in order, in the modules they moved to."""
+
+    def __getattr__(name):
+        import importlib
+
+        for module in modules:
+            mod = importlib.import_module(module)
+            if not name.startswith("__") and hasattr(mod, name):
+                return getattr(mod, name)
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    return __getattr__

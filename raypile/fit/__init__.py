@@ -4,6 +4,7 @@
 ``FitResult``, ``ModelComparison``, ``FitWarning``).
 """
 
+from ..core.deprecation import forward_names
 from ..core.errors import FitWarning
 from .fitting import *  # noqa: F403
 from .fitting import __all__ as _fitting_all
@@ -18,13 +19,5 @@ __all__ = [
     "load_measurements",
 ]
 
-
-def __getattr__(name):
-    # the other public names raypile 0.2's module ``raypile.fit`` had
-    import importlib
-
-    for module in ("raypile.fit.fitting", "raypile.fit.measured"):
-        mod = importlib.import_module(module)
-        if not name.startswith("__") and hasattr(mod, name):
-            return getattr(mod, name)
-    raise AttributeError(f"module 'raypile.fit' has no attribute {name!r}")
+# the other public names raypile 0.2's module ``raypile.fit`` had
+__getattr__ = forward_names(__name__, ("raypile.fit.fitting", "raypile.fit.measured"))
