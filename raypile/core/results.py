@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-__all__ = ["Force"]
+__all__ = ["Force", "Force3D"]
 
 
 class Force(NamedTuple):
@@ -28,4 +28,26 @@ class Force(NamedTuple):
     """
 
     fx: float
+    fz: float
+
+
+class Force3D(NamedTuple):
+    """A force in three dimensions, per unit ``rho g`` times the heap's units cubed:
+    ``(fx, fy, fz)``.
+
+    ``fx``, ``fy`` are horizontal (positive towards +x, +y), ``fz`` vertical, positive
+    downwards (compression on the base, or pushing a support down), as :class:`Force`.
+    Returned by :meth:`Heap.base_force <raypile.Heap.base_force>` and
+    :meth:`Heap.support_force <raypile.Heap.support_force>`.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> f = rp.Force3D(fx=0.0, fy=0.0, fz=1.5)
+    >>> f.fz, tuple(f)
+    (1.5, (0.0, 0.0, 1.5))
+    """
+
+    fx: float
+    fy: float
     fz: float

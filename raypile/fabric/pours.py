@@ -1,0 +1,281 @@
+"""The fabric of a heap: the surface and the fabric vector ``n`` left by a sequence of
+pours and carvings.
+
+A pour from a source ``S`` (a point, or a path a stacker follows) up to height ``H``
+builds the surface ``h_S(x, y) = H - dist((x, y), S) tan phi``; the new material is
+where ``h_S`` exceeds the current surface, and its ``n`` points away from the nearest
+point of ``S``. The heap's surface is the maximum of its pours. A carving lowers the
+surface and keeps the fabric of what remains. Columns stay columns: the material at
+``(x, y)`` is ``0 <= z < h(x, y)``, and the grain at height ``z`` belongs to the last pour
+``k`` with ``h_(k-1)(x, y) <= z < h_k(x, y)`` (``h_k`` the surface after operation ``k``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from ..core.errors import InputTypeError, InvalidInputError
+from ..core.validation import polygon as check_polygon
+from ..core.validation import real_scalar
+from ..geometry.plan import Source, as_source
+
+__all__ = ["Pour", "Truncation", "Cut", "Excavation", "PourHistory"]
+
+
+@dataclass(frozen=True)
+class Pour:
+    """Grains poured from ``source`` up to ``height``, at slope ``tan_phi``."""
+
+    source: Source
+    height: float
+    tan_phi: float
+
+    def surface(self, x, y):
+        d, _, _ = self.source.distance(x, y)
+        return self.height - d * self.tan_phi
+
+    def apply(self, h, x, y):
+        return np.maximum(h, self.surface(x, y))
+
+    @property
+    def reach(self) -> float:
+        """How far the pour's foot lies from its source."""
+        return self.height / self.tan_phi
+
+    def bounds(self):
+        x0, y0, x1, y1 = self.source.bounds
+        r = self.reach
+        return x0 - r, y0 - r, x1 + r, y1 + r
+
+    def transformed(self, m, offset):
+        return Pour(self.source.transformed(m, offset), self.height, self.tan_phi)
+
+
+@dataclass(frozen=True)
+class Truncation:
+    """Everything above ``top`` removed (a flat top)."""
+
+    top: float
+
+    def apply(self, h, x, y):
+        return np.minimum(h, self.top)
+
+    def transformed(self, m, offset):
+        return self
+
+
+@dataclass(frozen=True)
+class Cut:
+    """Material beyond the vertical plane through ``point`` with horizontal normal ``normal``
+    (the side it points to) removed, leaving a face rising from the line at ``face_deg``."""
+
+    point: tuple
+    normal: tuple
+    face_deg: float
+
+    def apply(self, h, x, y):
+        d = (x - self.point[0]) * self.normal[0] + (y - self.point[1]) * self.normal[1]
+        if self.face_deg >= 90.0:
+            return np.where(d > 0.0, np.minimum(h, 0.0), h)
+        return np.minimum(h, np.maximum(-d, 0.0) * math.tan(math.radians(self.face_deg)))
+
+    def transformed(self, m, offset):
+        p = m @ np.asarray(self.point) + np.asarray(offset)
+        n = m @ np.asarray(self.normal)
+        return Cut(tuple(map(float, p)), tuple(map(float, n)), self.face_deg)
+
+
+@dataclass(frozen=True)
+class Excavation:
+    """Material inside a plan ``polygon`` removed down to the height ``floor``, with walls
+    rising outwards at ``wall_deg`` (90: vertical)."""
+
+    polygon: object
+    floor: float
+    wall_deg: float
+
+    def apply(self, h, x, y):
+        shape = np.shape(x)
+        xs, ys = np.ravel(x), np.ravel(y)
+        if self.wall_deg >= 90.0:
+            inside = shapely.contains_xy(self.polygon, xs, ys) | shapely.intersects_xy(
+                self.polygon.boundary, xs, ys
+            )
+            return np.where(inside.reshape(shape), np.minimum(h, self.floor), h)
+        d = shapely.distance(self.polygon, shapely.points(xs, ys)).reshape(shape)
+        return np.minimum(h, self.floor + d * math.tan(math.radians(self.wall_deg)))
+
+    def transformed(self, m, offset):
+        import shapely.affinity as aff
+
+        g = aff.affine_transform(
+            self.polygon, [m[0, 0], m[0, 1], m[1, 0], m[1, 1], offset[0], offset[1]]
+        )
+        return Excavation(g, self.floor, self.wall_deg)
+
+
+class PourHistory:
+    """A heap's construction: pours and carvings in order (immutable; methods return new
+    histories).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from raypile.fabric.pours import PourHistory
+    >>> hist = PourHistory().pour((0, 0), 1.0, tan_phi=np.tan(np.radians(30)))
+    >>> hist = hist.pour((1.0, 0.0), 0.9, tan_phi=np.tan(np.radians(30)))
+    >>> [round(float(v), 6) for v in hist.surface(np.array([0.0, 1.0]), np.zeros(2))]
+    [1.0, 0.9]
+    >>> hist.owner(np.array([0.0, 1.0]), np.zeros(2), np.array([0.5, 0.5])).tolist()
+    [0, 1]
+    """
+
+    def __init__(self, ops=()):
+        self.ops = tuple(ops)
+
+    def __repr__(self):
+        return f"PourHistory({len(self.pours)} pours, {len(self.ops) - len(self.pours)} carvings)"
+
+    @property
+    def pours(self) -> list[Pour]:
+        return [op for op in self.ops if isinstance(op, Pour)]
+
+    def _then(self, op) -> PourHistory:
+        return PourHistory(self.ops + (op,))
+
+    def pour(self, source, height, *, tan_phi) -> PourHistory:
+        source = as_source(source)
+        height = real_scalar(height, "height")
+        if not height > 0:
+            raise InvalidInputError(f"a pour's height must be positive, got {height!r}.")
+        return self._then(Pour(source, float(height), float(tan_phi)))
+
+    def truncate(self, top) -> PourHistory:
+        top = real_scalar(top, "top")
+        if not top > 0:
+            raise InvalidInputError(
+                f"top = {top!r}: truncating at or below the base would remove the whole heap."
+            )
+        return self._then(Truncation(float(top)))
+
+    def cut(self, point, normal, face_deg=90.0) -> PourHistory:
+        p = _pair(point, "point")
+        n = _pair(normal, "normal")
+        ln = math.hypot(*n)
+        if not ln > 0:
+            raise InvalidInputError("the cut's normal must be a non-zero horizontal vector.")
+        face = real_scalar(face_deg, "face_deg")
+        if not 0.0 < face <= 90.0:
+            raise InvalidInputError(
+                f"face_deg = {face!r} must lie in (0, 90] (90: a vertical face)."
+            )
+        return self._then(Cut(p, (n[0] / ln, n[1] / ln), float(face)))
+
+    def excavate(self, polygon, floor, wall_deg=90.0) -> PourHistory:
+        if not isinstance(polygon, shapely.Geometry):
+            try:
+                polygon = shapely.Polygon(polygon)
+            except (TypeError, ValueError, shapely.errors.ShapelyError):
+                raise InputTypeError(
+                    "the excavation's plan is a shapely Polygon or a list of (x, y) vertices, "
+                    f"got {type(polygon).__name__}."
+                ) from None
+        polygon = check_polygon(polygon, "the excavation's plan polygon")
+        floor = real_scalar(floor, "floor")
+        if floor < 0:
+            raise InvalidInputError(f"the excavation's floor ({floor!r}) lies below the base.")
+        wall = real_scalar(wall_deg, "wall_deg")
+        if not 0.0 < wall <= 90.0:
+            raise InvalidInputError(f"wall_deg = {wall!r} must lie in (0, 90] (90: vertical).")
+        return self._then(Excavation(polygon, float(floor), float(wall)))
+
+    def transformed(self, matrix, offset=(0.0, 0.0)) -> PourHistory:
+        """The history mapped in plan by ``p -> matrix @ p + offset``."""
+        m = np.asarray(matrix, float)
+        o = np.asarray(offset, float)
+        return PourHistory(op.transformed(m, o) for op in self.ops)
+
+    # ---- fields -------------------------------------------------------------------------
+    def surfaces(self, x, y):
+        """The surface after each operation, a list of arrays (``max(h, 0)``)."""
+        h = np.zeros(np.broadcast_shapes(np.shape(x), np.shape(y)))
+        out = []
+        for op in self.ops:
+            h = np.maximum(op.apply(h, x, y), 0.0)
+            out.append(h)
+        return out
+
+    def surface(self, x, y):
+        """The heap's surface ``h(x, y)`` (0 off the footprint)."""
+        s = self.surfaces(x, y)
+        return s[-1] if s else np.zeros(np.broadcast_shapes(np.shape(x), np.shape(y)))
+
+    def owner(self, x, y, z, surfaces=None):
+        """Index (into :attr:`pours`) of the pour that laid the grain at ``(x, y, z)``;
+        ``-1`` outside the material."""
+        if surfaces is None:
+            surfaces = self.surfaces(x, y)
+        z = np.asarray(z, float)
+        out = np.full(np.broadcast_shapes(np.shape(surfaces[0]), z.shape), -1, dtype=np.int32)
+        prev = np.zeros_like(surfaces[0])
+        k = -1
+        for op, h in zip(self.ops, surfaces):
+            if isinstance(op, Pour):
+                k += 1
+                out = np.where((prev <= z) & (z < h), k, out)
+            prev = h
+        return np.where((z >= 0) & (z < surfaces[-1]), out, -1)
+
+    def fill_owner(self, x, y, surfaces=None):
+        """The pour of each column's top grain; off the footprint the pour whose surface
+        comes highest there (the medium the march gives cells without material)."""
+        if surfaces is None:
+            surfaces = self.surfaces(x, y)
+        top = self.owner(x, y, np.maximum(surfaces[-1] * (1 - 1e-12) - 1e-300, 0.0), surfaces)
+        reach = np.stack([p.surface(x, y) for p in self.pours])
+        return np.where(top >= 0, top, np.argmax(reach, axis=0)).astype(np.int32)
+
+    def directions(self, x, y):
+        """The fabric vector of each pour at ``(x, y)``: array ``(pours, 2) + shape``."""
+        out = []
+        for p in self.pours:
+            _, nx, ny = p.source.distance(x, y)
+            out.append(np.stack([nx, ny]))
+        return np.stack(out)
+
+    def bounds(self):
+        """``(xmin, ymin, xmax, ymax)`` enclosing every pour's footprint."""
+        b = np.array([p.bounds() for p in self.pours])
+        return (
+            float(b[:, 0].min()),
+            float(b[:, 1].min()),
+            float(b[:, 2].max()),
+            float(b[:, 3].max()),
+        )
+
+    @property
+    def top(self) -> float:
+        """An upper bound of the surface: the highest pour, or the truncation below it."""
+        h = 0.0
+        for op in self.ops:
+            if isinstance(op, Pour):
+                h = max(h, op.height)
+            elif isinstance(op, Truncation):
+                h = min(h, op.top)
+        return h
+
+
+def _pair(value, name):
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputTypeError(
+            f"{name} must be a pair of numbers (x, y), got {value!r:.40}."
+        ) from None
+    if v.shape != (2,) or not np.all(np.isfinite(v)):
+        raise InvalidInputError(f"{name} must be a finite pair (x, y), got {value!r:.40}.")
+    return float(v[0]), float(v[1])

@@ -1,0 +1,509 @@
+"""Depth march of the 3D stress equations of a heap, without light rays.
+
+Unknowns ``u = (s, tau_x, tau_y) = (szz, sxz, syz)`` on a plan grid of square cells,
+marched down in depth ``zeta`` from the top of the heap to its base::
+
+    d_zeta s + d_x tau_x + d_y tau_y = rho g chi        (chi = 1 in the material)
+    d_zeta tau_a + d_b sigma_ab = 0,   sigma_h = Medium3D closure with the cell's n
+
+Fields are extended by zero above the free surface: with the weight added only where there
+is material, conservation alone makes the surface traction free (the jump conditions of
+the conservation laws across ``zeta = H - h(x, y)`` are ``sigma . N = 0``).
+
+The scheme is LeVeque's wave-propagation method in f-wave form for variable
+coefficients, dimensionally split (x then y, y then x on alternate steps): at each cell
+face the flux jump ``F(u_R; n_R) - F(u_L; n_L)`` is split into the left cell's leftward
+wave, the right cell's rightward wave and the middle wave of the side it travels to, so
+that at a jump of ``n`` (a ridge line, an interface between pours) the scheme solves the
+interface problem of the two media; second-order corrections with the MC limiter make it
+second order where the field is smooth and limit it near ridge lines and apexes. The
+scheme is conservative: the base and the supports carry the discrete weight (the weight
+added, cell by cell, with the surface sub-sampled in each cell) to rounding.
+
+The clawpack layout is followed: the Riemann solver (:class:`FaceWaves`) is separate from
+the stepper (:func:`march_heap`), with the coefficients in per-cell arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core.errors import InadmissibleShapeError, InvalidInputError, SupportedRangeError
+from ..core.results import Force3D
+from ..core.validation import integer, real_scalar
+
+__all__ = ["HeapGrid", "HeapDomain", "HeapMarchResult", "march_heap", "FaceWaves"]
+
+#: the march refuses to take more cell updates than this (about a minute on one core)
+MAX_CELL_STEPS = 1.5e9
+#: cells around the material swept at each level (the stencil reaches two per step)
+MARGIN = 4
+#: stress found in the two outermost rows of cells (relative to the largest) that refuses:
+#: the grid's padding was too small to hold what the heap spreads
+EDGE_TOL = 1e-9
+
+
+def limiter(theta):
+    """The monotonised-centred limiter."""
+    return np.maximum(0.0, np.minimum(np.minimum(2.0 * theta, 0.5 * (1.0 + theta)), 2.0))
+
+
+@dataclass(frozen=True)
+class HeapGrid:
+    """A plan grid of square cells: ``x`` and ``y`` cell faces (``len = cells + 1``)."""
+
+    xe: np.ndarray
+    ye: np.ndarray
+
+    @property
+    def dx(self) -> float:
+        return float(self.xe[1] - self.xe[0])
+
+    @property
+    def x(self):
+        return 0.5 * (self.xe[1:] + self.xe[:-1])
+
+    @property
+    def y(self):
+        return 0.5 * (self.ye[1:] + self.ye[:-1])
+
+    @property
+    def shape(self):
+        return self.ye.size - 1, self.xe.size - 1
+
+    @classmethod
+    def around(cls, bounds, cells, align=None, pad_cells=6):
+        """A grid over ``bounds = (xmin, ymin, xmax, ymax)`` with ``cells`` cells across
+        its shorter side, padded by ``pad_cells`` cells and 2%, with ``align`` (a point)
+        on a cell corner."""
+        x0, y0, x1, y1 = bounds
+        w, h = x1 - x0, y1 - y0
+        dx = min(w, h) / cells
+        pad = 0.02 * max(w, h) + pad_cells * dx
+        lo = np.array([x0 - pad, y0 - pad])
+        hi = np.array([x1 + pad, y1 + pad])
+        if align is not None:
+            a = np.asarray(align, float)
+            lo = a + np.floor((lo - a) / dx) * dx
+        n = np.ceil((hi - lo) / dx).astype(int)
+        return cls(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
+
+    def coarsened(self) -> HeapGrid:
+        """The grid with cells twice as wide (same corner)."""
+        return HeapGrid(self.xe[::2], self.ye[::2])
+
+
+class HeapDomain:
+    """What the march needs of a heap, level by level: the weight added in each cell, the
+    pour whose fabric each cell holds, the cells inside each support.
+
+    Parameters
+    ----------
+    history : PourHistory
+    medium : Medium3D
+    grid : HeapGrid
+    supports : sequence of (xmin, ymin, zmin, xmax, ymax, zmax)
+    subsamples : int
+        Sub-columns per cell side over which the surface is sampled (midpoint rule) for
+        the weight.
+    """
+
+    def __init__(self, history, medium, grid, supports=(), subsamples=4):
+        self.history, self.medium, self.grid = history, medium, grid
+        self.supports = tuple(tuple(map(float, b)) for b in supports)
+        ny, nx = grid.shape
+        dx = grid.dx
+        X, Y = np.meshgrid(grid.x, grid.y)
+        self.X, self.Y = X, Y
+        self.surfaces = history.surfaces(X, Y)
+        self.surface = self.surfaces[-1]
+        self.npours = len(history.pours)
+        self.fill = history.fill_owner(X, Y, self.surfaces)
+        self.n = history.directions(X, Y)  # (pours, 2, ny, nx)
+        # the surface at s x s sub-columns of every cell
+        s = int(subsamples)
+        off = (np.arange(s) + 0.5) / s - 0.5
+        XS = X[:, :, None, None] + dx * off[None, None, None, :]
+        YS = Y[:, :, None, None] + dx * off[None, None, :, None]
+        XS, YS = np.broadcast_arrays(XS, YS)
+        hs = history.surface(XS, YS).reshape(ny, nx, s * s)
+        self.hsub = hs
+        self.hmax = hs.max(axis=2)
+        # fraction of each cell's sub-columns inside each support's plan box
+        self.box_frac = []
+        self.box_cells = []
+        for b in self.supports:
+            insub = (XS >= b[0]) & (XS <= b[3]) & (YS >= b[1]) & (YS <= b[4])
+            self.box_frac.append(insub.reshape(ny, nx, s * s))
+            self.box_cells.append((X >= b[0]) & (X <= b[3]) & (Y >= b[1]) & (Y <= b[4]))
+        self.top = max(float(self.hmax.max()), 0.0)
+
+    def material_below(self, z):
+        """Material per unit plan area of each cell between the base and height ``z``."""
+        v = np.minimum(self.hsub, z)
+        for b, frac in zip(self.supports, self.box_frac):
+            lo, hi = b[2], b[5]
+            inside = np.clip(np.minimum(self.hsub, min(z, hi)) - lo, 0.0, None)
+            v = v - np.where(frac, inside, 0.0)
+        return v.mean(axis=2)
+
+    def weight_per_area(self):
+        """Material per unit plan area of each cell (the column integral)."""
+        return self.material_below(self.top + 1.0)
+
+    def owner(self, z):
+        """The pour whose fabric each cell holds at height ``z`` (the column's top pour
+        where there is no material)."""
+        if self.npours == 1:
+            return np.zeros(self.grid.shape, dtype=np.int32)
+        own = self.history.owner(self.X, self.Y, z, self.surfaces)
+        return np.where(own >= 0, own, self.fill).astype(np.int32)
+
+    def absorbing(self, z):
+        """For each support, the cells inside it at height ``z``."""
+        return [
+            cells & (b[2] <= z) & (z <= b[5]) for b, cells in zip(self.supports, self.box_cells)
+        ]
+
+
+class FaceWaves:
+    """The Riemann solver of one direction: per cell the flux matrix and its
+    characteristic speeds and directions (for the cell's pour), per face the split of a
+    flux jump into waves.
+
+    At a face, the left cell's leftward wave, the right cell's rightward wave and a middle
+    wave form the basis ``M`` in which the flux jump is ``M beta`` (LeVeque's f-waves for
+    variable coefficients). The middle wave is the mean of the two cells' (its speed the
+    mean of theirs), so that a face between mirror-image media (a ridge line, the axis
+    of a cone) is treated symmetrically. Everything that does not depend on the state is
+    computed once per pour configuration: the inverse of ``M``, the part of each wave
+    that goes left, the second-order coefficients, and the geometric factor of the
+    limiter's ratio of a wave to its upwind neighbour (LeVeque's ``theta = Z_up . Z /
+    Z . Z``).
+    """
+
+    def __init__(self, medium, n, axis):
+        self.axis = axis  # 2: x (the last axis of (3, ny, nx)), 1: y
+        Ax, Ay = medium.jacobians(n[:, 0], n[:, 1])  # (pours, ny, nx, 3, 3)
+        A = Ax if axis == 2 else Ay
+        lam, R = np.linalg.eig(A)
+        lam, R = lam.real, R.real
+        order = np.argsort(lam, axis=-1)
+        lam = np.take_along_axis(lam, order, -1)
+        R = np.take_along_axis(R, order[..., None, :], -1)
+        self.A_p = np.ascontiguousarray(np.moveaxis(A, (-2, -1), (1, 2)))  # (P, 3, 3, ny, nx)
+        self.lam_p = np.ascontiguousarray(np.moveaxis(lam, -1, 1))  # (P, wave, ny, nx)
+        self.R_p = np.ascontiguousarray(np.moveaxis(R, (-2, -1), (1, 2)))  # (P, comp, wave, ..)
+        self.max_speed = float(np.max(np.abs(lam)))
+        self.owner = None
+        self.ratio = None
+
+    def _sl(self, a, lo, hi):
+        # the direction is the last axis (x) or the one before it (y) of any array
+        idx = [slice(None)] * a.ndim
+        idx[a.ndim - 1 if self.axis == 2 else a.ndim - 2] = slice(lo, hi)
+        return a[tuple(idx)]
+
+    def set_owner(self, owner, ratio):
+        """Gather the cells' coefficients for the pours in ``owner`` ((ny, nx) ints) and
+        rebuild the faces (for depth steps of ``ratio = dzeta / dx``)."""
+        if self.owner is not None and ratio == self.ratio and np.array_equal(owner, self.owner):
+            return
+        if self.A_p.shape[0] == 1:
+            self.A, lam, R = self.A_p[0], self.lam_p[0], self.R_p[0]
+        else:
+            jj, ii = np.indices(owner.shape)
+            self.A = np.moveaxis(self.A_p[owner, :, :, jj, ii], (0, 1), (-2, -1))
+            lam = np.moveaxis(self.lam_p[owner, :, jj, ii], -1, 0)
+            R = np.moveaxis(self.R_p[owner, :, :, jj, ii], (-2, -1), (0, 1))
+        self.owner, self.ratio = owner.copy(), ratio
+        lamL, lamR = self._sl(lam, None, -1), self._sl(lam, 1, None)
+        RL, RR = self._sl(R, None, -1), self._sl(R, 1, None)
+        # the middle wave: the mean of the two cells' (their vectors aligned)
+        sgn = np.where(np.sum(RL[:, 1] * RR[:, 1], axis=0) < 0.0, -1.0, 1.0)
+        mid = 0.5 * (RL[:, 1] + sgn * RR[:, 1])
+        mid /= np.sqrt(np.sum(mid * mid, axis=0))
+        mean = 0.5 * (lamL[1] + lamR[1])
+        # a standing wave where the two cells' middle speeds cancel (up to rounding): the
+        # face between mirror-image cells stays a mirror
+        mean = np.where(np.abs(mean) <= 1e-12 * self.max_speed, 0.0, mean)
+        s = np.stack([lamL[0], mean, lamR[2]])
+        M = np.stack([RL[:, 0], mid, RR[:, 2]], axis=1)  # M[comp, wave, ...]
+        Mf = np.moveaxis(M, (0, 1), (-2, -1))
+        det = np.linalg.det(Mf)
+        scale = np.prod(np.sqrt(np.sum(M * M, axis=0)), axis=0)
+        if not np.all(np.abs(det) > 1e-8 * scale):
+            raise InvalidInputError(
+                "the characteristic directions of two neighbouring cells are nearly parallel: "
+                "the medium is too close to losing hyperbolicity for the march."
+            )
+        self.Minv = np.ascontiguousarray(np.moveaxis(np.linalg.inv(Mf), (-2, -1), (0, 1)))
+        # the part of each wave that goes to the face's left cell (half of a standing one)
+        wl = np.where(s < 0.0, 1.0, np.where(s > 0.0, 0.0, 0.5))
+        self.LM = np.ascontiguousarray(M * wl[None])
+        self.C = np.ascontiguousarray(M * (0.5 * np.sign(s) * (1.0 - ratio * np.abs(s)))[None])
+        # limiter: theta_p = G_p beta_p(upwind face) / beta_p, G_p = M_up . M / M . M
+        MM = np.sum(M * M, axis=0)
+        up = np.zeros_like(M)
+        self._sl(up, 1, None)[...] = self._sl(M, None, -1)  # the face to the left
+        down = np.zeros_like(M)
+        self._sl(down, None, -1)[...] = self._sl(M, 1, None)
+        self.rightward = s > 0.0
+        Mup = np.where(self.rightward[None], up, down)
+        self.G = np.sum(Mup * M, axis=0) / MM
+        if np.any(np.abs(ratio * s) > 1.0 + 1e-12):
+            raise InvalidInputError("the depth step exceeds the Courant limit of a face.")
+
+    def flux(self, u, box):
+        A = self.A[(slice(None), slice(None)) + box]
+        return [A[a, 0] * u[0] + A[a, 1] * u[1] + A[a, 2] * u[2] for a in range(3)]
+
+    def sweep(self, u, ratio, box):
+        """One split step ``d_zeta u + d_axis F = 0`` of ``ratio = dzeta / dx`` (in place) on
+        the cells ``box`` (a pair of slices); the box's sides are closed (no flux), so the
+        box conserves what it holds."""
+        ub = u[(slice(None),) + box]
+        F = self.flux(ub, box)
+        dF = [self._sl(f, 1, None) - self._sl(f, None, -1) for f in F]
+        j, i = box
+        fbox = (
+            (j, slice(i.start, i.stop - 1)) if self.axis == 2 else (slice(j.start, j.stop - 1), i)
+        )
+        Mi = self.Minv[(slice(None), slice(None)) + fbox]
+        LM = self.LM[(slice(None), slice(None)) + fbox]
+        C = self.C[(slice(None), slice(None)) + fbox]
+        G = self.G[(slice(None),) + fbox]
+        rightward = self.rightward[(slice(None),) + fbox]
+        beta = [Mi[p, 0] * dF[0] + Mi[p, 1] * dF[1] + Mi[p, 2] * dF[2] for p in range(3)]
+        phib = []
+        for p in range(3):
+            b = beta[p]
+            up = np.zeros_like(b)
+            self._sl(up, 1, None)[...] = self._sl(b, None, -1)
+            down = np.zeros_like(b)
+            self._sl(down, None, -1)[...] = self._sl(b, 1, None)
+            upw = np.where(rightward[p], up, down)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                th = np.where(b != 0.0, G[p] * upw / np.where(b != 0.0, b, 1.0), 0.0)
+            phib.append(limiter(th) * b)
+        for a in range(3):
+            left = LM[a, 0] * beta[0] + LM[a, 1] * beta[1] + LM[a, 2] * beta[2]
+            corr = C[a, 0] * phib[0] + C[a, 1] * phib[1] + C[a, 2] * phib[2]
+            right = dF[a] - left
+            self._sl(ub[a], None, -1)[...] -= ratio * (left + corr)
+            self._sl(ub[a], 1, None)[...] -= ratio * (right - corr)
+
+
+@dataclass(frozen=True)
+class HeapMarchResult:
+    """Cell averages of a heap's march on its base.
+
+    Attributes
+    ----------
+    grid : HeapGrid
+    szz, sxz, syz : ndarray, shape (ny, nx)
+        Base stresses per cell (``rho g`` times length).
+    weight : float
+        The discrete weight: ``rho g`` times the material the march added (what the base
+        and the supports carry, to rounding).
+    support_forces : tuple of Force3D
+        What each support absorbed: the stress that flowed into its cells.
+    nz : int
+        Depth steps.
+    leaked : float
+        Fraction of the vertical stress (summed over all levels) found in cells with no
+        material at their level: numerical diffusion beside the free surface (a fraction
+        of about a cell over the heap's width), or a face that cannot stand.
+    probes : ndarray or None
+        ``(3, k)``: ``(szz, sxz, syz)`` at the probe points, if asked for.
+    """
+
+    grid: HeapGrid
+    szz: np.ndarray
+    sxz: np.ndarray
+    syz: np.ndarray
+    weight: float
+    support_forces: tuple = ()
+    nz: int = 0
+    leaked: float = 0.0
+    probes: np.ndarray | None = None
+    leak_at: tuple | None = field(default=None, repr=False)
+
+    def base_force(self) -> Force3D:
+        """``(fx, fy, fz)`` on the base: the sums of the base stresses times the cell area."""
+        a = self.grid.dx**2
+        return Force3D(
+            float(np.sum(self.sxz) * a), float(np.sum(self.syz) * a), float(np.sum(self.szz) * a)
+        )
+
+    def interpolate(self, X, Y):
+        """Base ``(szz, sxz, syz)`` at points ``(X, Y)``, bilinear between cell centres."""
+        return bilinear(self.grid, np.stack([self.szz, self.sxz, self.syz]), X, Y)
+
+
+def bilinear(grid, fields, X, Y):
+    """Bilinear interpolation of ``fields`` (``(k, ny, nx)`` cell averages) at ``(X, Y)``
+    (zero beyond the outermost centres)."""
+    xc, yc = grid.x, grid.y
+    pad = np.pad(fields, ((0, 0), (1, 1), (1, 1)))
+    xs = np.concatenate([[xc[0] - grid.dx], xc, [xc[-1] + grid.dx]])
+    ys = np.concatenate([[yc[0] - grid.dx], yc, [yc[-1] + grid.dx]])
+    i = np.clip(np.searchsorted(xs, X, side="right") - 1, 0, xs.size - 2)
+    j = np.clip(np.searchsorted(ys, Y, side="right") - 1, 0, ys.size - 2)
+    tx = np.clip((X - xs[i]) / grid.dx, 0.0, 1.0)
+    ty = np.clip((Y - ys[j]) / grid.dx, 0.0, 1.0)
+    return (1 - ty) * ((1 - tx) * pad[:, j, i] + tx * pad[:, j, i + 1]) + ty * (
+        (1 - tx) * pad[:, j + 1, i] + tx * pad[:, j + 1, i + 1]
+    )
+
+
+def march_heap(
+    domain: HeapDomain,
+    *,
+    rho_g: float = 1.0,
+    cfl: float = 0.9,
+    load=None,
+    probes=None,
+    progress=None,
+) -> HeapMarchResult:
+    """March a heap's stresses from its top to its base.
+
+    Parameters
+    ----------
+    domain : HeapDomain
+    rho_g : float
+        Unit weight of the grains.
+    cfl : float
+        Courant number of each split step, in ``(0, 1]``.
+    load : ndarray, optional
+        ``(ny, nx)`` pressure on the top surface ``z = domain.top`` (a flat-topped layer):
+        the march starts from ``s = load``.
+    probes : tuple of arrays ``(x, y, z)``, optional
+        Points at which to record ``(szz, sxz, syz)`` on the way down (linear in depth
+        between levels, bilinear in plan).
+    progress : callable, optional
+        Called as ``progress(step, steps)`` after each depth step.
+
+    Returns
+    -------
+    HeapMarchResult
+    """
+    cfl = real_scalar(cfl, "cfl")
+    if not 0.0 < cfl <= 1.0:
+        raise InvalidInputError(f"cfl = {cfl:g} must lie in (0, 1] (0.9 is the default).")
+    grid = domain.grid
+    ny, nx = grid.shape
+    dx = grid.dx
+    waves = [FaceWaves(domain.medium, domain.n, 2), FaceWaves(domain.medium, domain.n, 1)]
+    vmax = max(w.max_speed for w in waves)
+    top = domain.top
+    if top <= 0.0:
+        raise InvalidInputError("the heap holds no material on this grid.")
+    nz = max(2, int(math.ceil(top / (cfl * dx / vmax))))
+    if nz * nx * ny > MAX_CELL_STEPS:
+        raise SupportedRangeError(
+            f"the march would take {nz} depth steps of {nx} x {ny} cells ({nz * nx * ny:.2g} "
+            f"cell updates, more than {MAX_CELL_STEPS:.0e}). March on fewer cells."
+        )
+    dz = top / nz
+    ratio = dz / dx
+    u = np.zeros((3, ny, nx))
+    if load is not None:
+        u[0] = np.asarray(load, float)
+    below = domain.material_below(top)  # material below the current level
+    rowtop = domain.hmax.max(axis=1)
+    coltop = domain.hmax.max(axis=0)
+    for b in domain.supports:  # the supports' cells belong to the box too
+        rows = (domain.grid.y >= b[1]) & (domain.grid.y <= b[4])
+        cols = (domain.grid.x >= b[0]) & (domain.grid.x <= b[3])
+        rowtop = np.where(rows, np.maximum(rowtop, b[5]), rowtop)
+        coltop = np.where(cols, np.maximum(coltop, b[5]), coltop)
+    if load is not None:
+        rowtop[:] = coltop[:] = np.inf
+    j0 = i0 = None
+    absorbed = np.zeros((len(domain.supports), 3))
+    total = lost = 0.0
+    leak_at = None
+    if probes is not None:
+        px, py, pz = (np.asarray(a, float).ravel() for a in probes)
+        pzeta = top - pz
+        out = np.zeros((3, px.size))
+        prev = u.copy()
+    for n in range(nz):
+        z_hi = top - n * dz
+        z_lo = top - (n + 1) * dz if n + 1 < nz else 0.0
+        now = domain.material_below(z_lo)
+        src = rho_g * (below - now)
+        below = now
+        # the cells that hold material (or a support) at this level, and a margin: the
+        # region only grows with depth (columns), and outside it everything is zero
+        rows = np.flatnonzero(rowtop > z_lo)
+        cols = np.flatnonzero(coltop > z_lo)
+        if rows.size:
+            a0, a1 = max(rows[0] - MARGIN, 0), min(rows[-1] + MARGIN + 1, ny)
+            b0, b1 = max(cols[0] - MARGIN, 0), min(cols[-1] + MARGIN + 1, nx)
+            if j0 is None:
+                j0, j1, i0, i1 = a0, a1, b0, b1
+            j0, j1, i0, i1 = min(j0, a0), max(j1, a1), min(i0, b0), max(i1, b1)
+        box = (slice(j0, j1), slice(i0, i1))
+        u[0] += 0.5 * src
+        own = domain.owner(0.5 * (z_lo + z_hi))
+        order = waves if n % 2 == 0 else waves[::-1]
+        for w in order:
+            w.set_owner(own, ratio)
+            w.sweep(u, ratio, box)
+        u[0] += 0.5 * src
+        for i, hit in enumerate(domain.absorbing(0.5 * (z_lo + z_hi))):
+            if hit.any():
+                absorbed[i] += (u[1][hit].sum(), u[2][hit].sum(), u[0][hit].sum())
+                u[:, hit] = 0.0
+        void = src <= 0.0
+        for hit in domain.absorbing(0.5 * (z_lo + z_hi)):
+            void &= ~hit
+        a = np.abs(u[0])
+        out_s = np.where(void, a, 0.0)
+        total += a.sum()
+        lost += out_s.sum()
+        if leak_at is None and out_s.max() > 0.05 * a.max() and (~void).sum() > 64:
+            k = np.unravel_index(np.argmax(out_s), out_s.shape)
+            leak_at = (float(grid.x[k[1]]), float(grid.y[k[0]]), float(z_lo))
+        if probes is not None:
+            z0, z1 = n * dz, (n + 1) * dz
+            sel = np.flatnonzero((pzeta >= z0) & (pzeta <= z1))
+            if sel.size:
+                t = (pzeta[sel] - z0) / dz
+                a0 = bilinear(grid, prev, px[sel], py[sel])
+                a1 = bilinear(grid, u, px[sel], py[sel])
+                out[:, sel] = (1 - t) * a0 + t * a1
+            prev = u.copy()
+        if progress is not None:
+            progress(n + 1, nz)
+    edge = max(
+        np.abs(u[:, :2]).max(),
+        np.abs(u[:, -2:]).max(),
+        np.abs(u[:, :, :2]).max(),
+        np.abs(u[:, :, -2:]).max(),
+    )
+    if edge > EDGE_TOL * max(np.abs(u).max(), 1e-300):
+        raise SupportedRangeError(
+            "stress reached the edge of the march's grid: the padding is too small for "
+            "this heap (a face that cannot stand sends stress out of the material). "
+            "Make the faces gentler, or give the heap more room."
+        )
+    weight = rho_g * float(np.sum(domain.weight_per_area())) * dx * dx
+    forces = tuple(Force3D(*(float(v) * dx * dx for v in f)) for f in absorbed)
+    return HeapMarchResult(
+        grid,
+        u[0].copy(),
+        u[1].copy(),
+        u[2].copy(),
+        weight,
+        forces,
+        nz,
+        float(lost / total) if total > 0 else 0.0,
+        out if probes is not None else None,
+        leak_at,
+    )
