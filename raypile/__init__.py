@@ -16,10 +16,12 @@ from ._legacy import warn_moved as _legacy_warn_moved
 from .analysis.loads import AreaLoad, LoadResponse, PointLoad, SurfaceLoad
 from .analysis.stability import Stability, stability
 from .bodies.cone import Cone, ConeStability
+from .bodies.heap import Heap
 from .bodies.pile import Pile
 from .constitutive.closure import BCC, FPA, IFE, OSL, Closure
 from .constitutive.material import Material
 from .constitutive.medium import Interface, Medium
+from .constitutive.medium3d import Medium3D
 from .constitutive.secondary import D1, D2, D3, Secondary
 from .core.errors import (
     AccuracyWarning,
@@ -43,13 +45,14 @@ from .core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from .core.results import Force
-from .core.stress import ConeStress, Stress, StressField, psi, upsilon
+from .core.results import Force, Force3D
+from .core.stress import ConeStress, HeapStress, Stress, StressField, psi, upsilon
 from .fabric.history import History, NonlinearHistory
 from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
 from .fit.measured import Quantity, Reference, load_measurements, reference_data
 from .geometry import shapes  # noqa: F401  (rp.shapes)
-from .geometry.supports import Support, Traction
+from .geometry.plan import Source, arc
+from .geometry.supports import Support, Support3D, Traction
 from .march.axisym import AxisymMarch, ConeMarchResult, march_axisym, march_cone
 from .march.plane import MarchResult, march
 from .rays.green import Rays
@@ -158,4 +161,11 @@ __all__ = [
     "WeightBalanceError",
     "Force",
     "Solver",
+    "Heap",
+    "Medium3D",
+    "Support3D",
+    "Force3D",
+    "HeapStress",
+    "Source",
+    "arc",
 ]

@@ -18,7 +18,7 @@ from .deprecation import renamed
 from .errors import InputTypeError, InvalidInputError
 from .validation import angle_deg
 
-__all__ = ["StressField", "Stress", "ConeStress", "upsilon", "psi", "mohr"]
+__all__ = ["StressField", "Stress", "ConeStress", "HeapStress", "upsilon", "psi", "mohr"]
 
 
 def _components(szz, sxz, sxx):
@@ -283,3 +283,72 @@ class ConeStress(StressField):
         with np.errstate(invalid="ignore"):
             ang = 0.5 * np.degrees(np.arctan2(2.0 * self.srz, self.szz - self.srr))
         return np.where(ang <= -90.0, ang + 180.0, ang)
+
+
+@dataclass(frozen=True)
+class HeapStress(StressField):
+    """Stress components inside a 3D heap at a set of points (the query's shape).
+
+    Attributes
+    ----------
+    szz, sxz, syz : ndarray
+        Vertical normal stress and the two vertical shears (``z`` down, compression
+        positive; ``sxz > 0`` where the shear pushes material below towards +x, as in a
+        plane pile's right flank), in units of ``rho_g`` times length. NaN outside the
+        material.
+    sxx, syy, sxy : ndarray
+        Horizontal stresses from the heap's 3D closure with the fabric at each point.
+    method : str
+        ``"march"`` (the 3D depth march).
+    error : ndarray or None
+        The estimated error of ``szz``: twice the difference from the march on cells twice
+        as wide.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> heap = rp.Heap.cone(rp.FPA(rp.Material(30)), height=1.0, cells=64)
+    >>> st = heap.base_stress([0.0, 0.5], [0.0, 0.0])
+    >>> st.shear is st.sxz, st.szz.shape, st.method
+    (True, (2,), 'march')
+    >>> bool(abs(st.szz[1] - 0.5621) < 0.01)  # the cone's RSF value there: 0.562093
+    True
+    """
+
+    szz: np.ndarray
+    sxz: np.ndarray
+    syz: np.ndarray
+    sxx: np.ndarray
+    syy: np.ndarray
+    sxy: np.ndarray
+    method: str = "march"
+    error: np.ndarray | None = None
+
+    def tensor(self):
+        """The full stress tensor, shape ``query + (3, 3)`` in ``(x, y, z)`` order."""
+        rows = [
+            [self.sxx, self.sxy, self.sxz],
+            [self.sxy, self.syy, self.syz],
+            [self.sxz, self.syz, self.szz],
+        ]
+        return np.stack([np.stack(r, -1) for r in rows], -2)
+
+    def principal(self):
+        """The principal stresses, ascending, shape ``query + (3,)`` (NaN outside)."""
+        T = self.tensor()
+        bad = ~np.all(np.isfinite(T), axis=(-2, -1))
+        out = np.linalg.eigvalsh(np.where(bad[..., None, None], 0.0, T))
+        return np.where(bad[..., None], np.nan, out)
+
+    def upsilon(self, phi_deg):
+        """Coulomb yield function of the largest and smallest principal stresses,
+        ``(s1 - s3) / ((s1 + s3) sin phi)``: 1 at incipient failure, ``inf`` in tension, NaN
+        outside the material or where the stress vanishes."""
+        phi = angle_deg(phi_deg, "phi_deg", 0.0, 90.0)
+        ev = self.principal()
+        lo, hi = ev[..., 0], ev[..., 2]
+        P, R = 0.5 * (hi + lo), 0.5 * (hi - lo)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = R / (P * math.sin(math.radians(phi)))
+        out = np.where(P > 0, out, np.inf)
+        return np.where(((P == 0) & (R == 0)) | np.isnan(P), np.nan, out)

@@ -23,7 +23,7 @@ from ..core.validation import polygon as check_polygon
 from ..core.validation import real_scalar
 from ..geometry.plan import Source, as_source
 
-__all__ = ["Pour", "Truncation", "Cut", "Excavation", "PourHistory"]
+__all__ = ["Pour", "Layer", "Truncation", "Cut", "Excavation", "PourHistory"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,43 @@ class Pour:
 
     def transformed(self, m, offset):
         return Pour(self.source.transformed(m, offset), self.height, self.tan_phi)
+
+    def direction_field(self, x, y):
+        _, nx, ny = self.source.distance(x, y)
+        return np.stack([nx, ny])
+
+
+@dataclass(frozen=True)
+class Layer:
+    """A flat layer of ``thickness`` over the plan rectangle ``extent = (xmin, xmax, ymin,
+    ymax)`` (vertical sides), its fabric ``n`` one horizontal ``direction`` (a unit
+    vector), or radial from the point ``centre`` if ``direction`` is None."""
+
+    thickness: float
+    extent: tuple
+    direction: tuple | None = (1.0, 0.0)
+    centre: tuple = (0.0, 0.0)
+
+    def surface(self, x, y):
+        x0, x1, y0, y1 = self.extent
+        inside = (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
+        return np.where(inside, self.thickness, -np.inf)
+
+    def apply(self, h, x, y):
+        return np.maximum(h, self.surface(x, y))
+
+    def bounds(self):
+        x0, x1, y0, y1 = self.extent
+        return x0, y0, x1, y1
+
+    def transformed(self, m, offset):
+        raise InvalidInputError("a layer cannot be rotated or mirrored; build it anew.")
+
+    def direction_field(self, x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        if self.direction is None:
+            return np.stack(Source(self.centre).distance(x, y)[1:])
+        return np.stack([np.full(x.shape, self.direction[0]), np.full(x.shape, self.direction[1])])
 
 
 @dataclass(frozen=True)
@@ -142,7 +179,7 @@ class PourHistory:
 
     @property
     def pours(self) -> list[Pour]:
-        return [op for op in self.ops if isinstance(op, Pour)]
+        return [op for op in self.ops if isinstance(op, (Pour, Layer))]
 
     def _then(self, op) -> PourHistory:
         return PourHistory(self.ops + (op,))
@@ -174,6 +211,9 @@ class PourHistory:
                 f"face_deg = {face!r} must lie in (0, 90] (90: a vertical face)."
             )
         return self._then(Cut(p, (n[0] / ln, n[1] / ln), float(face)))
+
+    def layer(self, thickness, extent, direction=(1.0, 0.0), centre=(0.0, 0.0)) -> PourHistory:
+        return self._then(Layer(float(thickness), tuple(map(float, extent)), direction, centre))
 
     def excavate(self, polygon, floor, wall_deg=90.0) -> PourHistory:
         if not isinstance(polygon, shapely.Geometry):
@@ -224,7 +264,7 @@ class PourHistory:
         prev = np.zeros_like(surfaces[0])
         k = -1
         for op, h in zip(self.ops, surfaces):
-            if isinstance(op, Pour):
+            if isinstance(op, (Pour, Layer)):
                 k += 1
                 out = np.where((prev <= z) & (z < h), k, out)
             prev = h
@@ -241,11 +281,7 @@ class PourHistory:
 
     def directions(self, x, y):
         """The fabric vector of each pour at ``(x, y)``: array ``(pours, 2) + shape``."""
-        out = []
-        for p in self.pours:
-            _, nx, ny = p.source.distance(x, y)
-            out.append(np.stack([nx, ny]))
-        return np.stack(out)
+        return np.stack([p.direction_field(x, y) for p in self.pours])
 
     def bounds(self):
         """``(xmin, ymin, xmax, ymax)`` enclosing every pour's footprint."""
@@ -264,6 +300,8 @@ class PourHistory:
         for op in self.ops:
             if isinstance(op, Pour):
                 h = max(h, op.height)
+            elif isinstance(op, Layer):
+                h = max(h, op.thickness)
             elif isinstance(op, Truncation):
                 h = min(h, op.top)
         return h

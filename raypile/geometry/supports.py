@@ -27,7 +27,7 @@ from ..core.errors import InvalidInputError
 from ..core.validation import polygon as _check_geometry
 from ..core.validation import real_scalar
 
-__all__ = ["Support", "Traction"]
+__all__ = ["Support", "Traction", "Support3D"]
 
 
 @dataclass(frozen=True)
@@ -147,3 +147,64 @@ def traction_of(szz, sxz, sxx, nx, ny):
     fz = sxz * nx + szz * nz
     tx, tz = nz, -nx  # the tangent with the material on its left, in (x, z) components
     return fx, fz, fx * nx + fz * nz, fx * tx + fz * tz
+
+
+@dataclass(frozen=True)
+class Support3D:
+    """A rigid, rough box inside a heap (a reclaim tunnel, a hopper, a foundation block).
+
+    The material inside the box is removed; the box absorbs every stress that reaches it
+    (nothing is sent back into the material), as a rough :class:`Support` does in 2D. On
+    the march's grid the box is resolved to whole cells (the cells whose centres it holds);
+    the weight removed is integrated on the sub-columns of each cell.
+
+    Parameters
+    ----------
+    box : tuple of 6 floats
+        ``(xmin, ymin, zmin, xmax, ymax, zmax)`` in the heap's coordinates (``z`` up from
+        the base ``z = 0``; ``zmin >= 0``). It may reach beyond the heap's footprint (a
+        tunnel running out under the foot) but must meet its material.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> heap = rp.Heap.stockpile(rp.FPA(rp.Material(30)), path=[(-1, 0), (1, 0)], height=1.0,
+    ...                          cells=48)
+    >>> tunnel = rp.Support3D((-3.0, -0.2, 0.0, 3.0, 0.2, 0.25))
+    >>> buried = heap.with_supports(tunnel)
+    >>> f = buried.support_force(0)
+    >>> bool(0 < f.fz < buried.weight), abs(f.fy) < 1e-9 * buried.weight
+    (True, True)
+    >>> b = buried.base_force()
+    >>> round((b.fz + f.fz) / buried.weight, 9)  # base and tunnel carry the weight
+    1.0
+    """
+
+    box: tuple
+
+    def __post_init__(self):
+        try:
+            b = tuple(float(v) for v in self.box)
+        except (TypeError, ValueError):
+            raise InvalidInputError(
+                f"a Support3D box is (xmin, ymin, zmin, xmax, ymax, zmax), got {self.box!r:.60}."
+            ) from None
+        if len(b) != 6 or not all(math.isfinite(v) for v in b):
+            raise InvalidInputError(
+                "a Support3D box is six finite numbers (xmin, ymin, zmin, xmax, ymax, zmax), "
+                f"got {self.box!r:.60}."
+            )
+        if not (b[0] < b[3] and b[1] < b[4] and b[2] < b[5]):
+            raise InvalidInputError(
+                f"the box {b} is empty: it needs xmin < xmax, ymin < ymax and zmin < zmax."
+            )
+        if b[2] < 0.0:
+            raise InvalidInputError(
+                f"the box {b} reaches below the base (zmin = {b[2]:g} < 0): the base z = 0 "
+                "is rigid already; start the box at zmin >= 0."
+            )
+        object.__setattr__(self, "box", b)
+
+    def overlaps(self, other: Support3D) -> bool:
+        a, b = self.box, other.box
+        return all(a[k] < b[k + 3] and b[k] < a[k + 3] for k in range(3))

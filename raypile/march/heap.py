@@ -31,9 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.errors import InadmissibleShapeError, InvalidInputError, SupportedRangeError
+from ..core.errors import InvalidInputError, SupportedRangeError
 from ..core.results import Force3D
-from ..core.validation import integer, real_scalar
+from ..core.validation import real_scalar
 
 __all__ = ["HeapGrid", "HeapDomain", "HeapMarchResult", "march_heap", "FaceWaves"]
 
@@ -111,7 +111,7 @@ class HeapDomain:
         the weight.
     """
 
-    def __init__(self, history, medium, grid, supports=(), subsamples=4):
+    def __init__(self, history, medium, grid, supports=(), subsamples=4, load=None):
         self.history, self.medium, self.grid = history, medium, grid
         self.supports = tuple(tuple(map(float, b)) for b in supports)
         ny, nx = grid.shape
@@ -140,6 +140,11 @@ class HeapDomain:
             self.box_frac.append(insub.reshape(ny, nx, s * s))
             self.box_cells.append((X >= b[0]) & (X <= b[3]) & (Y >= b[1]) & (Y <= b[4]))
         self.top = max(float(self.hmax.max()), 0.0)
+        #: the pressure on the top of a layer, averaged over each cell's sub-columns
+        self.load = None
+        if load is not None:
+            p = np.asarray(load(XS, YS), dtype=float)
+            self.load = np.broadcast_to(p, XS.shape).reshape(ny, nx, s * s).mean(axis=2)
 
     def material_below(self, z):
         """Material per unit plan area of each cell between the base and height ``z``."""
@@ -411,6 +416,8 @@ def march_heap(
     dz = top / nz
     ratio = dz / dx
     u = np.zeros((3, ny, nx))
+    if load is None:
+        load = domain.load
     if load is not None:
         u[0] = np.asarray(load, float)
     below = domain.material_below(top)  # material below the current level

@@ -6,6 +6,7 @@ vocabulary (``"auto"``, ``"rays"``, ``"march"``, ``"rsf"``), in the manner of sc
 from ..core.results import Force
 from .axisym import ConeMarchSolver, ConeRSFSolver
 from .base import Solver, register, registered, resolve
+from .heap import HeapMarchSolver
 from .plane import PlaneMarchSolver, RaySolver
 
 __all__ = [
@@ -18,4 +19,5 @@ __all__ = [
     "PlaneMarchSolver",
     "ConeRSFSolver",
     "ConeMarchSolver",
+    "HeapMarchSolver",
 ]

@@ -1,0 +1,134 @@
+"""The solver of 3D heaps: the depth march of :mod:`raypile.march.heap` behind the
+:class:`~raypile.solvers.Solver` interface (``geometry = "3d"``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.errors import InadmissibleShapeError
+from ..core.results import Force3D
+from ..march.heap import HeapDomain, march_heap
+from .base import Solver, register
+
+__all__ = ["HeapMarchSolver", "LEAK_CELLS"]
+
+#: a march that finds more of the vertical stress than this many cell widths (relative to
+#: the heap's width) in cells without material refuses: a face cannot stand
+LEAK_CELLS = 2.0
+
+
+@register
+class HeapMarchSolver(Solver):
+    """The 3D depth march of a :class:`~raypile.Heap` (second order where the field is
+    smooth; its error estimate is twice the difference from the march on cells twice as
+    wide).
+
+    The march is run once per heap and kept; :meth:`stress` marches again, recording the
+    field at the points asked for on the way down (interior fields are not stored: a 512²
+    plan would need gigabytes)."""
+
+    name = "march"
+    geometry = "3d"
+    exact = False
+    capabilities = frozenset({"carved", "supports"})
+    priority = 10
+
+    def __init__(self, body):
+        super().__init__(body)
+        self._result = None
+        self._coarse = None
+
+    def domain(self, grid=None):
+        """The march's view of the heap on its grid (or on ``grid``); the heap's own is
+        built once."""
+        b = self.body
+        if grid is None:
+            if getattr(self, "_domain", None) is None:
+                self._domain = self.domain(b.grid)
+            return self._domain
+        return HeapDomain(
+            b.history,
+            b.medium,
+            grid,
+            [s.box for s in b.supports],
+            subsamples=b.subsamples,
+            load=b.load,
+        )
+
+    def _march(self, grid=None, probes=None, progress=None):
+        b = self.body
+        res = march_heap(self.domain(grid), rho_g=b.rho_g, probes=probes, progress=progress)
+        self._check_leak(res)
+        return res
+
+    def _check_leak(self, res):
+        b = self.body
+        x0, y0, x1, y1 = b.bounds
+        width = min(x1 - x0, y1 - y0)
+        if res.leaked > LEAK_CELLS * res.grid.dx / width:
+            where = res.leak_at
+            near = (
+                f" (it first leaves the material near ({where[0]:.4g}, {where[1]:.4g}, "
+                f"z = {where[2]:.4g}))"
+                if where
+                else ""
+            )
+            raise InadmissibleShapeError(
+                f"this heap cannot stand under {b.medium!r}: the march finds "
+                f"{100 * res.leaked:.3g}% of the vertical stress outside the material{near}, "
+                "so a characteristic leaves through a free face (a cut or a wall steeper "
+                "than the grains can hold). Make the face gentler (face_deg=, wall_deg=) or "
+                "keep the material beyond it.",
+                where=where,
+            )
+
+    @property
+    def result(self):
+        """The march of the heap (computed once)."""
+        if self._result is None:
+            self._result = self._march(progress=self.body.progress)
+        return self._result
+
+    @property
+    def coarse(self):
+        """The same march on cells twice as wide (for the error estimate)."""
+        if self._coarse is None:
+            res = march_heap(
+                self.domain(self.body.grid.coarsened()), rho_g=self.body.rho_g
+            )
+            self._coarse = res
+        return self._coarse
+
+    def base_fields(self, X, Y, *, error=True):
+        """``(szz, sxz, syz)`` on the base at ``(X, Y)`` (bilinear), and the error of
+        ``szz`` (or ``None``)."""
+        fine = self.result.interpolate(X, Y)
+        err = None
+        if error:
+            err = 2.0 * np.abs(fine[0] - self.coarse.interpolate(X, Y)[0])
+        return fine, err
+
+    def fields(self, X, Y, Z):
+        """``(szz, sxz, syz)`` at points inside the heap (a march that records them)."""
+        res = self._march(probes=(X, Y, Z))
+        return res.probes.reshape((3,) + np.shape(X))
+
+    def base_stress(self, X, Y):
+        return self.base_fields(X, Y)[0]
+
+    def stress(self, X, Y, Z):
+        return self.fields(X, Y, Z)
+
+    def base_force(self) -> Force3D:
+        return self.result.base_force()
+
+    def support_force(self, i) -> Force3D:
+        return self.result.support_forces[i]
+
+    @property
+    def weight(self) -> float:
+        """``rho g`` times the material on the march's grid (what the base and supports
+        carry): the surface sampled at the sub-columns of each cell."""
+        d = self.domain()
+        return self.body.rho_g * float(np.sum(d.weight_per_area())) * d.grid.dx**2
+
