@@ -139,8 +139,10 @@ class Heap:
     def cone(cls, closure, height, at=(0.0, 0.0), secondary="D1", **kwargs) -> Heap:
         """A conical heap poured from the point ``at`` to ``height`` (apex at ``at``)."""
         medium = medium3d_of(
-            closure, None if isinstance(closure, Medium3D) else secondary,
-            mu_tilde=kwargs.pop("mu_tilde", None), kappa=kwargs.pop("kappa", None),
+            closure,
+            None if isinstance(closure, Medium3D) else secondary,
+            mu_tilde=kwargs.pop("mu_tilde", None),
+            kappa=kwargs.pop("kappa", None),
         )
         if kwargs.get("phi_deg") is not None:
             medium = Medium3D(medium.eta, medium.mu, medium.mu_t, medium.kappa, kwargs["phi_deg"])
@@ -161,8 +163,10 @@ class Heap:
                 "rp.Heap.cone(closure, height, at=(x, y))."
             )
         medium = medium3d_of(
-            closure, None if isinstance(closure, Medium3D) else secondary,
-            mu_tilde=kwargs.pop("mu_tilde", None), kappa=kwargs.pop("kappa", None),
+            closure,
+            None if isinstance(closure, Medium3D) else secondary,
+            mu_tilde=kwargs.pop("mu_tilde", None),
+            kappa=kwargs.pop("kappa", None),
         )
         if kwargs.get("phi_deg") is not None:
             medium = Medium3D(medium.eta, medium.mu, medium.mu_t, medium.kappa, kwargs["phi_deg"])
@@ -171,8 +175,17 @@ class Heap:
 
     @classmethod
     def layer(
-        cls, closure, thickness, extent, *, load=None, direction=(1.0, 0.0), centre=None,
-        rho_g=0.0, secondary="D1", **kwargs,
+        cls,
+        closure,
+        thickness,
+        extent,
+        *,
+        load=None,
+        direction=(1.0, 0.0),
+        centre=None,
+        rho_g=0.0,
+        secondary="D1",
+        **kwargs,
     ) -> Heap:
         """A flat layer of ``thickness`` on the base over the plan rectangle ``extent =
         (xmin, xmax, ymin, ymax)``, weightless by default, loaded on its top by the
@@ -180,8 +193,10 @@ class Heap:
         surface load. The fabric is the unit vector ``direction``, or radial from
         ``centre``. Its vertical sides are free: keep the load well inside."""
         medium = medium3d_of(
-            closure, None if isinstance(closure, Medium3D) else secondary,
-            mu_tilde=kwargs.pop("mu_tilde", None), kappa=kwargs.pop("kappa", None),
+            closure,
+            None if isinstance(closure, Medium3D) else secondary,
+            mu_tilde=kwargs.pop("mu_tilde", None),
+            kappa=kwargs.pop("kappa", None),
         )
         t = _positive(thickness, "thickness")
         ext = cls._extent(extent)
@@ -215,9 +230,7 @@ class Heap:
             raise InvalidInputError(
                 f"extent is (xmin, xmax, ymin, ymax), got {extent!r:.60}."
             ) from None
-        if len(e) != 4 or not all(math.isfinite(v) for v in e) or not (
-            e[0] < e[1] and e[2] < e[3]
-        ):
+        if len(e) != 4 or not all(math.isfinite(v) for v in e) or not (e[0] < e[1] and e[2] < e[3]):
             raise InvalidInputError(
                 f"extent is four finite numbers (xmin, xmax, ymin, ymax) with xmin < xmax and "
                 f"ymin < ymax, got {extent!r:.60}."
@@ -266,8 +279,17 @@ class Heap:
                 )
         return self._replace(history=self.history.excavate(polygon, floor, wall_deg))
 
-    def carve(self, *, top=None, plane=None, face_deg=90.0, polygon=None, depth=None,
-              floor=None, wall_deg=90.0) -> Heap:
+    def carve(
+        self,
+        *,
+        top=None,
+        plane=None,
+        face_deg=90.0,
+        polygon=None,
+        depth=None,
+        floor=None,
+        wall_deg=90.0,
+    ) -> Heap:
         """Carve in one call: ``top=`` truncates, ``plane=(point, normal)`` cuts (with
         ``face_deg``), ``polygon=`` with ``depth=`` or ``floor=`` excavates (with
         ``wall_deg``). Several at once apply in that order."""
@@ -469,7 +491,13 @@ class Heap:
         sxx, syy, sxy = self._horizontal(x, y, z, u)
         nan = lambda a: np.where(inside, a, np.nan)  # noqa: E731
         return HeapStress(
-            nan(u[0]), nan(u[1]), nan(u[2]), nan(sxx), nan(syy), nan(sxy), "march",
+            nan(u[0]),
+            nan(u[1]),
+            nan(u[2]),
+            nan(sxx),
+            nan(syy),
+            nan(sxy),
+            "march",
             None if err is None else nan(err),
         )
 

@@ -434,6 +434,7 @@ def march_heap(
     absorbed = np.zeros((len(domain.supports), 3))
     total = lost = 0.0
     leak_at = None
+    worst_leak = 0.0
     if probes is not None:
         px, py, pz = (np.asarray(a, float).ravel() for a in probes)
         pzeta = top - pz
@@ -474,9 +475,14 @@ def march_heap(
         out_s = np.where(void, a, 0.0)
         total += a.sum()
         lost += out_s.sum()
-        if leak_at is None and out_s.max() > 0.05 * a.max() and (~void).sum() > 64:
-            k = np.unravel_index(np.argmax(out_s), out_s.shape)
-            leak_at = (float(grid.x[k[1]]), float(grid.y[k[0]]), float(z_lo))
+        # where the most stress is found outside the material (relative to its level),
+        # once the material is more than a few cells wide (not the spread below an apex)
+        if (~void).sum() > 256:
+            worst = out_s.max() / max(a.max(), 1e-300)
+            if worst > worst_leak:
+                worst_leak = worst
+                k = np.unravel_index(np.argmax(out_s), out_s.shape)
+                leak_at = (float(grid.x[k[1]]), float(grid.y[k[0]]), float(z_lo))
         if probes is not None:
             z0, z1 = n * dz, (n + 1) * dz
             sel = np.flatnonzero((pzeta >= z0) & (pzeta <= z1))

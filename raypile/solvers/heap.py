@@ -15,6 +15,12 @@ __all__ = ["HeapMarchSolver", "LEAK_CELLS"]
 #: a march that finds more of the vertical stress than this many cell widths (relative to
 #: the heap's width) in cells without material refuses: a face cannot stand
 LEAK_CELLS = 2.0
+#: below this fraction, stress outside the material is not told from numerical diffusion
+LEAK_FLOOR = 3e-4
+#: above the floor, a leak that does not fall below this fraction of the leak on cells
+#: twice as wide is not diffusion (which falls with the cell size) but a characteristic
+#: leaving the material: refused
+LEAK_RATIO = 0.7
 
 
 @register
@@ -58,25 +64,29 @@ class HeapMarchSolver(Solver):
     def _march(self, grid=None, probes=None, progress=None):
         b = self.body
         res = march_heap(self.domain(grid), rho_g=b.rho_g, probes=probes, progress=progress)
-        self._check_leak(res)
+        if probes is None:
+            self._check_leak(res, self.coarse)
         return res
 
-    def _check_leak(self, res):
+    def _check_leak(self, res, coarse):
+        """Stress outside the material that does not go away as the cells shrink means a
+        characteristic leaves through a free face: the heap could not stand."""
         b = self.body
         x0, y0, x1, y1 = b.bounds
         width = min(x1 - x0, y1 - y0)
-        if res.leaked > LEAK_CELLS * res.grid.dx / width:
+        stays = res.leaked > LEAK_FLOOR and res.leaked > LEAK_RATIO * coarse.leaked
+        if stays or res.leaked > LEAK_CELLS * res.grid.dx / width:
             where = res.leak_at
             near = (
-                f" (it first leaves the material near ({where[0]:.4g}, {where[1]:.4g}, "
-                f"z = {where[2]:.4g}))"
+                f" (most of it near ({where[0]:.4g}, {where[1]:.4g}, z = {where[2]:.4g}))"
                 if where
                 else ""
             )
             raise InadmissibleShapeError(
                 f"this heap cannot stand under {b.medium!r}: the march finds "
-                f"{100 * res.leaked:.3g}% of the vertical stress outside the material{near}, "
-                "so a characteristic leaves through a free face (a cut or a wall steeper "
+                f"{100 * res.leaked:.3g}% of the vertical stress outside the material{near} "
+                f"({100 * coarse.leaked:.3g}% on cells twice as wide: it does not fall like "
+                "numerical diffusion), so a characteristic leaves through a free face (a cut or a wall steeper "
                 "than the grains can hold). Make the face gentler (face_deg=, wall_deg=) or "
                 "keep the material beyond it.",
                 where=where,
@@ -93,9 +103,7 @@ class HeapMarchSolver(Solver):
     def coarse(self):
         """The same march on cells twice as wide (for the error estimate)."""
         if self._coarse is None:
-            res = march_heap(
-                self.domain(self.body.grid.coarsened()), rho_g=self.body.rho_g
-            )
+            res = march_heap(self.domain(self.body.grid.coarsened()), rho_g=self.body.rho_g)
             self._coarse = res
         return self._coarse
 
@@ -131,4 +139,3 @@ class HeapMarchSolver(Solver):
         carry): the surface sampled at the sub-columns of each cell."""
         d = self.domain()
         return self.body.rho_g * float(np.sum(d.weight_per_area())) * d.grid.dx**2
-
