@@ -86,9 +86,9 @@ class HeapMarchSolver(Solver):
                 f"this heap cannot stand under {b.medium!r}: the march finds "
                 f"{100 * res.leaked:.3g}% of the vertical stress outside the material{near} "
                 f"({100 * coarse.leaked:.3g}% on cells twice as wide: it does not fall like "
-                "numerical diffusion), so a characteristic leaves through a free face (a cut or a wall steeper "
-                "than the grains can hold). Make the face gentler (face_deg=, wall_deg=) or "
-                "keep the material beyond it.",
+                "numerical diffusion), so a characteristic leaves through a free face (a cut "
+                "or a wall steeper than the grains can hold). Make the face gentler "
+                "(face_deg=, wall_deg=) or keep the material beyond it.",
                 where=where,
             )
 
