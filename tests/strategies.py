@@ -152,3 +152,70 @@ def _drop_nudges(pts, ring):
 
 def mirror(geom, x0):
     return shapely.affinity.scale(geom, -1.0, 1.0, origin=(x0, 0.0))
+
+
+# ---------------------------------------------------------------------------- 3D heaps
+HEAP_ANGLES = st.floats(min_value=25.0, max_value=35.0)
+
+
+@st.composite
+def heap_sources(draw, centre, scale):
+    """A point or a 2-3 vertex path within ``scale`` of ``centre`` (segments 0.2..1.5
+    ``scale`` long, so every vertex is distinct)."""
+    x0 = centre[0] + draw(st.floats(-1.0, 1.0)) * scale
+    y0 = centre[1] + draw(st.floats(-1.0, 1.0)) * scale
+    k = draw(st.integers(min_value=1, max_value=3))
+    pts = [(x0, y0)]
+    for _ in range(k - 1):
+        ang = draw(st.floats(0.0, 2.0 * np.pi))
+        ln = draw(st.floats(0.2, 1.5)) * scale
+        x, y = pts[-1]
+        pts.append((x + ln * np.cos(ang), y + ln * np.sin(ang)))
+    return pts[0] if k == 1 else pts
+
+
+@st.composite
+def heaps(draw, cells=48, carve=True, supports=True, closure=None):
+    """A heap poured by 1-3 pours (points or 2-3 vertex paths within a couple of heights of
+    each other, heights 0.3..1.2), then optionally truncated, gently excavated (walls no
+    steeper than 25 degrees, gentler than the grains' repose) and given one rigid box that
+    meets its material (on the base or buried, under the first source)."""
+    if closure is None:
+        sand = rp.Material(draw(HEAP_ANGLES))
+        closure = draw(st.sampled_from([rp.FPA, rp.BCC]))(sand)
+    n = draw(st.integers(min_value=1, max_value=3))
+    h0 = draw(st.floats(0.3, 1.2))
+    centre = (draw(st.floats(-1.0, 1.0)), draw(st.floats(-1.0, 1.0)))
+    first = draw(heap_sources(centre, 0.5))
+    heap = (
+        rp.Heap.cone(closure, h0, at=first, cells=cells)
+        if isinstance(first, tuple)
+        else rp.Heap.stockpile(closure, first, h0, cells=cells)
+    )
+    for _ in range(n - 1):
+        heap = heap.pour(draw(heap_sources(centre, 2.0 * h0)), draw(st.floats(0.3, 1.2)))
+    if carve and draw(st.booleans()):
+        heap = heap.truncate(draw(st.floats(0.6, 0.95)) * heap.top)
+    if carve and draw(st.booleans()):
+        cx, cy = heap.history.pours[0].source.vertices[0]
+        a = draw(st.floats(0.1, 0.4)) * h0
+        b = draw(st.floats(0.1, 0.4)) * h0
+        hc = float(heap.surface(cx, cy))
+        wall = draw(st.floats(10.0, min(25.0, closure.material.phi_deg - 5.0)))
+        heap = heap.excavate(
+            [(cx - a, cy - b), (cx + a, cy - b), (cx + a, cy + b), (cx - a, cy + b)],
+            floor=draw(st.floats(0.3, 0.8)) * hc,
+            wall_deg=wall,
+        )
+    if supports and draw(st.booleans()):
+        cx, cy = heap.history.pours[0].source.vertices[0]
+        hc = float(heap.surface(cx, cy))  # > 0: the box meets the material there
+        z0 = draw(st.one_of(st.just(0.0), st.floats(0.05, 0.5).map(lambda f: f * hc)))
+        z1 = z0 + draw(st.floats(0.1, 0.4)) * hc
+        a = draw(st.floats(0.05, 0.3)) * h0
+        if draw(st.booleans()):  # a tunnel running out under the foot
+            box = (cx - 10.0 * h0, cy - a, z0, cx + 10.0 * h0, cy + a, z1)
+        else:
+            box = (cx - a, cy - a, z0, cx + a, cy + a, z1)
+        heap = heap.with_supports(rp.Support3D(box))
+    return heap

@@ -1,0 +1,456 @@
+"""Properties of 3D heaps (issue 21) that hold whatever the heap: the base and the supports
+carry the weight, the stress is NaN exactly off the footprint, the weight is the volume,
+and the field follows the heap when it is mirrored or rotated.
+
+The march is conservative, so force balance holds to rounding. Mirror images are exact up
+to rounding: a mirrored heap gets the mirrored grid (the grid is aligned on the first
+source vertex and padded symmetrically), and the scheme treats left and right alike. A
+rotation by 90 degrees swaps the x and y sweeps, which the split scheme alternates, so it
+holds to the splitting error; other angles turn the grid under the heap and hold to the
+grid orientation error. The tolerances below are measured, and say why.
+
+Fields are compared at the cell centres of the march's grid (``heap.grid``): there the
+bilinear interpolation of ``base_stress`` returns the cell values, so nothing but the
+march is compared.
+
+The strict xfails at the end are bugs found here (reported with them); the property
+tests skip (``assume(False)``) the heaps two of those bugs refuse, so they test every
+other heap the engine accepts (see ``_solved``).
+"""
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+from strategies import heaps
+
+import raypile as rp
+
+SAND = rp.Material(30)
+FPA = rp.FPA(SAND)
+R = 1.0 / np.tan(np.radians(30.0))  # the foot's distance from the source at height 1
+
+
+def _centres(heap):
+    g = heap.grid
+    return np.meshgrid(g.x, g.y)
+
+
+def _solved(heap):
+    """``heap.base_force()``, or skip the example if a known bug refuses this valid heap
+    (test_known_bug_* below): the coarse march's grid is too small, or a ridge near a grid
+    axis makes the wave basis singular."""
+    try:
+        return heap.base_force()
+    except rp.SupportedRangeError as exc:
+        if "reached the edge of the march's grid" not in str(exc):
+            raise
+    except rp.InvalidInputError as exc:
+        if "nearly parallel" not in str(exc):
+            raise
+    assume(False)
+
+
+def _balance(heap):
+    f = heap.base_force()
+    fx, fy, fz = f.fx, f.fy, f.fz
+    for i in range(len(heap.supports)):
+        s = heap.support_force(i)
+        fx, fy, fz = fx + s.fx, fy + s.fy, fz + s.fz
+    return fx, fy, fz
+
+
+def _under_a_support(heap, x, y):
+    """Plan points covered by a support resting on the base (no base stress there)."""
+    out = np.zeros(np.shape(x), dtype=bool)
+    for s in heap.supports:
+        x0, y0, z0, x1, y1, _ = s.box
+        if z0 == 0.0:
+            out |= (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
+    return out
+
+
+# ---------------------------------------------------------------------- balance, footprint
+@pytest.mark.slow
+@settings(max_examples=12)
+@given(heaps())
+def test_random_heaps_carry_their_weight_and_are_nan_exactly_off_the_footprint(heap):
+    _solved(heap)
+    fx, fy, fz = _balance(heap)
+    w = heap.weight
+    # the march is conservative: what it adds, the base and the supports absorb, to
+    # rounding of the sums (about 1e-15 of the weight per cell; 1e-9 is the house bound)
+    assert fz == pytest.approx(w, rel=1e-9)
+    assert abs(fx) <= 1e-9 * w and abs(fy) <= 1e-9 * w
+    # NaN exactly where there is no material on the base: off the footprint, and under a
+    # support that rests on the base; finite everywhere else
+    X, Y = _centres(heap)
+    rng = np.random.default_rng(0)
+    x0, y0, x1, y1 = heap.bounds
+    x = np.concatenate([X.ravel(), rng.uniform(x0, x1, 500)])
+    y = np.concatenate([Y.ravel(), rng.uniform(y0, y1, 500)])
+    b = heap.base_stress(x, y)
+    off = (heap.surface(x, y) <= 0.0) | _under_a_support(heap, x, y)
+    for field in (b.szz, b.sxz, b.syz, b.sxx, b.syy, b.sxy):
+        assert np.array_equal(np.isnan(field), off)
+
+
+def test_a_cone_on_a_buried_box_and_a_tunnel_carry_the_weight():
+    heap = rp.Heap.cone(FPA, 1.0, cells=48).with_supports(
+        rp.Support3D((-0.3, -0.3, 0.2, 0.3, 0.3, 0.4)),  # buried under the apex
+        rp.Support3D((-3.0, 0.5, 0.0, 3.0, 0.8, 0.15)),  # a tunnel out under the foot
+    )
+    fx, fy, fz = _balance(heap)
+    assert fz == pytest.approx(heap.weight, rel=1e-9)  # conservative (see above)
+    assert abs(fx) <= 1e-9 * heap.weight and abs(fy) <= 1e-9 * heap.weight
+    # the buried box carries the column above its roof and some more (arching onto it)
+    # and the tunnel a part; both push down
+    assert heap.support_force(0).fz > 0 and heap.support_force(1).fz > 0
+    assert heap.base_force().fz < heap.weight
+    # the tunnel lies on the base: no base stress under it, stress beside it
+    b = heap.base_stress([0.0, 0.0], [0.65, 0.0])
+    assert np.isnan(b.szz[0]) and np.isfinite(b.szz[1])
+
+
+# ---------------------------------------------------------------------- weight = volume
+def _volume_and_tolerance(heap):
+    """The heap's volume by an independent midpoint rule on a grid ``q`` twice as fine as
+    the march's sub-columns, and a bound of the difference from the march's weight.
+
+    The midpoint rule on cells of side ``h`` errs by at most ``h^2/8`` times the total
+    variation of the slope per unit plan area: ``|h_xx| + |h_yy|`` integrated, kinks
+    (feet, ridges, rims) counted as line masses of their slope jump. That integral is
+    estimated from the second differences of the surface on the fine grid. A support is
+    resolved by the march to the sub-columns whose centres it holds, so its plan is off by
+    at most one sub-column ``s`` on each axis: ``(s (wx + wy) + s^2) (zmax - zmin)`` more.
+    The bound is doubled for the crudeness of the second-difference estimate."""
+    s = heap.grid.dx / heap.subsamples
+    q = s / 2.0
+    x0, y0, x1, y1 = heap.history.bounds()
+    xs = np.arange(x0 - q / 2, x1 + q, q)
+    ys = np.arange(y0 - q / 2, y1 + q, q)
+    X, Y = np.meshgrid(xs, ys)
+    h = heap.surface(X, Y)
+    vol = float(h.sum()) * q * q
+    variation = float(np.abs(np.diff(h, 2, axis=0)).sum() + np.abs(np.diff(h, 2, axis=1)).sum())
+    tol = 2.0 * (s * s + q * q) / 8.0 * variation
+    for sup in heap.supports:
+        bx0, by0, z0, bx1, by1, z1 = sup.box
+        inside = (X >= bx0) & (X <= bx1) & (Y >= by0) & (Y <= by1)
+        vol -= (
+            float(np.where(inside, np.clip(np.minimum(h, z1) - z0, 0.0, None), 0.0).sum()) * q * q
+        )
+        wx = min(bx1, x1) - max(bx0, x0)  # the part of the box where there is material
+        wy = min(by1, y1) - max(by0, y0)
+        tol += 2.0 * (s * (wx + wy) + s * s) * (z1 - z0)
+    return vol, tol
+
+
+@settings(max_examples=15)
+@given(heaps())
+def test_the_weight_is_the_volume_of_the_heap(heap):
+    vol, tol = _volume_and_tolerance(heap)
+    # measured |weight - vol| up to 0.23 of the bound (with a support: its plan on the
+    # sub-columns), below 0.01 of it without; the bound is 3e-4 .. 2e-2 of the weight
+    assert abs(heap.weight - vol) <= tol, (heap.weight, vol, tol)
+
+
+@pytest.mark.parametrize(
+    "make, exact",
+    [
+        # pi R^2 H / 3 for a cone of height H = 1 (R = H cot phi)
+        (lambda: rp.Heap.cone(FPA, 1.0, at=(0.3, -0.2), cells=48), np.pi * R * R / 3.0),
+        # a ridge of length L (a triangle of area R H in section) and two half cones
+        (
+            lambda: rp.Heap.stockpile(FPA, [(-1.0, 0.5), (1.4, -0.3)], 1.0, cells=48),
+            np.pi * R * R / 3.0 + R * np.hypot(2.4, 0.8),
+        ),
+    ],
+)
+def test_the_weight_of_a_single_pour_is_its_exact_volume(make, exact):
+    heap = make()
+    _, tol = _volume_and_tolerance(heap)
+    # measured 1.9e-6 and 2.6e-7 relative: the bound (about 2e-4) is loose, but holds
+    # for every heap; 1e-5 is well above the measured errors
+    assert heap.weight == pytest.approx(exact, abs=tol, rel=1e-5)
+
+
+# ---------------------------------------------------------------------- mirror images
+@pytest.mark.slow
+@settings(max_examples=6)
+@given(heaps(), st.sampled_from(["x", "y"]))
+def test_a_mirrored_heap_has_the_mirrored_field(heap, axis):
+    _solved(heap)
+    m = heap.mirrored(axis)
+    _solved(m)
+    X, Y = _centres(heap)
+    b = heap.base_stress(X, Y)
+    if axis == "x":
+        bm = m.base_stress(-X, Y)
+        flipped = (bm.szz, -bm.sxz, bm.syz)
+    else:
+        bm = m.base_stress(X, -Y)
+        flipped = (bm.szz, bm.sxz, -bm.syz)
+    # the mirrored grid is the mirror of the grid up to one rounding of its corner (both
+    # are aligned on the first source vertex), so the fields agree to rounding, which the
+    # limiter's branches can amplify a little: measured up to 3e-11 of the peak (median
+    # 1e-15) over about 90 random heaps; bound 1e-9
+    scale = np.nanmax(np.abs(b.szz))
+    for got, want in zip(flipped, (b.szz, b.sxz, b.syz)):
+        assert np.array_equal(np.isnan(got), np.isnan(want))
+        assert_allclose(got, want, rtol=0, atol=1e-9 * scale)
+    fm = m.base_force()
+    f = heap.base_force()
+    assert fm.fz == pytest.approx(f.fz, rel=1e-12)
+
+
+def _symmetric_heaps():
+    cone = rp.Heap.cone(FPA, 1.0, cells=48)
+    ridge = rp.Heap.stockpile(FPA, [(0.0, -1.0), (0.0, 1.0)], 1.0, cells=48)
+    return {
+        "cone at the origin": cone,
+        "cone off the x axis": rp.Heap.cone(FPA, 1.0, at=(0.0, 0.7), cells=48),
+        "ridge along the y axis": ridge,
+        "cone and two mirror-image pours": cone.pour((0.9, 0.4), 0.6).pour((-0.9, 0.4), 0.6),
+        "truncated and excavated cone": cone.truncate(0.8).excavate(
+            [(-0.3, -0.2), (0.3, -0.2), (0.0, 0.4)], depth=0.3, wall_deg=20
+        ),
+        "ridge over a tunnel": ridge.with_supports(rp.Support3D((-0.3, -3, 0, 0.3, 3, 0.2))),
+    }
+
+
+@pytest.mark.parametrize("name", list(_symmetric_heaps()))
+def test_a_heap_symmetric_about_x_0_has_a_symmetric_field(name):
+    """The grid is aligned on the first source vertex; it is symmetric about x = 0 when
+    that vertex lies on x = 0 and the heap is symmetric (its padding is). Not for a ridge
+    from (-2, 0) to (2, 0): its cell corners lie at -2 + k dx, and there the field at -x
+    is interpolated between cells (measured 1.1e-1 of the peak at 48 cells)."""
+    heap = _symmetric_heaps()[name]
+    _solved(heap)
+    g = heap.grid
+    assert_allclose(g.xe, -g.xe[::-1], rtol=0, atol=1e-14 * np.abs(g.xe).max())
+    X, Y = _centres(heap)
+    b = heap.base_stress(X, Y)
+    bm = heap.base_stress(-X, Y)
+    scale = np.nanmax(b.szz)
+    # the same grid, the same heap: rounding only (measured 6e-14 of the peak)
+    for got, want in ((bm.szz, b.szz), (-bm.sxz, b.sxz), (bm.syz, b.syz)):
+        assert np.array_equal(np.isnan(got), np.isnan(want))
+        assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+    f = heap.base_force()
+    assert abs(f.fx) <= 1e-12 * heap.weight
+
+
+# ---------------------------------------------------------------------- rotations
+def _rotated_fields(heap, deg):
+    """The base fields of ``heap`` at its cell centres ``q``, and those of the heap rotated
+    by ``deg`` at ``R q`` with the shear rotated back: equal if the march is isotropic."""
+    X, Y = _centres(heap)
+    b = heap.base_stress(X, Y)
+    a = np.radians(deg)
+    c, s = np.cos(a), np.sin(a)
+    br = heap.rotated(deg).base_stress(c * X - s * Y, s * X + c * Y)
+    back = (br.szz, c * br.sxz + s * br.syz, -s * br.sxz + c * br.syz)
+    return (b.szz, b.sxz, b.syz), back
+
+
+def _l1(got, want):
+    ok = np.isfinite(want)
+    return float(np.sum(np.abs(got[ok] - want[ok])) / np.sum(np.abs(want[ok])))
+
+
+def test_a_half_turn_gives_the_rotated_field_to_rounding():
+    # a half turn maps the grid onto itself and keeps the order of the sweeps: rounding
+    # only (sin(pi) = 1.2e-16 tilts the sources; measured 1.2e-13 of the peak)
+    heap = rp.Heap.cone(FPA, 1.0, cells=48).pour((1.1, 0.3), height=0.7)
+    want, got = _rotated_fields(heap, 180)
+    scale = np.nanmax(want[0])
+    for g, w in zip(got, want):
+        assert np.array_equal(np.isnan(g), np.isnan(w))
+        assert_allclose(g, w, rtol=0, atol=1e-11 * scale)
+
+
+@pytest.mark.parametrize("deg", [90, -90])
+def test_a_quarter_turn_of_a_cone_gives_the_rotated_field_to_the_splitting_error(deg):
+    """A quarter turn maps the grid onto itself but swaps the x and y sweeps, which the
+    split scheme alternates (x then y on even steps): the difference is the splitting
+    error. Measured at 48 and 64 cells: max 1.1e-3 and 7.6e-4 of the peak, L1 1.5e-4 and
+    8.6e-5 (second order in L1: 96 cells give 3.9e-5)."""
+    errs = []
+    for cells, bound in ((48, 2e-3), (64, 1.5e-3)):
+        want, got = _rotated_fields(rp.Heap.cone(FPA, 1.0, cells=cells), deg)
+        scale = np.nanmax(want[0])
+        for g, w in zip(got, want):
+            assert np.array_equal(np.isnan(g), np.isnan(w))
+            assert_allclose(g, w, rtol=0, atol=bound * scale)
+        errs.append(_l1(got[0], want[0]))
+    assert errs[0] < 3e-4 and errs[1] < 0.75 * errs[0]  # (48/64)^2 = 0.56
+
+
+def test_the_cone_is_symmetric_under_x_y_to_the_splitting_error():
+    """x <-> y maps the cone and its grid to themselves but swaps the sweeps: the same
+    splitting error as a quarter turn (measured max 6.7e-4 of the peak in szz and 1.1e-3
+    in the shears at 48 cells)."""
+    heap = rp.Heap.cone(FPA, 1.0, cells=48)
+    X, Y = _centres(heap)
+    b = heap.base_stress(X, Y)
+    t = heap.base_stress(Y, X)
+    scale = np.nanmax(b.szz)
+    for got, want in ((t.szz, b.szz), (t.syz, b.sxz), (t.sxz, b.syz)):
+        assert np.array_equal(np.isnan(got), np.isnan(want))
+        assert_allclose(got, want, rtol=0, atol=2e-3 * scale)
+    assert _l1(t.szz, b.szz) < 3e-4  # measured 1.5e-4
+
+
+def test_a_quarter_turn_of_two_pours_gives_the_rotated_field_in_l1():
+    """Where two pours meet, the fabric jumps and so does the stress: there the sweep
+    order moves a few cells by a fraction of the jump, which does not fall with the cells
+    (max 2.3e-2 of the peak at 48 cells, 2.0e-2 at 96), but the L1 difference does
+    (1.7e-3 at 48, 8.4e-4 at 96: first order, as at a jump); the shears' L1 alike
+    (9.5e-3 and 9.8e-3 of their own L1 norms at 48, 4.9e-3 and 4.4e-3 at 96)."""
+    heap = rp.Heap.cone(FPA, 1.0, cells=48).pour((1.1, 0.3), height=0.7)
+    want, got = _rotated_fields(heap, 90)
+    for g, w in zip(got, want):
+        assert np.array_equal(np.isnan(g), np.isnan(w))
+    assert _l1(got[0], want[0]) < 4e-3
+    assert _l1(got[1], want[1]) < 2e-2 and _l1(got[2], want[2]) < 2e-2
+    assert_allclose(got[0], want[0], rtol=0, atol=0.06 * np.nanmax(want[0]))
+
+
+def test_a_stockpile_turned_30_degrees_gives_the_rotated_field_to_the_grid_orientation():
+    """Turned by 30 degrees, the ridge crosses the cells obliquely: the grid orientation
+    error. Measured L1 (szz) 1.10e-2 at 48 cells and 8.4e-3 at 64 (first order: the ridge
+    and the foot are kinks of the field); the shears relative to their own L1 norms
+    4.2e-2 and 2.6e-2 at 48, 3.6e-2 and 2.0e-2 at 64 (the shear along the ridge is small
+    beside the one across it). The mask of the footprint agrees exactly at the cell
+    centres here. (At more cells L1 levels off, about 6e-3 at 96 and 128: the unstable
+    ridge ends of test_known_bug_an_oblique_stockpile_has_tension_under_its_ridge_ends.)"""
+    errs = []
+    for cells in (48, 64):
+        heap = rp.Heap.stockpile(FPA, [(-2.0, 0.0), (2.0, 0.0)], 1.0, cells=cells)
+        want, got = _rotated_fields(heap, 30)
+        assert np.array_equal(np.isnan(got[0]), np.isnan(want[0]))
+        errs.append(_l1(got[0], want[0]))
+        assert _l1(got[1], want[1]) < 8e-2 and _l1(got[2], want[2]) < 5e-2
+    assert errs[0] < 2e-2 and errs[1] < 0.9 * errs[0]
+
+
+# ---------------------------------------------------------------------- stress inside
+def test_the_stress_on_the_base_is_the_base_stress_and_nan_outside():
+    heap = rp.Heap.cone(FPA, 1.0, cells=48).pour((1.1, 0.3), height=0.7)
+    rng = np.random.default_rng(1)
+    x = rng.uniform(-2.0, 2.5, 200)
+    y = rng.uniform(-2.0, 2.0, 200)
+    b = heap.base_stress(x, y)
+    st = heap.stress(x, y, np.zeros_like(x))
+    # the march that records points ends on the base: the same numbers
+    for got, want in zip((st.szz, st.sxz, st.syz), (b.szz, b.sxz, b.syz)):
+        assert_allclose(got, want, rtol=1e-12, atol=1e-15)
+    h = heap.surface(x, y)
+    above = heap.stress(x, y, h + 0.05)
+    assert np.all(np.isnan(above.szz))
+    inside = heap.stress(x, y, 0.5 * h)
+    assert np.array_equal(np.isnan(inside.szz), h <= 0.0)
+    # compression inside, and less of it higher up (the column above is lighter)
+    ok = h > 0.2
+    assert np.all(inside.szz[ok] > 0.0) and np.all(inside.szz[ok] < b.szz[ok])
+
+
+# ---------------------------------------------------------------------- known bugs
+@pytest.mark.xfail(
+    strict=True,
+    raises=rp.SupportedRangeError,
+    reason="bug: the coarse march (the error estimate, cells twice as wide) runs on "
+    "heap.grid.coarsened(), which keeps only half the padding (3 coarse cells + 1%) while "
+    "the march sweeps MARGIN = 4 cells around the material and refuses any stress in the "
+    "2 outermost rows (EDGE_TOL = 1e-9); the fine march is fine (its edge rows are 0). "
+    "Plain cones are refused for every cells < 48, and many stockpiles at 48-64.",
+)
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: rp.Heap.cone(FPA, 1.0, cells=32),
+        lambda: rp.Heap.cone(FPA, 1.0, cells=40),
+        lambda: rp.Heap.stockpile(FPA, [(-2, -2), (2, 2)], 1.0, cells=48),
+        lambda: rp.Heap.stockpile(FPA, [(-1, 0), (0, 1), (1, 0)], 1.0, cells=48),
+        # gentler than repose, refused with "a face that cannot stand"
+        lambda: rp.Heap.cone(FPA, 1.0, cells=48).cut((0.3, 0), (1, 0), face_deg=20),
+    ],
+)
+def test_known_bug_valid_heaps_refused_by_the_coarse_march(make):
+    heap = make()
+    assert heap.base_force().fz == pytest.approx(heap.weight, rel=1e-9)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=rp.InvalidInputError,
+    reason="bug: FaceWaves.set_owner (march/heap.py) builds the wave basis [left cell's "
+    "leftward wave, mean middle wave, right cell's rightward wave]; at a face between "
+    "mirror-image cells (n_R = -n_L, the two sides of a ridge) swept at more than about "
+    "60 degrees to n it is exactly singular, and the heap is refused as 'too close to "
+    "losing hyperbolicity'. Any straight ridge within about 20 degrees of a grid axis "
+    "(but not on it) is refused at every resolution; a ridge along x turned by 90 degrees "
+    "too (cos(pi/2) = 6e-17 tilts it, and the coarse grid has centres on it).",
+)
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: rp.Heap.stockpile(FPA, [(-2.0, -0.35), (2.0, 0.35)], 1.0, cells=48),  # 10 deg
+        lambda: rp.Heap.stockpile(FPA, [(-2.0, 0.0), (2.0, 0.0)], 1.0, cells=48).rotated(90),
+        lambda: rp.Heap.stockpile(FPA, [(1e-16, -2.0), (-1e-16, 2.0)], 1.0, cells=48),
+    ],
+)
+def test_known_bug_ridges_near_a_grid_axis_are_refused(make):
+    heap = make()
+    assert heap.base_force().fz == pytest.approx(heap.weight, rel=1e-9)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="bug: near the ends of an oblique ridge the march is unstable: the base "
+    "pressure of a plain stockpile at 36 degrees to x has tension (min szz = -0.13 of the "
+    "peak at 80 cells; -0.36 at 128 and -0.70 at 192 for a 30-degree ridge, growing with "
+    "refinement) and overshoots the ridge's section (peak 0.98 vs 0.82); an axis-aligned "
+    "ridge stays compressive (min 0.003 of the peak).",
+)
+def test_known_bug_an_oblique_stockpile_has_tension_under_its_ridge_ends():
+    t = np.radians(36.0)
+    heap = rp.Heap.stockpile(FPA, [(-np.cos(t), -np.sin(t)), (np.cos(t), np.sin(t))], 1.0, cells=80)
+    X, Y = _centres(heap)
+    szz = heap.base_stress(X, Y).szz
+    assert np.nanmin(szz) > 0.0
+    # the 2D section of the ridge peaks at 0.817; the ends (half cones) press less
+    assert np.nanmax(szz) < 0.85
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="bug: Source.distance (geometry/plan.py) returns a unit vector (dx, dy)/d for "
+    "any d > 0, so on a path through cell centres (a diagonal ridge on its aligned grid) "
+    "the rounding noise (d ~ 1e-17) gives those cells fabric in arbitrary directions: a "
+    "1e-15 move of a vertex changes szz by 34% of the peak (cells=96).",
+)
+def test_known_bug_a_rounding_level_move_of_a_ridge_changes_the_stress():
+    a = rp.Heap.stockpile(FPA, [(1.0, -1.0), (-1.0, 1.0)], 1.0, cells=96)
+    b = rp.Heap.stockpile(FPA, [(1.0, -1.0), (-1.0, 1.0 + 1e-15)], 1.0, cells=96)
+    assert np.array_equal(a.grid.xe, b.grid.xe)
+    X, Y = _centres(a)
+    sa, sb = a.base_stress(X, Y).szz, b.base_stress(X, Y).szz
+    assert_allclose(sb, sa, rtol=0, atol=1e-9 * np.nanmax(sa))
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=rp.InvalidInputError,
+    reason="bug: Heap.rotated / Heap.mirrored (bodies/heap.py, _transformed) keep the old "
+    "extent=, so the turned heap's pours lie outside its own grid and it is refused with "
+    "'a pour reaches outside the grid's extent ... Enlarge the extent or move the source'.",
+)
+@pytest.mark.parametrize("turn", [lambda h: h.rotated(90), lambda h: h.mirrored("x")])
+def test_known_bug_a_turned_heap_keeps_the_old_extent(turn):
+    heap = rp.Heap.cone(FPA, 1.0, at=(3.0, 0.0), cells=48, extent=(0.0, 6.0, -3.0, 3.0))
+    assert turn(heap).base_force().fz == pytest.approx(heap.base_force().fz, rel=1e-6)
