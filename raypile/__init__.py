@@ -43,7 +43,7 @@ from .core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from .core.results import Force
+from .core.results import Force, LegacyConeForce, LegacyForce
 from .core.stress import ConeStress, Stress, StressField, psi, upsilon
 from .fabric.history import History, NonlinearHistory
 from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
@@ -157,5 +157,7 @@ __all__ = [
     "SupportedRangeError",
     "WeightBalanceError",
     "Force",
+    "LegacyForce",
+    "LegacyConeForce",
     "Solver",
 ]
