@@ -34,7 +34,7 @@ def main():
         minx, _, maxx, maxy = p.polygon.bounds
         gx, gy = np.meshgrid(np.linspace(minx, maxx, 200), np.linspace(0, maxy, 200))
         t_grid, _ = best_of(lambda p=p, gx=gx, gy=gy: p.stress(gx, gy), 2)
-        fz = p.base_force()[0] + sum(p.support_force(i)[1] for i in range(len(p.supports)))
+        fz = p.base_force().fz + sum(p.support_force(i).fz for i in range(len(p.supports)))
         print(
             f"{name}: build {t_build * 1e3:.0f} ms, base_stress 1e5 points "
             f"{t_base * 1e3:.1f} ms, 200x200 grid {t_grid * 1e3:.0f} ms, "

@@ -31,7 +31,7 @@ heights = np.linspace(0.25, 10.0, 40)
 mean = []
 for H in heights:
     b = rp.Pile.bin(sand, box(-0.5 * B, 0, 0.5 * B, H), walls=mu_w)
-    mean.append(b.base_force()[0] / B)
+    mean.append(b.base_force().fz / B)
 janssen = B / (2 * K * mu_w) * (1 - np.exp(-2 * K * mu_w * heights / B))
 
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.4), constrained_layout=True)

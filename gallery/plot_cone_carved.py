@@ -34,7 +34,7 @@ for a, (name, part) in zip(axes, parts.items()):
     a.set_title(name, fontsize=9)
     a.set_ylim(-0.05, 1.05)
     b = part.base_stress(r)
-    ratio = part.base_force() / part.weight
+    ratio = part.base_force().fz / part.weight
     ax.plot(r, b.szz, label=f"{name}: base force / weight = {ratio:.9f} ({b.method})")
 axes[-1].set_xlabel("x")
 ax.set(

@@ -63,11 +63,14 @@ bx.plot(
     ms=4,
     label="load as a layer 0.01 thick",
 )
-fz, fx = pile.load_response(load).net_force()
+net = pile.load_response(load).net_force()
 bx.set(
     xlabel="x",
     ylabel=r"base $\sigma_{zz}$ ($\rho g$ = 1)",
-    title=f"base: the load arrives whole (force {fz:.6f} of {load.weight:.6f}, shear {fx:.0e})",
+    title=(
+        f"base: the load arrives whole (force {net.fz:.6f} of {load.weight:.6f}, "
+        f"shear {net.fx:.0e})"
+    ),
 )
 bx.legend(fontsize=8)
 plt.show()

@@ -46,7 +46,7 @@ bx.plot(x, two.base_stress(x).szz, color="C3", label="two pours (exact)")
 bx.plot(x, first.base_stress(x).szz, color="0.5", ls="--", label="first pile alone")
 res = rp.march(two, nx=800)
 bx.plot(res.x[::25], res.szz[::25], "k.", ms=4, label="finite-volume march (no rays)")
-fz, _ = two.base_force()
+fz = two.base_force().fz
 bx.set(
     xlabel="x",
     ylabel=r"base $\sigma_{zz}$ ($\rho g$ = 1)",

@@ -52,9 +52,9 @@ for k, (name, pile) in enumerate(shapes.items()):
     bottom.plot(x, pile.base_stress(x).szz, color="C3", label=r"exact $\sigma_{zz}$")
     xs = np.linspace(b[0], b[-1], 23)[1:-1]
     bottom.plot(xs, base_szz_by_intersections(pile, xs), "k.", label="per-ray shapely check")
-    fz, fx = pile.base_force()
+    f = pile.base_force()
     bottom.set(
-        title=f"base force / weight − 1 = {fz / pile.weight - 1:.1e}, net shear {fx:.0e}",
+        title=f"base force / weight − 1 = {f.fz / pile.weight - 1:.1e}, net shear {f.fx:.0e}",
         xlabel="x",
         ylabel=r"base $\sigma_{zz}$ ($\rho g$ = 1)",
         xlim=(minx - 0.1, maxx + 0.1),

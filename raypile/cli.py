@@ -391,9 +391,9 @@ def _base_output(args, pile, points):
         if not pile.nonlinear:  # the march has cell averages, not exact breakpoints
             x = np.unique(np.concatenate([x, pile.base_breakpoints()]))
     st = pile.base_stress(x)
-    fz, fx = pile.base_force()
+    fz = pile.base_force().fz
     supports = [pile.support_force(i) for i in range(len(pile.supports))]
-    carried = fz + sum(f[1] for f in supports)
+    carried = fz + sum(f.fz for f in supports)
     rtol = 1e-6 if pile.nonlinear else 1e-9
     if not math.isclose(carried, pile.weight, rel_tol=rtol, abs_tol=0.0):
         raise InvalidInputError(
@@ -618,7 +618,7 @@ def cone_command(args) -> dict:
     else:
         r = np.linspace(0.0, cone.polygon.bounds[2], points)
     st = cone.base_stress(r, method=args.method)
-    force = cone.base_force(method=args.method)
+    force = cone.base_force(method=args.method).fz
     if not math.isclose(force, cone.weight, rel_tol=1e-6, abs_tol=0.0):
         raise InvalidInputError(
             f"internal check failed: the base carries {force} != weight {cone.weight}."

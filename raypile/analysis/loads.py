@@ -22,6 +22,7 @@ from shapely.geometry import LineString
 
 from ..constitutive.split import PARALLEL_TOL
 from ..core.errors import InputTypeError, InvalidInputError, OutsideMaterialError
+from ..core.results import LegacyForce
 from ..core.stress import Stress
 from ..core.validation import polygon, real_array, real_scalar
 
@@ -191,8 +192,8 @@ class LoadResponse:
     >>> resp = pile.load_response(rp.PointLoad(0.2, 0.5, 1.0), rp.SurfaceLoad(-0.1, 0.1, 2.0))
     >>> round(resp.weight, 9)
     1.4
-    >>> fz, fx = resp.net_force()
-    >>> round(fz, 9), abs(fx) < 1e-9
+    >>> f = resp.net_force()
+    >>> round(f.fz, 9), abs(f.fx) < 1e-9
     (1.4, True)
     >>> round(resp.force(0.0, 10.0), 6)  # the right half of the base, deltas included
     0.7
@@ -231,9 +232,16 @@ class LoadResponse:
         """Exact vertical force on the base between ``x0`` and ``x1``, deltas included."""
         return self._forces(x0, x1)[0]
 
-    def net_force(self):
-        """``(Fz, Fx)``: the whole vertical force and shear the loads put on the base."""
-        return self._forces(-np.inf, np.inf)
+    def net_force(self) -> LegacyForce:
+        """The whole force the loads put on the base: ``fz`` vertical, ``fx`` the shear.
+
+        A :class:`~raypile.LegacyForce`: read it by name, ``.fz`` and ``.fx``. Through this
+        release its positional order is raypile 0.2's ``(Fz, Fx)``, with a
+        ``DeprecationWarning``; raypile 0.4 makes it ``(fx, fz)``, as on every
+        :class:`~raypile.Force`.
+        """
+        fz, fx = self._forces(-np.inf, np.inf)
+        return LegacyForce(fx=fx, fz=fz)
 
     def _forces(self, x0, x1):
         x0 = -np.inf if x0 == -np.inf else real_scalar(x0, "x0")

@@ -33,6 +33,7 @@ from ..core.errors import (
     OutsideMaterialError,
     SupportedRangeError,
 )
+from ..core.results import LegacyConeForce
 from ..core.stress import ConeStress
 from ..core.validation import angle_deg, extent, integer, positive_scalar, real_array
 from ..core.validation import polygon as _check_geometry
@@ -115,7 +116,7 @@ class Cone:
     >>> import raypile as rp
     >>> cone = rp.Cone.normal(rp.FPA(rp.Material(33)), secondary="D1")
     >>> part = cone.truncate(0.6)
-    >>> round(part.base_force() / part.weight, 6)
+    >>> round(part.base_force().fz / part.weight, 6)
     1.0
     """
 
@@ -488,9 +489,19 @@ class Cone:
         """Principal angle (degrees) of the r-z plane at ``(r, y)``."""
         return self.stress(r, y, method=method).psi
 
-    def base_force(self, *, method="auto") -> float:
-        """``2 pi int r s_zz dr`` over the base: the weight, if the solver carries it."""
-        return self.solver(method).base_force().fz
+    def base_force(self, *, method="auto") -> LegacyConeForce:
+        """The vertical force ``fz = 2 pi int r s_zz dr`` on the base: the weight, if the
+        solver carries it (``fx`` is 0: the radial shear sums to nothing).
+
+        Returns
+        -------
+        LegacyConeForce
+            Read it by name, ``.fz`` (and ``.fx``). Through this release it is also raypile
+            0.2's float, which using as a number warns with a ``DeprecationWarning``;
+            raypile 0.4 returns a :class:`~raypile.Force` ``(fx, fz)``, as
+            ``cone.solver(method).base_force()`` does now.
+        """
+        return LegacyConeForce(self.solver(method).base_force().fz)
 
     def base_map(self, n: int = 201, *, method="auto"):
         """The base pressure over the plane: ``(x, y, p)`` on an ``n x n`` grid covering the

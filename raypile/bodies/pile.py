@@ -30,7 +30,7 @@ from ..core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from ..core.results import Force
+from ..core.results import Force, LegacyForce
 from ..core.stress import Stress, psi, upsilon
 from ..core.validation import (
     angle_deg,
@@ -97,7 +97,7 @@ class Pile:
 
     >>> import raypile as rp
     >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
-    >>> round(pile.weight, 6), round(pile.base_force()[0] / pile.weight, 9)
+    >>> round(pile.weight, 6), round(pile.base_force().fz / pile.weight, 9)
     (1.732051, 1.0)
     >>> [round(float(v), 6) for v in pile.base_stress([0.0, 0.5]).szz]
     [0.5, 0.788675]
@@ -105,7 +105,7 @@ class Pile:
     Carving the top off keeps the fabric of the parent pile:
 
     >>> top = pile.truncate(0.5)
-    >>> round(top.base_force()[0] / top.weight, 9), top.parent == pile.parent
+    >>> round(top.base_force().fz / top.weight, 9), top.parent == pile.parent
     (1.0, True)
     """
 
@@ -1054,11 +1054,21 @@ class Pile:
         minx, _, maxx, _ = self.polygon.bounds
         return b[(b >= minx - self.tol) & (b <= maxx + self.tol)]
 
-    def base_force(self, *, method="auto"):
-        """``(int szz dx, int sxz dx)`` over the base: integrated exactly piece by piece
-        (rays), or summed over the cells of the march (which conserves both)."""
+    def base_force(self, *, method="auto") -> LegacyForce:
+        """The force on the base, ``fz = int szz dx`` and ``fx = int sxz dx``: integrated
+        exactly piece by piece (rays), or summed over the cells of the march (which
+        conserves both).
+
+        Returns
+        -------
+        LegacyForce
+            Read it by name, ``.fz`` and ``.fx``. Through this release its positional
+            order is raypile 0.2's ``(Fz, Fx)`` (``fz, fx = pile.base_force()`` still
+            works, with a ``DeprecationWarning``); raypile 0.4 returns a :class:`~raypile.Force`
+            ``(fx, fz)``, as ``pile.solver(method).base_force()`` does now.
+        """
         f = self.solver(method).base_force()
-        return f.fz, f.fx
+        return LegacyForce(fx=f.fx, fz=f.fz)
 
     def load_response(self, *loads):
         """Base response to external loads, superposed on nothing (add ``base_stress``).

@@ -332,8 +332,8 @@ class FPA(OSL):
     >>> round(fpa.c1, 6), round(math.tan(math.radians(30)), 6), round(fpa.c2, 6)
     (0.57735, 0.57735, -1.732051)
     >>> pile = rp.Pile.normal(fpa)
-    >>> fz, fx = pile.base_force()
-    >>> round(fz / pile.weight, 9), abs(fx) < 1e-9
+    >>> f = pile.base_force()
+    >>> round(f.fz / pile.weight, 9), abs(f.fx) < 1e-9
     (1.0, True)
     """
 

@@ -372,8 +372,8 @@ class WeightBalanceError(RaypileError, ValueError, ArithmeticError):
 
     >>> import raypile as rp
     >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
-    >>> fz, fx = pile.base_force()
-    >>> round(fz / pile.weight, 9), abs(fx) < 1e-9
+    >>> f = pile.base_force()
+    >>> round(f.fz / pile.weight, 9), abs(f.fx) < 1e-9
     (1.0, True)
     >>> issubclass(rp.WeightBalanceError, (ValueError, ArithmeticError))
     True

@@ -61,7 +61,7 @@ class Support:
     >>> fx, fz = buried.support_force(0)
     >>> round(fz, 6), abs(fx) < 1e-12
     (0.301527, True)
-    >>> round((buried.base_force()[0] + fz) / buried.weight, 9)
+    >>> round((buried.base_force().fz + fz) / buried.weight, 9)
     1.0
     """
 

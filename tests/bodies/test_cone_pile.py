@@ -57,8 +57,8 @@ def test_normal_cone_march_matches_rsf(prim, sec):
     # march converges at order >= 0.6 (in the max norm, first order at the kinks); measured
     # error / estimate 0.24 (IFE + D1) .. 0.50 (OSL1.2 + D3)
     assert np.max(np.abs(got.szz - ref.szz)) < np.max(got.error) + 1e-4
-    assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9
-    assert abs(cone.base_force(method="rsf") / cone.weight - 1) < 1e-7
+    assert abs(cone.base_force(method="march").fz / cone.weight - 1) < 1e-9
+    assert abs(cone.base_force(method="rsf").fz / cone.weight - 1) < 1e-7
 
 
 @pytest.mark.slow
@@ -137,7 +137,7 @@ def test_carved_cones_carry_their_weight_and_converge(prim, sec, phi, kind, a, b
     cone.march_nr = 200
     part = _carved(cone, kind, a, b)
     try:
-        force = part.base_force()
+        force = part.base_force().fz
     except rp.AxisFocusingError as exc:
         # D2 (a corner on FPA's axis; steep K(U) for eta near 1): inward shear at the axis
         assert sec == "D2" and exc.K > 0 and exc.amplification > 0
@@ -172,7 +172,7 @@ def test_weight_and_volume():
     # frustum volume
     r1, r2, h = 2 * c, c, 1.0
     assert_allclose(top.volume, math.pi * h * (r1**2 + r1 * r2 + r2**2) / 3, rtol=1e-12)
-    assert abs(top.base_force() / top.weight - 1) < 1e-9
+    assert abs(top.base_force().fz / top.weight - 1) < 1e-9
 
 
 def test_carving_composes_and_keeps_fabric():
@@ -183,7 +183,7 @@ def test_carving_composes_and_keeps_fabric():
     assert part.polygon.area < cone.truncate(0.7).polygon.area
     poly = shapely.Polygon([(0, 0), (1.2, 0), (0.6, 0.3), (0, 0.45)])
     notch = cone.carve(poly)
-    assert abs(notch.base_force() / notch.weight - 1) < 1e-9
+    assert abs(notch.base_force().fz / notch.weight - 1) < 1e-9
     assert not notch.is_normal and cone.is_normal
 
 
@@ -286,16 +286,16 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
     assert np.min(res.field_srz[:, 0]) < 0  # inward shear does reach the axis
     # outward shear at the axis (the normal cone, a low terrace) is regular under D2
     normal = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D2")
-    assert abs(normal.base_force(method="march") / normal.weight - 1) < 1e-9
+    assert abs(normal.base_force(method="march").fz / normal.weight - 1) < 1e-9
     low = normal.terraced([0.3], 0.2)
-    assert abs(low.base_force() / low.weight - 1) < 1e-9
+    assert abs(low.base_force().fz / low.weight - 1) < 1e-9
     # a truncation leaves the axis isotropic (U = 0 exactly, at D2's corner): regular, and
     # rounding there is not allowed to seed the instability (the same on every grid)
     for h in (0.6, 0.8, 0.9):
         top = normal.truncate(h)
         axis = [top.march_solution(n).axis_value(top.march_solution(n).szz) for n in (100, 400)]
         assert abs(axis[0] - axis[1]) < 1.5e-3  # discretisation: measured 2.5e-4 at most
-        assert abs(top.base_force() / top.weight - 1) < 1e-9
+        assert abs(top.base_force().fz / top.weight - 1) < 1e-9
     # a terrace whose characteristics bring inward shear to the axis near the base is not
     with pytest.raises(rp.AxisFocusingError):
         normal.terraced([0.5], 0.1).base_force()
@@ -303,7 +303,7 @@ def test_fpa_d2_focuses_onto_the_axis_under_a_crater():
         rp.crater_repose(rp.FPA(rp.Material(30)), "D2", nr=100)
     # a smooth hoop source with a positive rate (D3, mu~ > mu) is not a corner: regular
     d3 = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary=rp.D3(rp.FPA(rp.Material(30)).mu + 0.3))
-    assert abs(d3.crater(0.3, 15).base_force() / d3.crater(0.3, 15).weight - 1) < 1e-9
+    assert abs(d3.crater(0.3, 15).base_force().fz / d3.crater(0.3, 15).weight - 1) < 1e-9
 
 
 @pytest.mark.slow
@@ -423,13 +423,13 @@ def test_steep_ife_cones_are_marched_when_the_rsf_loses_weight(monkeypatch):
     r = np.linspace(0.0, cone.polygon.bounds[2], 201)
     b = cone.base_stress(r)
     assert b.method == "rsf"
-    assert abs(cone.base_force() / cone.weight - 1) < 1e-9
+    assert abs(cone.base_force().fz / cone.weight - 1) < 1e-9
     assert l1(cone.base_stress(r, method="march").szz, b.szz, r) < 2.5e-4  # measured 4.6e-5
     profile.clear_cache()
     monkeypatch.setattr(bvp, "ife_solution", lambda *a, **k: None)
     shot = rp.Cone.normal(rp.IFE(rp.Material(55)), secondary="D1")
     assert shot.base_stress([0.0, 0.3]).method == "march"
-    assert abs(shot.base_force() / shot.weight - 1) < 1e-9
+    assert abs(shot.base_force().fz / shot.weight - 1) < 1e-9
     with pytest.raises(rp.WeightBalanceError, match="carries the weight only"):
         shot.base_stress([0.0], method="rsf")
     profile.clear_cache()
@@ -445,7 +445,7 @@ def test_a_strongly_damping_hoop_source_is_marched_not_refused():
     b = cone.base_stress(r, method="march").szz
     assert l1(b, a, r) < 1e-3
     part = cone.crater(0.3, 15)
-    assert abs(part.base_force() / part.weight - 1) < 1e-9
+    assert abs(part.base_force().fz / part.weight - 1) < 1e-9
     # at mu~ = -2 the explicit step used to blow up next to the axis (refused as focusing);
     # now the march runs and finds what the RSF finds: hoop tension near the surface
     strong = rp.Cone.normal(rp.BCC(rp.Material(30)), secondary=rp.D3(-2.0))
@@ -463,7 +463,7 @@ def test_finite_inward_shear_focuses_under_a_smooth_d2():
     with pytest.raises(rp.AxisFocusingError) as exc:
         cone.crater(0.3, 15).base_force()
     assert exc.value.K > 1.0
-    assert abs(cone.base_force(method="march") / cone.weight - 1) < 1e-9  # normal: regular
+    assert abs(cone.base_force(method="march").fz / cone.weight - 1) < 1e-9  # normal: regular
 
 
 @pytest.mark.slow
@@ -495,7 +495,7 @@ def test_an_axis_artefact_is_not_taken_for_tension():
     refused for tension, and the normal cone agrees with the RSF."""
     cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary=rp.D3(-0.2))
     part = cone.crater(0.3, 15)
-    assert abs(part.base_force() / part.weight - 1) < 1e-9
+    assert abs(part.base_force().fz / part.weight - 1) < 1e-9
     r = np.linspace(0, cone.polygon.bounds[2], 401)
     a = cone.base_stress(r, method="rsf").szz
     b = cone.base_stress(r, method="march").szz
@@ -520,7 +520,7 @@ def test_a_terraced_ife_cone_is_carried():
     well as beside a face (the corner where a bench meets the face above it is not)."""
     ife = rp.Cone.normal(rp.IFE(rp.Material(30)), secondary="D1")
     for part in (ife.terraced([0.3], 0.2), ife.terraced([0.3, 0.6], 0.1)):
-        assert abs(part.base_force() / part.weight - 1) < 1e-9
+        assert abs(part.base_force().fz / part.weight - 1) < 1e-9
         assert part.stability().stable
     two_d = rp.Pile.normal(rp.IFE(rp.Material(30))).terraced([0.3], 0.2)
-    assert abs(two_d.base_force()[0] / two_d.weight - 1) < 1e-6
+    assert abs(two_d.base_force().fz / two_d.weight - 1) < 1e-6

@@ -72,7 +72,8 @@ def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
 @pytest.mark.slow
 def test_ife_weight_is_carried():
     pile = rp.Pile.normal(rp.IFE(SAND), height=1.0)
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert abs(fz / pile.weight - 1.0) < 1e-6
     assert abs(fx) < 1e-9 * pile.weight
 
@@ -190,7 +191,7 @@ def test_the_two_forms_differ_on_an_asymmetric_pile():
     # below the difference and 16x above that error
     assert _l1(absf.base_stress(x).szz, fixed.base_stress(x).szz) > 0.01
     for p in (fixed, absf):
-        assert abs(p.base_force()[0] / p.weight - 1) < 1e-6
+        assert abs(p.base_force().fz / p.weight - 1) < 1e-6
 
 
 def test_abs_form_closure_itself():

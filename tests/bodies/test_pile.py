@@ -23,7 +23,8 @@ def _probe(pile, n=400, seed=0):
 @given(carved_piles())
 def test_base_carries_exactly_the_weight(piles):
     _, part = piles
-    fz, fx = part.base_force()
+    force = part.base_force()
+    fz, fx = force.fz, force.fx
     assert_allclose(fz, part.weight, rtol=1e-9)
     assert abs(fx) <= 1e-9 * part.weight  # a point weight produces no net shear
 
@@ -119,7 +120,7 @@ def test_rho_g_scales_stress():
     ref = rp.Pile.normal(rp.FPA(SAND), 2.0)
     x = np.linspace(-3, 3, 11)
     assert_allclose(pile.base_stress(x).szz, 16e3 * ref.base_stress(x).szz, rtol=1e-14)
-    assert_allclose(pile.base_force()[0], pile.weight, rtol=1e-12)
+    assert_allclose(pile.base_force().fz, pile.weight, rtol=1e-12)
 
 
 # ---------------------------------------------------------------- closed form
@@ -218,7 +219,7 @@ def test_strip_integral_equals_sum_of_point_green_functions():
 def test_shapely_operations_on_the_outline_are_accepted():
     pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
     trunc = pile.carve(pile.polygon.intersection(box(-5, 0, 5, 0.6)))
-    assert_allclose(trunc.base_force()[0], trunc.weight, rtol=1e-12)
+    assert_allclose(trunc.base_force().fz, trunc.weight, rtol=1e-12)
     sloped = pile.carve(
         pile.polygon.intersection(Polygon([(-5, -1), (5, -1), (5, -0.9), (-5, 2.1)]))
     )
@@ -304,14 +305,14 @@ def test_gentle_crater_and_one_sided_pile_stand():
     pile = rp.Pile.normal(rp.FPA(SAND), 1.0)
     crater = pile.polygon.difference(Polygon([(-0.8, 0.7), (0, 0.4), (0.8, 0.7), (0, 2)]))
     part = pile.carve(crater)
-    assert_allclose(part.base_force()[0], part.weight, rtol=1e-10)
+    assert_allclose(part.base_force().fz, part.weight, rtol=1e-10)
     beta = np.radians(15)
     one = Polygon([(-SAND.c, 0), (0, 0), (-0.6 / np.tan(beta) * np.tan(beta), 0)])
     apex_y = 0.35
     apex_x = -SAND.c * (1 - apex_y)
     one = Polygon([(-SAND.c, 0), (apex_x + apex_y / np.tan(beta), 0), (apex_x, apex_y)])
     part = pile.carve(one)
-    assert_allclose(part.base_force()[0], part.weight, rtol=1e-10)
+    assert_allclose(part.base_force().fz, part.weight, rtol=1e-10)
 
 
 def test_bad_query_points_and_histories():
@@ -354,7 +355,7 @@ def test_tiny_edges_next_to_the_centreline_take_their_own_side():
     # a mound on the right whose left face meets the base 1e-9 left of the centreline
     poly = Polygon([(-1e-9, 0), (1.2, 0), (0.5, 0.25), (0.0, 1e-9)])
     part = pile.carve(poly)
-    assert_allclose(part.base_force()[0], part.weight, rtol=1e-9)
+    assert_allclose(part.base_force().fz, part.weight, rtol=1e-9)
     # and a face lying on the centreline still uses the medium on its material side
     e = _err(pile, pile.polygon.intersection(box(0, 0, 5, 5)), rp.InadmissibleShapeError)
     assert e.side == "right"

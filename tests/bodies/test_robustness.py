@@ -22,7 +22,8 @@ FPA30 = rp.FPA(rp.Material(30))
 
 
 def _balanced(pile):
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert abs(fz - pile.weight) <= RTOL * pile.weight
     assert abs(fx) <= RTOL * pile.weight
 

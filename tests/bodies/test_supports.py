@@ -22,7 +22,8 @@ TUNNEL = rp.Support(box(-0.25, 0.0, 0.25, 0.2))
 
 
 def _balance(p):
-    fz, fx = p.base_force()
+    force = p.base_force()
+    fz, fx = force.fz, force.fx
     for i in range(len(p.supports)):
         sx, sz = p.support_force(i)
         fz, fx = fz + sz, fx + sx
@@ -148,7 +149,8 @@ def test_loads_on_a_supported_pile_are_carried_by_base_and_supports(kind):
         "area": rp.AreaLoad(box(-0.2, 0.4, 0.4, 0.6).intersection(p.polygon), 1.5),
     }[kind]
     r = p.load_response(load)
-    fz, fx = r.net_force()
+    force = r.net_force()
+    fz, fx = force.fz, force.fx
     sx, sz = r.support_forces[0]
     assert sz > 0.05 * r.weight  # part of the load lands on the culvert
     assert fz + sz == pytest.approx(r.weight, rel=1e-9) and abs(fx + sx) < 1e-9 * r.weight
@@ -321,7 +323,7 @@ def test_a_bin_with_walls_follows_janssen_and_saturates():
     K = rp.BCC(SAND).right_medium.eta  # sxx = eta szz everywhere in the BCC fabric
     for height in (0.5, 2.0, 8.0):
         b = rp.Pile.bin(SAND, box(-0.5, 0, 0.5, height), walls=mu)
-        mean = b.base_force()[0] / width
+        mean = b.base_force().fz / width
         janssen = width / (2 * K * mu) * (1 - np.exp(-2 * K * mu * height / width))
         # Janssen's slice theory takes the stress uniform across the bin; the rays do not
         # (measured 1.3%, 1.2%, 0.3% from it at heights 0.5, 2, 8): 5x
@@ -404,7 +406,8 @@ def test_a_load_on_a_face_parallel_to_a_ray_reaches_a_support_whole():
     part = PILE.one_sided(30.0).with_supports(rp.Support(box(-0.3, 0, -0.02, 0.05)))
     load = rp.SurfaceLoad(-0.5, -0.1, 1.0)
     r = part.load_response(load)
-    fz, fx = r.net_force()
+    force = r.net_force()
+    fz, fx = force.fz, force.fx
     sx, sz = r.support_forces[0]
     assert sz > 0.1 * load.weight
     assert fz + sz == pytest.approx(load.weight, rel=1e-9) and abs(fx + sx) < 1e-9
@@ -415,7 +418,8 @@ def test_hostile_pass_regressions():
     tunnel = PILE.with_supports(TUNNEL)
     # a point load whose rays all end on the tunnel roof
     r = tunnel.load_response(rp.PointLoad(0.0, 0.5, 0.7))
-    assert r.net_force() == pytest.approx((0.0, 0.0), abs=1e-14)
+    net = r.net_force()
+    assert (net.fx, net.fz) == pytest.approx((0.0, 0.0), abs=1e-14)
     assert r.support_forces[0] == pytest.approx((0.0, 0.7), abs=1e-12)
     # tunnel_load on a pile that already has a support reports the new tunnel
     other = PILE.with_supports(rp.Support(box(-1.0, 0, -0.6, 0.2)))

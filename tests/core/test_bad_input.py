@@ -537,7 +537,7 @@ def test_linear_profiles_at_the_ends_of_the_range(phi):
     cl = rp.BCC(rp.Material(phi))
     assert_allclose(rp.normal_profile(cl, S).szz, rp.closed_form(cl, S).szz, atol=1e-9)
     pile = rp.Pile.normal(cl, 1.0)
-    assert pile.base_force()[0] == pytest.approx(pile.weight, rel=1e-9)
+    assert pile.base_force().fz == pytest.approx(pile.weight, rel=1e-9)
 
 
 @pytest.mark.parametrize("phi", [6, 80])
@@ -550,7 +550,8 @@ def test_ife_at_the_ends_of_its_range(phi):
 @pytest.mark.parametrize("height", [1e-29, 1e-12, 1e12, 1e29])
 def test_extreme_sizes_are_exact(height):
     pile = rp.Pile.normal(FPA, height).crater(0.3 * height, 30)
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) <= 1e-9 * pile.weight
     x = np.array([0.2, 0.9]) * height
     ref = rp.Pile.normal(FPA, 1.0).crater(0.3, 30).base_stress(x / height).szz
@@ -560,7 +561,7 @@ def test_extreme_sizes_are_exact(height):
 @pytest.mark.parametrize("offset", [-1e6, 1e3, 1e6])
 def test_far_offsets_are_exact(offset):
     pile = rp.Pile.normal(FPA, 1.0, apex_x=offset).crater(0.3, 30)
-    fz, _ = pile.base_force()
+    fz = pile.base_force().fz
     assert fz == pytest.approx(pile.weight, rel=1e-9)
     ref = rp.Pile.normal(FPA, 1.0).crater(0.3, 30).base_stress(X).szz
     assert_allclose(pile.base_stress(X + offset).szz, ref, atol=1e-9)

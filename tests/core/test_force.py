@@ -174,3 +174,26 @@ def test_cone_force_prints_hashes_and_pickles_without_a_warning():
         back = _no_warning(lambda p=protocol: pickle.loads(pickle.dumps(c, p)))
         assert type(back) is rp.LegacyConeForce and back.fz == FZ
     assert _no_warning(lambda: copy.deepcopy(c)).fz == FZ
+
+
+def test_the_bodies_return_them_with_the_numbers_of_their_solvers():
+    sand = rp.FPA(rp.Material(30))
+    pile = rp.Pile.normal(sand).truncate(0.5)
+    f, g = pile.base_force(), pile.solver().base_force()
+    assert type(f) is rp.LegacyForce and type(g) is rp.Force
+    assert (f.fx, f.fz) == (g.fx, g.fz) and f == (g.fz, g.fx)
+    resp = pile.load_response(rp.PointLoad(0.1, 0.2, 1.0))
+    net = resp.net_force()
+    assert type(net) is rp.LegacyForce and net.fz == pytest.approx(1.0, rel=1e-12)
+    cone = rp.Cone.normal(sand)
+    c = cone.base_force()
+    assert type(c) is rp.LegacyConeForce and c.fz == cone.solver().base_force().fz
+    assert c.fx == 0.0
+    # raypile 0.2's spellings: the same numbers, with the warning
+    with pytest.warns(DeprecationWarning, match=POSITIONAL):
+        fz, fx = pile.base_force()
+    assert (fz, fx) == (g.fz, g.fx)
+    with pytest.warns(DeprecationWarning, match=POSITIONAL):
+        assert resp.net_force()[0] == net.fz
+    with pytest.warns(DeprecationWarning, match=r"\.fz"):
+        assert cone.base_force() / cone.weight == c.fz / cone.weight

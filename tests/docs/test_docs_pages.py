@@ -87,7 +87,8 @@ def _near(value, shown, tol):
 
 
 def _weight_carried(pile, rtol=1e-9):
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert abs(fz - pile.weight) <= rtol * pile.weight and abs(fx) <= rtol * pile.weight
 
 
@@ -109,7 +110,7 @@ def _check_construction(ns):
 
 def _check_supports(ns):
     p, r = ns["p"], ns["r"]
-    assert abs(p.base_force()[0] + p.support_force(0)[1] - p.weight) <= 1e-9 * p.weight
+    assert abs(p.base_force().fz + p.support_force(0).fz - p.weight) <= 1e-9 * p.weight
     _near(r.vertical[0], 0.216, 2.5e-3)  # measured 0.215563
     _near(r.vertical[1], 0.379, 1e-3)  # measured 0.379201
     _near(r.overburden, 0.364, 5e-4)  # measured 0.363916
@@ -123,7 +124,7 @@ def _check_nonlinear(ns):
 def _check_carved_cones(ns):
     _near(ns["wall"], 19.107, 2e-3)  # measured 19.10661
     part = ns["part"]
-    assert abs(part.base_force() - part.weight) <= 1e-9 * part.weight
+    assert abs(part.base_force().fz - part.weight) <= 1e-9 * part.weight
 
 
 def _check_fitting(ns):

@@ -33,7 +33,8 @@ def test_readme_example_runs(tmp_path, monkeypatch):
         assert abs(getattr(fpa, name) - value) < 2e-3, (name, getattr(fpa, name))
     # "the base carries exactly the weight": the pile's own check is 1e-9
     part = namespace["part"]
-    fz, fx = part.base_force()
+    force = part.base_force()
+    fz, fx = force.fz, force.fx
     assert abs(fz - part.weight) <= 1e-9 * part.weight and abs(fx) <= 1e-9 * part.weight
 
 

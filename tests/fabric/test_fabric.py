@@ -184,7 +184,7 @@ def test_known_refusal_of_a_layered_map():
     slipped = pile.refabric(
         box(minx - 1, 0.3358509918474874, maxx + 1, maxy + 1), closure.right_medium
     )
-    assert slipped.base_force()[0] == pytest.approx(slipped.weight, rel=1e-9)
+    assert slipped.base_force().fz == pytest.approx(slipped.weight, rel=1e-9)
 
 
 @pytest.mark.slow
@@ -192,7 +192,8 @@ def test_known_refusal_of_a_layered_map():
 @given(fabric_piles())
 def test_random_fabric_maps_carry_their_weight_with_no_net_shear(pile):
     """(Every pile is checked when built; this makes the property explicit.)"""
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) <= 1e-9 * pile.weight
 
 
@@ -241,7 +242,8 @@ def test_point_loads_reach_the_base_through_the_fabric():
     pile = windrow()
     r = pile.load_response(rp.PointLoad(0.2, 1.0, 2.0))
     assert r.force() == pytest.approx(2.0, rel=1e-12)
-    fz, fx = r.net_force()
+    force = r.net_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(2.0, rel=1e-12) and abs(fx) < 1e-12
 
 
@@ -265,7 +267,8 @@ def test_surface_load_is_the_limit_of_a_thin_loaded_layer(make):
     x0, x1 = minx + 0.3 * (maxx - minx), minx + 0.62 * (maxx - minx)
     load = rp.SurfaceLoad(x0, x1, 2.0)
     r = pile.load_response(load)
-    fz, fx = r.net_force()
+    force = r.net_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(load.weight, rel=1e-9) and abs(fx) < 1e-9 * load.weight
     b = r.base_stress(np.linspace(minx, maxx, 2001))
     pts = np.random.default_rng(1).uniform((minx, 0.0), (maxx, 0.6 * maxy), (400, 2))
@@ -336,7 +339,8 @@ def test_a_load_on_a_face_parallel_to_a_ray_runs_down_that_ray():
     load = rp.SurfaceLoad(-0.5, -0.1, 1.0)
     r = part.load_response(load)
     assert r.delta_force.size >= 1
-    fz, fx = r.net_force()
+    force = r.net_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(load.weight, rel=1e-9) and abs(fx) < 1e-9 * load.weight
 
 
@@ -540,7 +544,8 @@ def test_cli_refuses_keys_it_would_ignore(tmp_path, capsys, ops, text):
 def test_successive_pours_moving_sideways_stand():
     """Cracks that overlay rounding leaves along old flanks are not new material."""
     pile = rp.Pile.normal(FPA, 0.5, apex_x=-3).pour(-2.63, 0.57).pour(-2.26, 0.64)
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert fz == pytest.approx(pile.weight, rel=1e-9) and abs(fx) < 1e-9 * pile.weight
 
 
@@ -548,7 +553,7 @@ def test_media_on_the_wrong_sides_are_computed_not_crashed():
     tri = rp.shapes.parent_triangle(0, 1, C)
     left, right = tri.intersection(box(-5, 0, 0, 5)), tri.intersection(box(0, 0, 5, 5))
     pile = rp.Pile.from_regions([(left, FPA.right_medium), (right, FPA.left_medium)], material=SAND)
-    assert pile.base_force()[0] == pytest.approx(pile.weight, rel=1e-9)
+    assert pile.base_force().fz == pytest.approx(pile.weight, rel=1e-9)
     with pytest.raises(rp.InputTypeError, match="sequence"):
         rp.Pile.from_regions(None, material=SAND)
 
@@ -564,7 +569,7 @@ def test_a_second_fpa_pour_on_a_flank_is_well_posed_only_up_to_30_degrees(phi, w
     x = 0.6 * m.c
     if well_posed:
         two = pile.pour(x, 0.9)
-        assert two.base_force()[0] == pytest.approx(two.weight, rel=1e-9)
+        assert two.base_force().fz == pytest.approx(two.weight, rel=1e-9)
     else:
         with pytest.raises(rp.IllPosedInterfaceError, match="3 outgoing"):
             pile.pour(x, 0.9)
@@ -575,7 +580,8 @@ def test_a_point_weight_at_the_apex_arrives_whole(closure):
     """Rays from a corner of the material run along a free face: none may be lost."""
     pile = rp.Pile.normal(closure, 1.0)
     for x, y in ((0.0, 1.0), (0.0, 1.0 - 1e-9), (-0.5 * closure.material.c, 0.5)):
-        fz, fx = pile.load_response(rp.PointLoad(x, y, 1.0)).net_force()
+        force = pile.load_response(rp.PointLoad(x, y, 1.0)).net_force()
+        fz, fx = force.fz, force.fx
         assert fz == pytest.approx(1.0, abs=1e-12) and abs(fx) < 1e-12
         assert pile.green(x, y).base_amplitude.sum() == pytest.approx(1.0, abs=1e-12)
 
@@ -602,4 +608,4 @@ def test_known_refusal_of_a_sliver_at_the_centreline():
         "0.5884329126010827 0.0068849415607649, 0.5953755969643583 0, 0.5074958992069936 0))"
     )
     part = pile.carve(poly)
-    assert abs(part.base_force()[0] / part.weight - 1) < 1e-9
+    assert abs(part.base_force().fz / part.weight - 1) < 1e-9

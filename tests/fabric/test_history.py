@@ -75,7 +75,7 @@ def test_fig10c_one_sided_pile_has_lopsided_hump():
     # the argmax on the grid finds the peak to half a step (measured 4.4e-5, half of 8.7e-5)
     assert_allclose(x[np.argmax(szz)], apex[0] - c1 * apex[1], atol=2 * (x[1] - x[0]))
     assert szz.max() > part.base_stress([apex[0]]).szz[0]
-    assert_allclose(part.base_force()[0], part.weight, rtol=1e-10)
+    assert_allclose(part.base_force().fz, part.weight, rtol=1e-10)
 
 
 # ---------------------------------------------------------------- Figs. 9, 11, 12
@@ -143,11 +143,11 @@ def test_crater_and_terraces():
         assert PILE.crater(depth, b - 0.3).stability(60).stable
         assert not PILE.crater(depth, b + 0.3).stability(60).stable
     crater = PILE.crater(0.5, 15.0)
-    assert_allclose(crater.base_force()[0], crater.weight, rtol=1e-10)
+    assert_allclose(crater.base_force().fz, crater.weight, rtol=1e-10)
     with pytest.raises(rp.InadmissibleShapeError):
         PILE.crater(0.5, 40.0)  # steeper than the inward characteristics (30 deg)
     terr = PILE.terraced([0.2, 0.45], 0.15)
-    assert_allclose(terr.base_force()[0], terr.weight, rtol=1e-10)
+    assert_allclose(terr.base_force().fz, terr.weight, rtol=1e-10)
     assert terr.weight < PILE.weight
 
 
@@ -199,8 +199,7 @@ def test_loads_on_random_carved_piles_are_carried_exactly(piles, f0, f1, q, fp):
     assert_allclose(r.weight, expected, rtol=1e-9)
     # vertical loads put no net shear on the base (rays conserve int sxz dx)
     point_and_surface = part.load_response(*[ld for ld in loads if not isinstance(ld, rp.AreaLoad)])
-    fz, shear = point_and_surface.net_force()
-    assert abs(shear) <= 1e-9 * expected
+    assert abs(point_and_surface.net_force().fx) <= 1e-9 * expected
 
 
 def test_surface_load_equals_sum_of_point_loads():

@@ -38,7 +38,7 @@ def test_a_solver_class_passed_as_method_answers_every_call():
     np.testing.assert_array_equal(
         pile.stress(x, 0.2, method=Doubled).szz, 2 * pile.stress(x, 0.2).szz
     )
-    assert pile.base_force(method=Doubled)[0] == 2 * pile.base_force()[0]
+    assert pile.base_force(method=Doubled).fz == 2 * pile.base_force().fz
     assert pile.solver(RaySolver) is pile.solver("rays") is pile.solver("auto")
     assert isinstance(pile.solver("march"), PlaneMarchSolver)
 
