@@ -39,7 +39,7 @@ def main():
             t = time.perf_counter()
             res = rp.march_axisym(part, nr=nr)
             dt = time.perf_counter() - t
-            w = res.force() / part.weight - 1
+            w = res.force().fz / part.weight - 1
             print(
                 f"{cl.name:4s} + {sec} carved, {nr} cells: {1e3 * dt:7.1f} ms "
                 f"({res.nz} steps), weight error {w:.1e}"

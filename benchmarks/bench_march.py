@@ -30,10 +30,10 @@ def main():
     for closure in (rp.IFE(sand), rp.FPA(sand, form="abs"), rp.FPA(sand)):
         pile = rp.Pile.normal(closure, height=1.0)
         t, r = best_of(lambda pile=pile: rp.march(pile, nx=args.cells), 3)
-        fz, fx = r.force()
+        f = r.force()
         print(
             f"{closure!r:45s} {args.cells} cells, {r.nz} steps: {t * 1e3:.0f} ms; "
-            f"weight {fz / pile.weight - 1:+.1e}, net shear {fx:.1e}"
+            f"weight {f.fz / pile.weight - 1:+.1e}, net shear {f.fx:.1e}"
         )
     ife = rp.IFE(sand)
     prof = rp.normal_profile(ife, np.linspace(0, 1, 4001))

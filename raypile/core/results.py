@@ -20,11 +20,13 @@ class Force(NamedTuple):
     Every force-returning call returns one: :meth:`Pile.support_force
     <raypile.Pile.support_force>`, ``Traction.resultant``, ``MarchResult.support_forces``
     and every solver's ``base_force`` a plain ``Force``; :meth:`Pile.base_force
-    <raypile.Pile.base_force>` and :meth:`LoadResponse.net_force
-    <raypile.LoadResponse.net_force>` a :class:`LegacyForce`, and :meth:`Cone.base_force
-    <raypile.Cone.base_force>` a :class:`LegacyConeForce`: forces whose ``.fx`` and
-    ``.fz`` are right and whose positional or numeric use keeps raypile 0.2's shape, with a
-    ``DeprecationWarning``, through this release. Read forces by name, ``f.fx`` and
+    <raypile.Pile.base_force>`, :meth:`LoadResponse.net_force
+    <raypile.LoadResponse.net_force>` and :meth:`MarchResult.force
+    <raypile.MarchResult.force>` a :class:`LegacyForce`, and :meth:`Cone.base_force
+    <raypile.Cone.base_force>` and :meth:`AxisymMarch.force <raypile.AxisymMarch.force>` a
+    :class:`LegacyConeForce`: forces whose ``.fx`` and ``.fz`` are right and whose
+    positional or numeric use keeps raypile 0.2's shape, with a ``DeprecationWarning``,
+    through this release. Read forces by name, ``f.fx`` and
     ``f.fz``: that works on all of them, now and after. For a cone, ``fz`` is the total
     vertical force on the base and ``fx`` is 0 (the radial shear sums to nothing over the
     azimuths).
@@ -49,8 +51,9 @@ def _rebuild(cls, fx, fz):
 class LegacyForce(Force):
     """A :class:`Force` that keeps raypile 0.2's positional order ``(Fz, Fx)``: transitional.
 
-    ``Pile.base_force`` and ``LoadResponse.net_force`` returned the plain tuple
-    ``(Fz, Fx)`` in raypile 0.2; they return this now, so that ``fz, fx = pile.base_force()``
+    ``Pile.base_force``, ``LoadResponse.net_force`` and ``MarchResult.force`` returned the
+    plain tuple ``(Fz, Fx)`` in raypile 0.2; they return this now, so that
+    ``fz, fx = pile.base_force()``
     keeps its numbers while ``f.fx`` and ``f.fz`` already read as on every other
     :class:`Force`. It is a ``Force`` (``isinstance`` holds) and a tuple stored in 0.2's
     order, so every positional or tuple-level use gives 0.2's values in 0.2's order:
@@ -165,11 +168,12 @@ class LegacyConeForce(float):
     """The vertical force on a cone's base as raypile 0.2's float, with ``.fx`` and ``.fz``:
     transitional.
 
-    ``Cone.base_force`` returned a float in raypile 0.2 (the vertical force on the base);
-    it returns this now: a ``float`` of the same value whose ``.fz`` is that value, as a
-    plain float, and ``.fx`` 0 (the radial shear sums to nothing over the azimuths), as on
-    a :class:`Force`. It is not a ``Force`` (a float cannot be a tuple); the solver's
-    ``cone.solver().base_force()`` is one, and so is ``rp.Force(f.fx, f.fz)``.
+    ``Cone.base_force`` and ``AxisymMarch.force`` returned a float in raypile 0.2 (the
+    vertical force on the base); they return this now: a ``float`` of the same value whose
+    ``.fz`` is that value, as a plain float, and ``.fx`` 0 (the radial shear sums to
+    nothing over the azimuths), as on a :class:`Force`. It is not a ``Force`` (a float
+    cannot be a tuple); the solver's ``cone.solver().base_force()`` is one, and so is
+    ``rp.Force(f.fx, f.fz)``.
 
     Using it as a number (arithmetic, comparisons, ``abs``, ``round``, ``float()``,
     ``int()``, ``bool()``, and numpy, which converts it with ``float()``) gives 0.2's
@@ -234,9 +238,9 @@ def _warning_number_use(name):
 
     def use(self, *args):
         warnings.warn(
-            "using Cone.base_force() as a number (raypile 0.2's float) is deprecated: read "
-            "its vertical force by name, Cone.base_force().fz; raypile 0.4 returns a Force "
-            "(fx, fz) there.",
+            "using a cone's base force (Cone.base_force(), AxisymMarch.force()) as a number, "
+            "raypile 0.2's float, is deprecated: read its vertical force by name, "
+            "cone.base_force().fz; raypile 0.4 returns a Force (fx, fz) there.",
             DeprecationWarning,
             stacklevel=2,
         )

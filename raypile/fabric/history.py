@@ -187,7 +187,7 @@ class NonlinearHistory:
     >>> pile.history.description
     'normal pile, IFE(Material(phi_deg=30.0)), poured at x = 0'
     >>> result = pile.march_solution(nx=64)
-    >>> result.law, round(result.force()[0] / pile.weight, 4)
+    >>> result.law, round(result.force().fz / pile.weight, 4)
     ('IFE', 1.0)
     """
 

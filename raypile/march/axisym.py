@@ -37,6 +37,7 @@ from ..core.errors import (
     InvalidInputError,
     SupportedRangeError,
 )
+from ..core.results import LegacyConeForce
 from ..core.validation import integer, real_array, real_scalar
 from ..geometry.polygons import rings_of
 from .plane import (
@@ -123,9 +124,12 @@ class AxisymMarch:
     def dr(self) -> float:
         return float(self.edges[1] - self.edges[0])
 
-    def force(self):
-        """``2 pi int r s_zz dr`` over the base cells (the march conserves it exactly)."""
-        return float(2.0 * np.pi * np.sum(self.r * self.szz) * self.dr)
+    def force(self) -> LegacyConeForce:
+        """The vertical force ``fz = 2 pi int r s_zz dr`` on the base cells (the march
+        conserves it exactly): a :class:`~raypile.LegacyConeForce`, read ``.fz``; using it
+        as raypile 0.2's float still works through this release, with a
+        ``DeprecationWarning``."""
+        return LegacyConeForce(float(2.0 * np.pi * np.sum(self.r * self.szz) * self.dr))
 
     @property
     def zz_nodes(self):
@@ -409,7 +413,7 @@ def march_axisym(cone, nr: int = CONE_NR, cfl: float = 0.45, subsamples: int = 4
     >>> import raypile as rp
     >>> cone = rp.Cone.normal(rp.FPA(rp.Material(30)), secondary="D1")
     >>> res = rp.march_axisym(cone, nr=50)
-    >>> round(res.force() / cone.weight, 9)
+    >>> round(res.force().fz / cone.weight, 9)
     1.0
     >>> round(float(res.axis_value(res.szz)), 2)
     0.39

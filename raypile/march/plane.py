@@ -26,7 +26,7 @@ from ..core.errors import (
     InvalidInputError,
     SupportedRangeError,
 )
-from ..core.results import Force
+from ..core.results import Force, LegacyForce
 from ..core.validation import integer, real_array, real_scalar
 from ..fabric.maps import FabricMap
 from ..geometry.polygons import rings_of
@@ -151,9 +151,13 @@ class MarchResult:
     def dx(self) -> float:
         return float(self.edges[1] - self.edges[0])
 
-    def force(self):
-        """``(int szz dx, int sxz dx)`` over the base cells (the march conserves both)."""
-        return float(np.sum(self.szz) * self.dx), float(np.sum(self.sxz) * self.dx)
+    def force(self) -> LegacyForce:
+        """The force on the base cells, ``fz = int szz dx`` and ``fx = int sxz dx`` (the
+        march conserves both): a :class:`~raypile.LegacyForce`, read by name (``.fz``,
+        ``.fx``); its positional order is raypile 0.2's ``(Fz, Fx)`` through this release,
+        with a ``DeprecationWarning``."""
+        dx = self.dx
+        return LegacyForce(fx=float(np.sum(self.sxz) * dx), fz=float(np.sum(self.szz) * dx))
 
     def base_stress(self, x):
         """Base stresses at ``x``, linear between cell centres (zero beyond the grid)."""
@@ -563,7 +567,7 @@ def march(pile, nx: int = 800, cfl: float = 0.9, subsamples: int = 4, *, keep=Tr
     >>> import raypile as rp
     >>> pile = rp.Pile.normal(rp.FPA(rp.Material(30)))
     >>> res = rp.march(pile, nx=200)
-    >>> round(res.force()[0] / pile.weight, 9)
+    >>> round(res.force().fz / pile.weight, 9)
     1.0
     >>> [round(float(v), 2) for v in res.base_stress([0.0, 1.0]).szz]
     [0.51, 0.53]

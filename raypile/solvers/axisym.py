@@ -287,4 +287,4 @@ class ConeMarchSolver(Solver):
         return self._at(x, None)
 
     def base_force(self) -> Force:
-        return Force(0.0, self.pair()[0].force())
+        return Force(0.0, self.pair()[0].force().fz)

@@ -109,5 +109,5 @@ class PlaneMarchSolver(Solver):
         return self._with_error(a, b)
 
     def base_force(self) -> Force:
-        fz, fx = self.body.march_solution().force()
-        return Force(fx, fz)
+        f = self.body.march_solution().force()
+        return Force(f.fx, f.fz)

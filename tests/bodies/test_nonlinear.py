@@ -94,8 +94,8 @@ def test_carved_ife_piles_carry_their_weight(phi, kind, t):
         "terraced": lambda: pile.terraced([0.3 * t, 0.6 * t], 0.1 * pile.material.c * t),
     }[kind]()
     r = part.march_solution(400)
-    assert abs(r.force()[0] / part.weight - 1.0) < 1e-6
-    assert abs(r.force()[1]) < 1e-9 * part.weight
+    assert abs(r.force().fz / part.weight - 1.0) < 1e-6
+    assert abs(r.force().fx) < 1e-9 * part.weight
     assert r.leaked < 1e-3
     b = part.base_stress(np.linspace(*part.polygon.bounds[::2], 50))
     assert b.method == "march" and np.all(np.isfinite(b.error))
@@ -240,7 +240,7 @@ def test_a_users_closure_on_carved_piles_matches_the_rays(data):
         # measured 8.6e-4 (default examples), up to 3.0e-3 in HYPOTHESIS_PROFILE=dev runs (a
         # face nearly parallel to a ray, where a jump runs along it): 5x
         assert _l1(r.szz, rays.base_stress(r.x).szz) < 1.5e-2
-    assert abs(r.force()[0] / rays.weight - 1) < 1e-6
+    assert abs(r.force().fz / rays.weight - 1) < 1e-6
 
 
 # -------------------------------------------------------------- linear closures

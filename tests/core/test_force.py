@@ -1,7 +1,8 @@
 """The force types (issue 20): ``Force`` everywhere, and the transitional ``LegacyForce``
-(``Pile.base_force``, ``LoadResponse.net_force``) and ``LegacyConeForce``
-(``Cone.base_force``), which keep raypile 0.2's shapes, ``(Fz, Fx)`` and a float, with a
-DeprecationWarning on every positional or numeric use that raypile 0.4 changes."""
+(``Pile.base_force``, ``LoadResponse.net_force``, ``MarchResult.force``) and
+``LegacyConeForce`` (``Cone.base_force``, ``AxisymMarch.force``), which keep raypile 0.2's
+shapes, ``(Fz, Fx)`` and a float, with a DeprecationWarning on every positional or numeric
+use that raypile 0.4 changes."""
 
 import copy
 import json
@@ -158,7 +159,7 @@ def test_cone_force_is_a_float_with_force_fields():
 )
 def test_cone_force_as_a_number_gives_the_old_value_with_a_warning(use, want):
     c = _cone_force()
-    got = _warns_here(use, c, match=r"Cone\.base_force\(\)\.fz")
+    got = _warns_here(use, c, match=r"cone\.base_force\(\)\.fz")
     assert got == want and type(got) is not rp.LegacyConeForce
 
 
@@ -189,6 +190,11 @@ def test_the_bodies_return_them_with_the_numbers_of_their_solvers():
     c = cone.base_force()
     assert type(c) is rp.LegacyConeForce and c.fz == cone.solver().base_force().fz
     assert c.fx == 0.0
+    march, axisym = rp.march(pile, nx=64), rp.march_axisym(cone, nr=50)
+    assert type(march.force()) is rp.LegacyForce and type(axisym.force()) is rp.LegacyConeForce
+    # both marches conserve the weight exactly (their docstrings' examples)
+    assert march.force().fz == pytest.approx(pile.weight, rel=1e-9)
+    assert axisym.force().fz == pytest.approx(cone.weight, rel=1e-9)
     # raypile 0.2's spellings: the same numbers, with the warning
     with pytest.warns(DeprecationWarning, match=POSITIONAL):
         fz, fx = pile.base_force()
