@@ -53,16 +53,15 @@ class LegacyForce(Force):
 
     ``Pile.base_force``, ``LoadResponse.net_force`` and ``MarchResult.force`` returned the
     plain tuple ``(Fz, Fx)`` in raypile 0.2; they return this now, so that
-    ``fz, fx = pile.base_force()``
-    keeps its numbers while ``f.fx`` and ``f.fz`` already read as on every other
-    :class:`Force`. It is a ``Force`` (``isinstance`` holds) and a tuple stored in 0.2's
-    order, so every positional or tuple-level use gives 0.2's values in 0.2's order:
-    unpacking, iteration, indexing and slicing, ``tuple()``, ``numpy.asarray``, ``==``
-    with a tuple, hashing, ``len`` and pickling. Unpacking, iterating and indexing
-    (everything that reads it by position through Python, ``numpy.asarray`` included) warn
-    with a ``DeprecationWarning``: raypile 0.4 returns a plain ``Force`` there, whose
-    positional order is ``(fx, fz)``. Read it by name, ``f.fz`` and ``f.fx``, which keep
-    their meaning.
+    ``fz, fx = pile.base_force()`` keeps its numbers while ``f.fx`` and ``f.fz`` already
+    read as on every other :class:`Force`. It is a ``Force`` (``isinstance`` holds) and a
+    tuple stored in 0.2's order, so every positional or tuple-level use gives 0.2's values
+    in 0.2's order: unpacking, iteration, indexing and slicing, ``tuple()``,
+    ``numpy.asarray``, ``==`` with a tuple, hashing, ``len`` and pickling. Unpacking,
+    iterating and indexing (everything that reads it by position through Python,
+    ``numpy.asarray`` included) warn with a ``DeprecationWarning``: raypile 0.4 returns a
+    plain ``Force`` there, whose positional order is ``(fx, fz)``. Read it by name,
+    ``f.fz`` and ``f.fx``, which keep their meaning.
 
     ``==`` and hashing are those of the stored tuple, so a ``LegacyForce`` equals the tuple
     ``(fz, fx)``, not the ``Force(fx, fz)`` of the same force: compare forces by their
