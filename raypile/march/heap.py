@@ -132,12 +132,16 @@ class HeapDomain:
         hs = history.surface(XS, YS).reshape(ny, nx, s * s)
         self.hsub = hs
         self.hmax = hs.max(axis=2)
+        self.hmin = hs.min(axis=2)
+        self.hmean = hs.mean(axis=2)
         # fraction of each cell's sub-columns inside each support's plan box
         self.box_frac = []
+        self.box_foot = []
         self.box_cells = []
         for b in self.supports:
             insub = (XS >= b[0]) & (XS <= b[3]) & (YS >= b[1]) & (YS <= b[4])
             self.box_frac.append(insub.reshape(ny, nx, s * s))
+            self.box_foot.append(np.flatnonzero(insub.reshape(ny, nx, s * s).any(axis=2).ravel()))
             self.box_cells.append((X >= b[0]) & (X <= b[3]) & (Y >= b[1]) & (Y <= b[4]))
         self.top = max(float(self.hmax.max()), 0.0)
         #: the pressure on the top of a layer, averaged over each cell's sub-columns
@@ -148,12 +152,22 @@ class HeapDomain:
 
     def material_below(self, z):
         """Material per unit plan area of each cell between the base and height ``z``."""
-        v = np.minimum(self.hsub, z)
-        for b, frac in zip(self.supports, self.box_frac):
+        # columns entirely below z hold their whole height, those entirely above hold z;
+        # only the cells the level cuts are summed over their sub-columns
+        v = np.where(self.hmax <= z, self.hmean, z)
+        cut = np.flatnonzero(((self.hmin < z) & (self.hmax > z)).ravel())
+        if cut.size:
+            v.ravel()[cut] = np.minimum(self.hsub.reshape(-1, self.hsub.shape[2])[cut], z).mean(1)
+        for b, frac, cells in zip(self.supports, self.box_frac, self.box_foot):
             lo, hi = b[2], b[5]
-            inside = np.clip(np.minimum(self.hsub, min(z, hi)) - lo, 0.0, None)
-            v = v - np.where(frac, inside, 0.0)
-        return v.mean(axis=2)
+            if z <= lo:
+                continue
+            hs = self.hsub.reshape(-1, self.hsub.shape[2])[cells]
+            inside = np.clip(np.minimum(hs, min(z, hi)) - lo, 0.0, None)
+            v.ravel()[cells] -= np.where(frac.reshape(-1, frac.shape[2])[cells], inside, 0.0).mean(
+                1
+            )
+        return v
 
     def weight_per_area(self):
         """Material per unit plan area of each cell (the column integral)."""
@@ -256,50 +270,75 @@ class FaceWaves:
         self._sl(up, 1, None)[...] = self._sl(M, None, -1)  # the face to the left
         down = np.zeros_like(M)
         self._sl(down, None, -1)[...] = self._sl(M, 1, None)
+        if not (np.all(s[0] < 0.0) and np.all(s[2] > 0.0)):
+            raise InvalidInputError(
+                "a cell's characteristic speeds all lean one way: the medium cannot be marched."
+            )
         self.rightward = s > 0.0
         Mup = np.where(self.rightward[None], up, down)
         self.G = np.sum(Mup * M, axis=0) / MM
         if np.any(np.abs(ratio * s) > 1.0 + 1e-12):
             raise InvalidInputError("the depth step exceeds the Courant limit of a face.")
 
-    def flux(self, u, box):
-        A = self.A[(slice(None), slice(None)) + box]
-        return [A[a, 0] * u[0] + A[a, 1] * u[1] + A[a, 2] * u[2] for a in range(3)]
-
     def sweep(self, u, ratio, box):
         """One split step ``d_zeta u + d_axis F = 0`` of ``ratio = dzeta / dx`` (in place) on
         the cells ``box`` (a pair of slices); the box's sides are closed (no flux), so the
         box conserves what it holds."""
+        sl = self._sl
         ub = u[(slice(None),) + box]
-        F = self.flux(ub, box)
-        dF = [self._sl(f, 1, None) - self._sl(f, None, -1) for f in F]
+        A = self.A[(slice(None), slice(None)) + box]
+        # F_0 is the shear along the sweep: row 0 of A is a unit vector
+        first = 1 if self.axis == 2 else 2
+        F = [ub[first], None, None]
+        for a in (1, 2):
+            F[a] = A[a, 0] * ub[0] + A[a, 1] * ub[1] + A[a, 2] * ub[2]
+        dF = [sl(f, 1, None) - sl(f, None, -1) for f in F]
         j, i = box
         fbox = (
             (j, slice(i.start, i.stop - 1)) if self.axis == 2 else (slice(j.start, j.stop - 1), i)
         )
-        Mi = self.Minv[(slice(None), slice(None)) + fbox]
-        LM = self.LM[(slice(None), slice(None)) + fbox]
-        C = self.C[(slice(None), slice(None)) + fbox]
+        pre = (slice(None), slice(None)) + fbox
+        Mi, LM, C = self.Minv[pre], self.LM[pre], self.C[pre]
         G = self.G[(slice(None),) + fbox]
-        rightward = self.rightward[(slice(None),) + fbox]
+        rightward = self.rightward[1][fbox]
         beta = [Mi[p, 0] * dF[0] + Mi[p, 1] * dF[1] + Mi[p, 2] * dF[2] for p in range(3)]
         phib = []
         for p in range(3):
             b = beta[p]
             up = np.zeros_like(b)
-            self._sl(up, 1, None)[...] = self._sl(b, None, -1)
-            down = np.zeros_like(b)
-            self._sl(down, None, -1)[...] = self._sl(b, 1, None)
-            upw = np.where(rightward[p], up, down)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                th = np.where(b != 0.0, G[p] * upw / np.where(b != 0.0, b, 1.0), 0.0)
-            phib.append(limiter(th) * b)
+            if p == 0:  # leftward: the face to the right is upwind
+                sl(up, None, -1)[...] = sl(b, 1, None)
+            elif p == 2:  # rightward: the face to the left
+                sl(up, 1, None)[...] = sl(b, None, -1)
+            else:
+                down = np.zeros_like(b)
+                sl(down, None, -1)[...] = sl(b, 1, None)
+                sl(up, 1, None)[...] = sl(b, None, -1)
+                up = np.where(rightward, up, down)
+            up *= G[p]
+            th = np.divide(up, b, out=np.zeros_like(b), where=b != 0.0)
+            t2 = 0.5 * th
+            t2 += 0.5
+            th *= 2.0
+            np.minimum(th, t2, out=th)
+            np.minimum(th, 2.0, out=th)
+            np.maximum(th, 0.0, out=th)
+            th *= b
+            phib.append(th)
         for a in range(3):
-            left = LM[a, 0] * beta[0] + LM[a, 1] * beta[1] + LM[a, 2] * beta[2]
-            corr = C[a, 0] * phib[0] + C[a, 1] * phib[1] + C[a, 2] * phib[2]
-            right = dF[a] - left
-            self._sl(ub[a], None, -1)[...] -= ratio * (left + corr)
-            self._sl(ub[a], 1, None)[...] -= ratio * (right - corr)
+            L = LM[a, 0] * beta[0]
+            L += LM[a, 1] * beta[1]
+            L += LM[a, 2] * beta[2]
+            K = C[a, 0] * phib[0]
+            K += C[a, 1] * phib[1]
+            K += C[a, 2] * phib[2]
+            L *= ratio
+            K *= ratio
+            L += K
+            sl(ub[a], None, -1)[...] -= L  # left cell: its waves and the correction
+            dF[a] *= ratio
+            dF[a] -= L
+            sl(ub[a], 1, None)[...] -= dF[a]  # right cell: the rest, and the correction back
 
 
 @dataclass(frozen=True)
