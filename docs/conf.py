@@ -65,7 +65,7 @@ API_GROUPS: list[tuple[str, str]] = [
     ("rsf", "Radial stress fields of normal piles and cones (raypile.rsf)"),
     ("solvers", "Solvers behind one interface (raypile.solvers)"),
     ("analysis", "Stability and loads over any body (raypile.analysis)"),
-    ("bodies", "Bodies: piles and cones (raypile.bodies)"),
+    ("bodies", "Bodies: piles, cones and heaps (raypile.bodies)"),
     ("studies", "Studies: repose angles, craters, tunnels (raypile.studies)"),
     ("fit", "Fitting measured profiles (raypile.fit)"),
     ("other", "Other"),
