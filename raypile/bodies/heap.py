@@ -212,7 +212,7 @@ class Heap:
         if load is not None and not callable(load):
             raise InputTypeError("load must be a callable p(x, y) of arrays (the pressure).")
         hist = PourHistory().layer(t, ext, direction, centre)
-        heap = cls(medium, hist, rho_g=rho_g, extent=ext, **kwargs)._with_closure(closure)
+        heap = cls(medium, hist, rho_g=rho_g, **kwargs)._with_closure(closure)
         heap.load = load
         return heap
 

@@ -483,7 +483,8 @@ def march_heap(
         z_hi = top - n * dz
         z_lo = top - (n + 1) * dz if n + 1 < nz else 0.0
         now = domain.material_below(z_lo)
-        src = rho_g * (below - now)
+        mat = below - now  # material in the slab (geometry: also for a weightless layer)
+        src = rho_g * mat
         below = now
         # the cells that hold material (or a support) at this level, and a margin: the
         # region only grows with depth (columns), and outside it everything is zero
@@ -507,7 +508,7 @@ def march_heap(
             if hit.any():
                 absorbed[i] += (u[1][hit].sum(), u[2][hit].sum(), u[0][hit].sum())
                 u[:, hit] = 0.0
-        void = src <= 0.0
+        void = mat <= 0.0
         for hit in domain.absorbing(0.5 * (z_lo + z_hi)):
             void &= ~hit
         a = np.abs(u[0])
