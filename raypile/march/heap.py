@@ -139,10 +139,11 @@ class HeapDomain:
         self.box_foot = []
         self.box_cells = []
         for b in self.supports:
-            insub = (XS >= b[0]) & (XS <= b[3]) & (YS >= b[1]) & (YS <= b[4])
+            # half-open, so that boxes that touch share no sub-column
+            insub = (XS >= b[0]) & (XS < b[3]) & (YS >= b[1]) & (YS < b[4])
             self.box_frac.append(insub.reshape(ny, nx, s * s))
             self.box_foot.append(np.flatnonzero(insub.reshape(ny, nx, s * s).any(axis=2).ravel()))
-            self.box_cells.append((X >= b[0]) & (X <= b[3]) & (Y >= b[1]) & (Y <= b[4]))
+            self.box_cells.append((X >= b[0]) & (X < b[3]) & (Y >= b[1]) & (Y < b[4]))
         self.top = max(float(self.hmax.max()), 0.0)
         #: the pressure on the top of a layer, averaged over each cell's sub-columns
         self.load = None
@@ -251,14 +252,9 @@ class FaceWaves:
         mean = np.where(np.abs(mean) <= 1e-12 * self.max_speed, 0.0, mean)
         s = np.stack([lamL[0], mean, lamR[2]])
         M = np.stack([RL[:, 0], mid, RR[:, 2]], axis=1)  # M[comp, wave, ...]
+        AL, AR = self._sl(self.A, None, -1), self._sl(self.A, 1, None)
+        M, s = self._mend(M, s, AL, AR, RL, RR, lamL, lamR)
         Mf = np.moveaxis(M, (0, 1), (-2, -1))
-        det = np.linalg.det(Mf)
-        scale = np.prod(np.sqrt(np.sum(M * M, axis=0)), axis=0)
-        if not np.all(np.abs(det) > 1e-8 * scale):
-            raise InvalidInputError(
-                "the characteristic directions of two neighbouring cells are nearly parallel: "
-                "the medium is too close to losing hyperbolicity for the march."
-            )
         self.Minv = np.ascontiguousarray(np.moveaxis(np.linalg.inv(Mf), (-2, -1), (0, 1)))
         # the part of each wave that goes to the face's left cell (half of a standing one)
         wl = np.where(s < 0.0, 1.0, np.where(s > 0.0, 0.0, 0.5))
@@ -279,6 +275,60 @@ class FaceWaves:
         self.G = np.sum(Mup * M, axis=0) / MM
         if np.any(np.abs(ratio * s) > 1.0 + 1e-12):
             raise InvalidInputError("the depth step exceeds the Courant limit of a face.")
+
+    @staticmethod
+    def _conditioning(M):
+        """``|det M|`` over the product of its columns' lengths (1: orthogonal, 0: singular)."""
+        Mf = np.moveaxis(M, (0, 1), (-2, -1))
+        return np.abs(np.linalg.det(Mf)) / np.prod(np.sqrt(np.sum(M * M, axis=0)), axis=0)
+
+    def _mend(self, M, s, AL, AR, RL, RR, lamL, lamR):
+        """Where the mean middle wave makes the basis nearly singular (a face across which
+        ``n`` turns over, e.g. an oblique ridge line: the mean of the two middle waves can
+        be a combination of the outer ones), take the middle wave of the mean medium
+        ``(A_L + A_R) / 2``, or else the left or right cell's, whichever is best
+        conditioned."""
+        q = self._conditioning(M)
+        bad = q < 0.1  # below this the waves' strengths amplify noise (measured: unstable)
+        if not bad.any():
+            return M, s
+        idx = np.nonzero(bad)
+
+        def cols(a):  # the bad faces first
+            return np.moveaxis(a[(Ellipsis,) + idx], -1, 0)
+
+        Ab = 0.5 * (cols(AL) + cols(AR))  # (k, 3, 3)
+        lam, vec = np.linalg.eig(Ab)
+        order = np.argsort(lam.real, axis=-1)
+        lam = np.take_along_axis(lam.real, order, -1)
+        vec = np.take_along_axis(vec.real, order[:, None, :], -1)
+        trials = [
+            (vec[:, :, 1], lam[:, 1]),
+            (cols(RL[:, 1]), cols(lamL[1])),
+            (cols(RR[:, 1]), cols(lamR[1])),
+        ]
+        outer_l, outer_r = cols(RL[:, 0]), cols(RR[:, 2])
+        best_q = np.full(idx[0].size, -1.0)
+        best_v = np.zeros((idx[0].size, 3))
+        best_s = np.zeros(idx[0].size)
+        for v, sp in trials:
+            Mk = np.stack([outer_l, v, outer_r], axis=-1)  # (k, comp, wave)
+            qk = np.abs(np.linalg.det(Mk)) / np.prod(np.linalg.norm(Mk, axis=1), axis=-1)
+            take = qk > best_q
+            best_q = np.where(take, qk, best_q)
+            best_v = np.where(take[:, None], v, best_v)
+            best_s = np.where(take, sp, best_s)
+        if not np.all(best_q > 1e-8):
+            raise InvalidInputError(
+                "the characteristic directions of two neighbouring cells are nearly parallel: "
+                "the medium is too close to losing hyperbolicity for the march."
+            )
+        M = M.copy()
+        s = s.copy()
+        for c in range(3):
+            M[(c, 1) + idx] = best_v[:, c]
+        s[(1,) + idx] = np.where(np.abs(best_s) <= 1e-12 * self.max_speed, 0.0, best_s)
+        return M, s
 
     def sweep(self, u, ratio, box):
         """One split step ``d_zeta u + d_axis F = 0`` of ``ratio = dzeta / dx`` (in place) on
