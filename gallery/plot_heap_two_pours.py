@@ -13,7 +13,7 @@ line against the first cone alone (exact, ``rp.Cone.normal``).
 
 The second pour adds 0.44 to the weight (14% of the first cone's). The base under its
 source has a dip of its own (0.38). The first cone's ring of maximum pressure rises from
-0.60 to 0.68 in two places, about 45 degrees either side of the line to the second
+0.60 to about 0.68 in two places, about 45 degrees either side of the line to the second
 source. Straight towards it, and on the whole far side, the ring is unchanged to 0.002.
 In FPA stress travels along characteristics, and the second pour's load reaches only the
 part of the base they lead to.
@@ -29,7 +29,7 @@ import raypile as rp
 fpa = rp.FPA(rp.Material(30))
 first = (0.0, 0.0)
 second, h2 = (1.1, 0.3), 0.7
-heap = rp.Heap.cone(fpa, height=1.0, at=first, cells=128).pour(second, height=h2)
+heap = rp.Heap.cone(fpa, height=1.0, at=first, cells=112).pour(second, height=h2)
 res = heap.solver().result
 g = res.grid
 X, Y = np.meshgrid(g.x, g.y)
