@@ -4,24 +4,27 @@
 A weightless layer 1.5 thick of rained sand (BCC, phi = 30 degrees: mu = mu_t = kappa = 0,
 eta = 0.6) on a rigid base, loaded on its top by a narrow Gaussian of unit total force
 (width 0.1; ``rp.Heap.layer``). With no shear coupling the 3D closure makes the depth
-march the 2+1 wave equation d2 s / d zeta2 = eta (d2 s / dx2 + d2 s / dy2), depth zeta
-playing the part of time, with speed c = sqrt(eta) = 0.77. The response to a point load
-is then not a bump that widens but a ring of radius c zeta, and inside the ring szz is
-negative. Left: the base pressure over the plan (red compression, blue tension), with the
-circle r = c H dashed. Middle: szz in the vertical section y = 0 (``h.stress``, a second
-march recording the points): the load travels down the cone |x| = c zeta. Right: radial
+march the 2+1 wave equation ``d2s/dzeta2 = eta (d2s/dx2 + d2s/dy2)``, depth zeta playing
+the part of time, with speed c = sqrt(eta) = 0.77. The response to a point load is then
+not a bump that widens but a ring of radius c zeta, and inside the ring szz is negative.
+Left: the base pressure over the plan (red compression, blue tension), with the circle
+r = c H dashed. Middle: szz in the vertical section y = 0 (``h.stress``, a second march
+recording the points): the load travels down the cone ``|x| = c zeta``. Right: radial
 profiles at three depths from the march (lines) against the exact solution of the wave
-equation by Poisson's formula (dots), s = d/dzeta [(1 / 2 pi c) integral over |y| < c zeta
-of p(x - y) / sqrt(c^2 zeta^2 - |y|^2) dy]. The march keeps the weight exactly (the base
-carries 1.000) and finds the ring's peak and the tension inside it to a few per cent.
+equation by Poisson's formula (dots),
+``s = d/dzeta [(1 / 2 pi c) integral over |y| < c zeta of p(x - y) / sqrt(c^2 zeta^2 - |y|^2) dy]``.
+The march keeps the weight exactly (the base carries 1.000) and finds the ring's peak
+(1.62 against 1.69 at the base) and the tension inside it (-0.89 against -0.91) to a few
+per cent.
 
 A dry granular layer cannot carry tension: the contacts inside the ring would have to pull.
 Taken literally, a hyperbolic BCC layer under a point load would open up inside the ring.
-Experiments that push on one grain at the top of a disordered layer measure a single
-peak under the load that widens with depth (Reydellet and Clement, PRL 86, 3308, 2001;
+Experiments that apply a small local force to the top of a disordered layer measure a
+single peak under the load that widens with depth (Reydellet and Clement, PRL 86, 3308, 2001;
 Geng et al., PRL 87, 035506, 2001): no ring, and no tension. That argues against the
-purely hyperbolic BCC closure for a rained layer under a local load. What the paper's
-closures describe is the stress a pile's own weight builds up as it is poured.
+purely hyperbolic BCC closure for a rained layer under a local load. The paper's
+closures are meant for the stress a pile's own weight builds up as it is poured, where
+szz stays positive.
 """
 
 # %%
