@@ -45,8 +45,8 @@ def load(x, y):
     return np.exp(-(x**2 + y**2) / (2 * w**2)) / (2 * np.pi * w**2)
 
 
-# a vanishing unit weight: with rho_g = 0 exactly the march's leak check finds no material
-layer = rp.Heap.layer(bcc, thickness=H, extent=(-2, 2, -2, 2), load=load, cells=128, rho_g=1e-13)
+# a weightless layer (rho_g = 0, the default of Heap.layer): only the load is carried
+layer = rp.Heap.layer(bcc, thickness=H, extent=(-2, 2, -2, 2), load=load, cells=128)
 print(f"load carried by the base: {layer.base_force().fz:.6f}")
 
 
