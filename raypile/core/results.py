@@ -6,7 +6,7 @@ import operator
 import warnings
 from typing import NamedTuple
 
-__all__ = ["Force", "LegacyForce", "LegacyConeForce"]
+__all__ = ["Force", "Force3D", "LegacyForce", "LegacyConeForce"]
 
 # what every deprecation below says comes next
 _NEXT = "raypile 0.4 makes the positional order (fx, fz), as in every other Force"
@@ -259,3 +259,25 @@ for _name in (
 ):
     setattr(LegacyConeForce, _name, _warning_number_use(_name))
 del _name
+
+
+class Force3D(NamedTuple):
+    """A force in three dimensions, per unit ``rho g`` times the heap's units cubed:
+    ``(fx, fy, fz)``.
+
+    ``fx``, ``fy`` are horizontal (positive towards +x, +y), ``fz`` vertical, positive
+    downwards (compression on the base, or pushing a support down), as :class:`Force`.
+    Returned by :meth:`Heap.base_force <raypile.Heap.base_force>` and
+    :meth:`Heap.support_force <raypile.Heap.support_force>`.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> f = rp.Force3D(fx=0.0, fy=0.0, fz=1.5)
+    >>> f.fz, tuple(f)
+    (1.5, (0.0, 0.0, 1.5))
+    """
+
+    fx: float
+    fy: float
+    fz: float
