@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ..constitutive.medium3d import Medium3D, medium3d_of
-from ..core.errors import InputTypeError, InvalidInputError
+from ..core.errors import InputTypeError, InvalidInputError, SupportedRangeError
 from ..core.results import Force3D
 from ..core.stress import HeapStress
 from ..core.validation import integer, real_array, real_scalar
@@ -32,6 +32,8 @@ __all__ = ["Heap"]
 #: section and the cone's base profile to L1 < 1e-3 of the exact 2D and axisymmetric
 #: answers (docs/heaps.rst)
 DEFAULT_CELLS = 256
+#: the largest plan grid (cells) a heap is marched on: 16 sub-columns each take ~2 GB there
+MAX_CELLS = 4_200_000
 
 
 def _positive(value, name):
@@ -402,13 +404,26 @@ class Heap:
                     "Enlarge the extent or move the source."
                 )
             w = min(x1 - x0, y1 - y0) / self.cells
-            return HeapGrid(
-                x0 + w * np.arange(int(round((x1 - x0) / w)) + 1),
-                y0 + w * np.arange(int(round((y1 - y0) / w)) + 1),
+            return self._checked(
+                HeapGrid(
+                    x0 + w * np.arange(int(round((x1 - x0) / w)) + 1),
+                    y0 + w * np.arange(int(round((y1 - y0) / w)) + 1),
+                )
             )
         first = self.history.pours[0]
         align = first.source.vertices[0] if hasattr(first, "source") else None
-        return HeapGrid.around(self.history.bounds(), self.cells, align=align)
+        return self._checked(HeapGrid.around(self.history.bounds(), self.cells, align=align))
+
+    @staticmethod
+    def _checked(grid):
+        ny, nx = grid.shape
+        if nx * ny > MAX_CELLS:
+            raise SupportedRangeError(
+                f"the heap's plan grid would have {nx} x {ny} = {nx * ny:.3g} cells, more than "
+                f"{MAX_CELLS:.0e} (about 2 GB of sub-sampled surface): give fewer cells "
+                "(cells= counts those across the shorter side of the plan)."
+            )
+        return grid
 
     def surface(self, x, y):
         """The heap's surface height ``h(x, y)`` (0 off the footprint)."""

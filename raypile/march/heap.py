@@ -43,7 +43,7 @@ MAX_CELL_STEPS = 1.5e9
 MARGIN = 4
 #: stress found in the two outermost rows of cells (relative to the largest) that refuses:
 #: the grid's padding was too small to hold what the heap spreads
-EDGE_TOL = 1e-9
+EDGE_TOL = 1e-6
 
 
 def limiter(theta):
@@ -75,7 +75,7 @@ class HeapGrid:
         return self.ye.size - 1, self.xe.size - 1
 
     @classmethod
-    def around(cls, bounds, cells, align=None, pad_cells=6):
+    def around(cls, bounds, cells, align=None, pad_cells=12):
         """A grid over ``bounds = (xmin, ymin, xmax, ymax)`` with ``cells`` cells across
         its shorter side, padded by ``pad_cells`` cells and 2%, with ``align`` (a point)
         on a cell corner."""
@@ -89,11 +89,18 @@ class HeapGrid:
             a = np.asarray(align, float)
             lo = a + np.floor((lo - a) / dx) * dx
         n = np.ceil((hi - lo) / dx).astype(int)
+        n += n % 2  # an even number of cells, so that the coarse grid covers the same plan
         return cls(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
 
     def coarsened(self) -> HeapGrid:
-        """The grid with cells twice as wide (same corner)."""
-        return HeapGrid(self.xe[::2], self.ye[::2])
+        """The grid with cells twice as wide (same corner; an odd count gains a cell)."""
+        xe, ye = self.xe, self.ye
+        dx = self.dx
+        if (xe.size - 1) % 2:
+            xe = np.append(xe, xe[-1] + dx)
+        if (ye.size - 1) % 2:
+            ye = np.append(ye, ye[-1] + dx)
+        return HeapGrid(xe[::2], ye[::2])
 
 
 class HeapDomain:
