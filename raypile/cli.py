@@ -2,6 +2,7 @@
 
 ``raypile gallery --out DIR`` renders every gallery script to PNG.
 ``raypile base POLYGON ...`` writes the base stress of a pile given as WKT, GeoJSON or CSV.
+``raypile cone`` and ``raypile heap`` do the same for a conical pile and a 3D heap.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import csv
 import io
 import json
 import math
+import re
 import runpy
 import sys
 import warnings
@@ -22,7 +24,16 @@ import shapely
 from . import __version__
 from .core.errors import InvalidInputError, RaypileError
 
-__all__ = ["main", "gallery_scripts", "render_gallery", "read_polygon", "base_command"]
+__all__ = [
+    "main",
+    "gallery_scripts",
+    "render_gallery",
+    "read_polygon",
+    "base_command",
+    "heap_command",
+    "read_points",
+    "ProgressBar",
+]
 
 
 def _gallery_dir() -> Path:
@@ -439,8 +450,9 @@ def _base_output(args, pile, points):
 
 
 def _write(args, text, figure):
-    """Write the figure and the table (``--figure``, ``--out``; else the table to stdout),
-    all or nothing: what was written is removed if a later write fails."""
+    """Write the figure and the table (``--figure``, ``--out``; else the table, unless it
+    is ``None``, to stdout), all or nothing: what was written is removed if a later write
+    fails."""
     written = []
     try:
         if figure is not None:
@@ -453,7 +465,7 @@ def _write(args, text, figure):
         for f in written:
             f.unlink(missing_ok=True)
         raise
-    if not args.out:
+    if not args.out and text is not None:
         sys.stdout.write(text)
 
 
@@ -691,6 +703,376 @@ def _cone_figure(cone) -> bytes:
     return buf.getvalue()
 
 
+# ---- raypile heap ---------------------------------------------------------------------------
+
+#: options whose values are plan coordinates, which often start with a minus sign that
+#: argparse would take for an option (``--path -1,0;1,0``): main() attaches them with ``=``
+_COORDINATE_OPTIONS = ("--path", "--pour", "--support")
+_POINTS_HINT = "points are x,y separated by ';', e.g. \"-1,0;1,0\""
+
+
+#: the largest plan grid ``raypile heap`` marches on: the march's set-up holds arrays of 16
+#: sub-columns per cell (about 1 GB per million cells at its peak)
+_MAX_PLAN_CELLS = 2_000_000
+
+
+def _attach_coordinates(argv):
+    """``argv`` with ``--path -1,0;1,0`` rewritten as ``--path=-1,0;1,0``."""
+    out = []
+    for arg in argv:
+        if out and out[-1] in _COORDINATE_OPTIONS and re.match(r"-[\d.]", arg):
+            out[-1] = f"{out[-1]}={arg}"
+        else:
+            out.append(arg)
+    return out
+
+
+def read_points(text: str, flag: str) -> list[tuple[float, float]]:
+    """The plan points ``"x,y;x,y;..."`` of the command-line option ``flag`` (named in the
+    errors): at least one point, finite numbers.
+
+    Examples
+    --------
+    >>> read_points("-1,0; 1,0.5", "--path")
+    [(-1.0, 0.0), (1.0, 0.5)]
+    >>> read_points("0,0;1", "--path")
+    Traceback (most recent call last):
+    ...
+    raypile.core.errors.InvalidInputError: --path: point 2 is '1', not x,y (points are x,y ...
+    """
+    if not text.strip():
+        raise InvalidInputError(f"{flag} is empty ({_POINTS_HINT}).")
+    points = []
+    for k, item in enumerate(text.split(";"), 1):
+        parts = item.split(",")
+        try:
+            if len(parts) != 2:
+                raise ValueError
+            x, y = float(parts[0]), float(parts[1])
+        except ValueError:
+            raise InvalidInputError(
+                f"{flag}: point {k} is {item.strip()!r}, not x,y ({_POINTS_HINT})."
+            ) from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise InvalidInputError(f"{flag}: point {k} ({item.strip()}) is not finite.")
+        points.append((x, y))
+    return points
+
+
+def _read_pour(text: str, flag: str):
+    """``(points, height)`` of ``--pour "x,y;x,y@height"``."""
+    path, at, height = text.rpartition("@")
+    if not at:
+        raise InvalidInputError(
+            f'{flag}: {text!r} is not POINTS@HEIGHT (e.g. "1.5,0@0.8", or '
+            '"0,0;2,0@0.6" for a path).'
+        )
+    points = read_points(path, flag)
+    try:
+        h = float(height)
+    except ValueError:
+        raise InvalidInputError(
+            f"{flag}: the height {height!r} after '@' is not a number."
+        ) from None
+    if not (math.isfinite(h) and h > 0):
+        raise InvalidInputError(f"{flag}: the height {height.strip()} must be a positive number.")
+    return points, h
+
+
+def _read_box(text: str, flag: str):
+    """The six numbers of ``--support "xmin,ymin,zmin,xmax,ymax,zmax"``."""
+    try:
+        box = [float(v) for v in text.split(",")]
+    except ValueError:
+        box = []
+    if len(box) != 6:
+        raise InvalidInputError(
+            f"{flag}: {text!r} is not six numbers xmin,ymin,zmin,xmax,ymax,zmax (a box, z up "
+            "from the base)."
+        )
+    return box
+
+
+def _heap(args):
+    """The :class:`~raypile.Heap` of ``raypile heap``'s options (nothing solved yet)."""
+    from . import BCC, FPA, OSL, Heap, Material, Support3D
+    from .core.validation import integer
+
+    sand = Material(args.phi)
+    if args.eta is not None and args.closure != "OSL":
+        raise InvalidInputError(
+            f"--eta goes with --closure OSL (the eta of {args.closure} is fixed by the angle "
+            "of repose)."
+        )
+    if args.closure == "OSL":
+        if args.eta is None:
+            raise InvalidInputError("--closure OSL needs --eta.")
+        closure = OSL(sand, eta=args.eta)
+    else:
+        closure = {"FPA": FPA, "BCC": BCC}[args.closure](sand)
+    if args.mu_tilde is not None and args.secondary != "D3":
+        raise InvalidInputError("--mu-tilde goes with --secondary D3.")
+    if args.secondary == "D3" and args.mu_tilde is None:
+        raise InvalidInputError("--secondary D3 needs --mu-tilde (the hoop coupling mu_t).")
+    if not (math.isfinite(args.rho_g) and args.rho_g > 0):
+        raise InvalidInputError(f"--rho-g {args.rho_g:g} must be a positive number.")
+    cells = integer(args.cells, "--cells", 16, 4096)
+    if not (math.isfinite(args.height) and args.height > 0):
+        raise InvalidInputError(f"--height {args.height:g} must be a positive number.")
+    path = read_points(args.path, "--path")
+    pours = [_read_pour(t, f"--pour {k}") for k, t in enumerate(args.pour or (), 1)]
+    boxes = [_read_box(t, f"--support {k}") for k, t in enumerate(args.support or (), 1)]
+    kw = dict(secondary=args.secondary, mu_tilde=args.mu_tilde, rho_g=args.rho_g, cells=cells)
+    if len(set(path)) == 1:
+        heap = Heap.cone(closure, args.height, at=path[0], **kw)
+    else:
+        heap = Heap.stockpile(closure, path, args.height, **kw)
+    for points, height in pours:
+        heap = heap.pour(points[0] if len(set(points)) == 1 else points, height)
+    supports = []
+    for k, box in enumerate(boxes, 1):
+        try:
+            s = Support3D(box)
+            for m, other in enumerate(supports, 1):
+                if s.overlaps(other):
+                    raise InvalidInputError(
+                        f"the box {s.box} overlaps that of --support {m} {other.box}: merge "
+                        "them into one box or separate them."
+                    )
+            heap.with_supports(s)  # refuses a box that misses the heap
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"--support {k}: {exc}") from None
+        supports.append(s)
+    if supports:
+        heap = heap.with_supports(*supports)
+    ny, nx = heap.grid.shape
+    if nx * ny > _MAX_PLAN_CELLS:
+        raise InvalidInputError(
+            f"--cells {cells}: the march's plan grid would be {nx} x {ny} cells, more than the "
+            f"{_MAX_PLAN_CELLS:,} the command line takes (its arrays would need several GB "
+            "of memory); use fewer --cells."
+        )
+    return heap
+
+
+class ProgressBar:
+    r"""A text progress bar for :attr:`Heap.progress <raypile.Heap>`: each call
+    ``bar(step, steps)`` redraws ``march [#####.....] 45/90 depth steps`` in place on
+    ``stream`` (default stderr), at most once per percent; the last step ends the line
+    (:meth:`close` ends it early, after an error).
+
+    Examples
+    --------
+    >>> import io
+    >>> out = io.StringIO()
+    >>> bar = ProgressBar(out, width=10)
+    >>> for step in range(1, 5):
+    ...     bar(step, 4)
+    >>> out.getvalue().split("\r")[-1]
+    'march [##########] 4/4 depth steps\n'
+    """
+
+    def __init__(self, stream=None, label: str = "march", width: int = 30):
+        self.stream = sys.stderr if stream is None else stream
+        self.label, self.width = label, width
+        self._drawn = None  # the percentage on screen
+        self._open = False
+
+    def __call__(self, step: int, steps: int) -> None:
+        percent = 100 * step // steps
+        if percent == self._drawn:
+            return
+        self._drawn = percent
+        filled = self.width * step // steps
+        bar = "#" * filled + "." * (self.width - filled)
+        self.stream.write(f"\r{self.label} [{bar}] {step}/{steps} depth steps")
+        self._open = True
+        if step >= steps:
+            self.close()
+        else:
+            self.stream.flush()
+
+    def close(self) -> None:
+        """End the bar's line (if it is drawn and not yet ended)."""
+        if self._open:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._open = False
+
+
+#: the CSV of ``raypile heap`` leaves out the cells beyond the footprint whose stresses are
+#: below this fraction of the peak base pressure
+_ROW_FLOOR = 1e-12
+
+
+def heap_command(args) -> dict:
+    """Run ``raypile heap``: the base stress of a 3D heap; returns the summary's values.
+
+    Everything is computed and checked (the base and the supports carry the weight) before
+    anything is written; the summary is printed last."""
+    from .core.errors import WeightBalanceError
+
+    heap = _heap(args)
+    secondary = "D1" if args.secondary == "D1" else f"D3 (mu~ = {args.mu_tilde:g})"
+    bar = None
+    if args.progress or (args.progress is None and sys.stderr.isatty()):
+        bar = heap.progress = ProgressBar(sys.stderr)
+    try:
+        solver = heap.solver()
+        res = solver.result
+    finally:
+        if bar is not None:
+            bar.close()
+    grid = res.grid
+    area = grid.dx**2
+    X, Y = np.meshgrid(grid.x, grid.y)
+    footprint = ~np.isnan(heap.base_stress(X, Y).szz)
+    error = solver.base_fields(X, Y)[1]
+    weight = heap.weight
+    base = heap.base_force()
+    supports = [heap.support_force(i) for i in range(len(heap.supports))]
+    carried = base.fz + sum(f.fz for f in supports)
+    if not math.isclose(carried, weight, rel_tol=1e-9, abs_tol=0.0):
+        raise WeightBalanceError(
+            f"internal check failed: base and supports carry {carried!r} != weight {weight!r}."
+        )
+    # the footprint, and the cells just beyond its toe to which the march's numerical
+    # diffusion spreads stress: the sum over the rows needs them to give the base force
+    # (cells with less than ROW_FLOOR of the peak pressure add nothing at the 1e-9 of the
+    # balance check: left out)
+    floor = _ROW_FLOOR * float(np.max(res.szz))
+    rows = footprint | (np.maximum(np.abs(res.szz), np.hypot(res.sxz, res.syz)) > floor)
+    beyond = rows & ~footprint
+    j, i = np.unravel_index(np.argmax(res.szz), res.szz.shape)
+    peak = (float(grid.x[i]), float(grid.y[j]), float(res.szz[j, i]), float(error[j, i]))
+    ny, nx = grid.shape
+    lines = [
+        f"heap: {heap!r}",
+        f"closure: {heap.closure!r} + {secondary}, rho_g {args.rho_g:g}",
+        f"march: {nx} x {ny} cells of {grid.dx:.6g} over x [{grid.xe[0]:.6g}, "
+        f"{grid.xe[-1]:.6g}], y [{grid.ye[0]:.6g}, {grid.ye[-1]:.6g}]; {res.nz} depth steps",
+        f"weight: {weight:.12g}",
+        f"base force: fx {base.fx:.6g}, fy {base.fy:.6g}, fz {base.fz:.12g}",
+    ]
+    for k, (s, f) in enumerate(zip(heap.supports, supports), 1):
+        box = ",".join(f"{v:g}" for v in s.box)
+        lines.append(f"support {k} ({box}): fx {f.fx:.6g}, fy {f.fy:.6g}, fz {f.fz:.12g}")
+    lines.append(
+        f"max base szz: {peak[2]:.6g} at x {peak[0]:.6g}, y {peak[1]:.6g} (estimated error "
+        f"{peak[3]:.2g})"
+    )
+    summary = "\n".join(lines) + "\n"
+    text = None
+    if args.out:
+        buf = io.StringIO()
+        buf.write(
+            "# raypile heap: base stress on the march's cell centres (cells of width "
+            f"{grid.dx:.12g}: sum(szz) * width^2 = base fz)\n"
+            "# z up from the base; szz compression positive; sxz, syz > 0 where the grains "
+            "push the base towards +x, +y; stresses in units of rho_g * length\n"
+            f"# {heap!r}; {heap.closure!r} + {secondary}; rho_g {args.rho_g:.12g}\n"
+            f"# weight {weight:.12g}; base force fx {base.fx:.12g}, fy {base.fy:.12g}, fz "
+            f"{base.fz:.12g}\n"
+        )
+        for k, (s, f) in enumerate(zip(heap.supports, supports), 1):
+            box = ",".join(f"{v:g}" for v in s.box)
+            buf.write(f"# support {k} ({box}): fx {f.fx:.12g}, fy {f.fy:.12g}, fz {f.fz:.12g}\n")
+        buf.write(
+            f"# {int(beyond.sum())} of the {int(rows.sum())} cells lie beyond the footprint "
+            f"(the march's spread at the toe: {np.sum(res.szz[beyond]) * area / weight:.2g} "
+            f"of the weight; cells below {_ROW_FLOOR:g} of the peak szz left out); error: "
+            "the estimated error of szz\n"
+        )
+        buf.write("x,y,szz,sxz,syz,error\n")
+        cols = (X[rows], Y[rows], res.szz[rows], res.sxz[rows], res.syz[rows], error[rows])
+        np.savetxt(buf, np.column_stack(cols), fmt="%.12g", delimiter=",")
+        text = buf.getvalue()
+    figure = _heap_figure(heap, res, footprint, peak, secondary) if args.figure else None
+    _write(args, text, figure)
+    sys.stdout.write(summary)
+    return {
+        "weight": weight,
+        "base_force": base,
+        "support_forces": supports,
+        "max_szz": peak[2],
+        "max_at": peak[:2],
+        "grid": grid,
+        "steps": res.nz,
+        "cells": int(rows.sum()),
+    }
+
+
+def _heap_figure(heap, res, footprint, peak, secondary) -> bytes:
+    """PNG bytes: a plan map of the base pressure with contours, the footprint's outline,
+    the pours' sources and the supports."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    g = res.grid
+    m = heap.medium
+    title = (
+        f"base pressure: {heap.closure.name} + {secondary}, phi {m.phi_deg:g} deg; "
+        f"{len(heap.history.pours)} pour(s), {len(heap.supports)} support(s)\n"
+        f"march on {g.shape[1]} x {g.shape[0]} cells of {g.dx:.3g}, {res.nz} depth steps"
+    )
+    fig, ax = plt.subplots(figsize=(7.5, 6), constrained_layout=True)
+    try:
+        shown = np.where(footprint, res.szz, np.nan)
+        im = ax.pcolormesh(g.xe, g.ye, shown, cmap="viridis", shading="flat")
+        levels = np.linspace(0.0, peak[2], 9)[1:-1]
+        cs = ax.contour(g.x, g.y, res.szz, levels=levels, colors="white", linewidths=0.7)
+        ax.clabel(cs, fmt="%.3g", fontsize=7)
+        # the footprint's outline, from the surface sampled finely enough that the contour
+        # of h = 0+ shows no staircase
+        n = max(600, 4 * max(g.shape))
+        step = max(g.xe[-1] - g.xe[0], g.ye[-1] - g.ye[0]) / n
+        xs = np.arange(g.xe[0], g.xe[-1] + step, step)
+        ys = np.arange(g.ye[0], g.ye[-1] + step, step)
+        XS, YS = np.meshgrid(xs, ys)
+        ax.contour(xs, ys, heap.surface(XS, YS), levels=[1e-9 * heap.top], colors="k")
+        for k, pour in enumerate(heap.history.pours, 1):
+            v = pour.source.vertices
+            label = f"pour {k} (height {pour.height:g})"
+            color = "red" if k == 1 else f"C{k % 10}"
+            if len(v) == 1:
+                ax.plot(v[:, 0], v[:, 1], "+", color=color, ms=12, mew=2, label=label)
+            else:
+                ax.plot(v[:, 0], v[:, 1], ".-", color=color, lw=2, label=label)
+        for k, s in enumerate(heap.supports, 1):
+            x0, y0, _, x1, y1, _ = s.box
+            ax.add_patch(
+                Rectangle(
+                    (x0, y0),
+                    x1 - x0,
+                    y1 - y0,
+                    fill=False,
+                    ls="--",
+                    ec="magenta",
+                    label=f"support {k}",
+                )
+            )
+        ax.plot(peak[0], peak[1], "*", color="white", mec="k", ms=11, label="max szz")
+        ax.set(
+            xlim=(g.xe[0], g.xe[-1]),
+            ylim=(g.ye[0], g.ye[-1]),
+            aspect="equal",
+            xlabel="x",
+            ylabel="y",
+            title=title,
+        )
+        ax.title.set_fontsize(9)
+        ax.legend(loc="upper right", fontsize=7)
+        fig.colorbar(im, ax=ax, label=r"$\sigma_{zz}$ on the base", shrink=0.8)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+    finally:
+        plt.close(fig)
+    return buf.getvalue()
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line on stderr with status 2, like every error."""
 
@@ -836,7 +1218,86 @@ def main(argv=None) -> int:
     f.add_argument("--out", default=None, help="output file (.json or text); default stdout")
     f.add_argument("--format", choices=["text", "json"], default=None)
     f.add_argument("--figure", default=None, help="also write a PNG of data, fit and residuals")
-    args = parser.parse_args(argv)
+    from .bodies.heap import DEFAULT_CELLS
+
+    hp = sub.add_parser(
+        "heap",
+        help="base stress of a 3D heap: a cone or a stockpile, more pours, buried supports",
+        description="Base stress of a 3D heap poured from a point (a cone) or along a path "
+        "(a stockpile), with more pours and rigid boxes buried in it, by the 3D depth march. "
+        "Plan coordinates x, y; z up from the base. Stresses compression positive, in units "
+        "of --rho-g times length (Pa if --rho-g is in N/m^3 and lengths in metres). Prints a "
+        "summary; --out writes the base stress on the march's cells as CSV, --figure a plan "
+        "map. A list of points is x,y pairs separated by ';' (quote it).",
+        epilog='example: raypile heap --path "-1,0;1,0" --pour "1.5,0.8@0.7" --support '
+        '"-3,-0.2,0,3,0.2,0.25" --cells 96 --out base.csv --figure map.png',
+    )
+    hp.add_argument(
+        "--path",
+        required=True,
+        metavar="X,Y;X,Y...",
+        help="where the first pour is poured from: one point gives a cone, a polyline a "
+        "stockpile (a ridge with conical ends)",
+    )
+    hp.add_argument(
+        "--height", type=float, default=1.0, help="height of the first pour (default 1)"
+    )
+    hp.add_argument(
+        "--pour",
+        action="append",
+        default=None,
+        metavar="X,Y[;X,Y...]@HEIGHT",
+        help="then pour from a point or a path up to HEIGHT (e.g. 1.5,0.8@0.7); repeatable, "
+        "poured in order",
+    )
+    hp.add_argument(
+        "--support",
+        action="append",
+        default=None,
+        metavar="XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX",
+        help="a rigid box buried in the heap (a reclaim tunnel), z up from the base; repeatable",
+    )
+    hp.add_argument(
+        "--closure",
+        type=str.upper,
+        choices=["FPA", "BCC", "OSL"],
+        default="FPA",
+        help="the linear closure (any case; default FPA)",
+    )
+    hp.add_argument("--eta", type=float, default=None, help="eta of --closure OSL")
+    hp.add_argument("--phi", type=float, default=33.0, help="angle of repose, degrees (default 33)")
+    hp.add_argument(
+        "--secondary",
+        type=str.upper,
+        choices=["D1", "D3"],
+        default="D1",
+        help="hoop coupling: D1 (mu_t = mu, the default) or D3 (mu_t = --mu-tilde)",
+    )
+    hp.add_argument("--mu-tilde", type=float, default=None, help="mu~ of --secondary D3")
+    hp.add_argument(
+        "--rho-g",
+        type=float,
+        default=1.0,
+        help="weight per unit volume (default 1: stresses in units of the weight of a unit column)",
+    )
+    hp.add_argument(
+        "--cells",
+        type=int,
+        default=DEFAULT_CELLS,
+        help=f"cells of the march across the shorter side of the heap's plan (default "
+        f"{DEFAULT_CELLS}, the library's: about 5 s on one core for one pour, 45 s "
+        "for two; 96 gives a quick look in a few seconds; at most 2 million "
+        "plan cells)",
+    )
+    hp.add_argument("--out", default=None, help="write the base stress as CSV to this file")
+    hp.add_argument("--figure", default=None, help="write a PNG plan map of the base pressure")
+    hp.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="a progress bar of the march on stderr (default: when stderr is a terminal)",
+    )
+    args = parser.parse_args(_attach_coordinates(sys.argv[1:] if argv is None else argv))
     try:
         if args.command == "base":
             base_command(args)
@@ -844,6 +1305,8 @@ def main(argv=None) -> int:
             cone_command(args)
         elif args.command == "fit":
             fit_command(args)
+        elif args.command == "heap":
+            heap_command(args)
         elif args.command == "gallery":
             files = render_gallery(args.out, args.only, args.dpi)
             print(f"{len(files)} figure(s) in {args.out}")

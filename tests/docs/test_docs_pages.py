@@ -133,6 +133,14 @@ def _check_fitting(ns):
     _near(res.redchi, 0.77, 1.6e-2)  # measured 0.773102
 
 
+def _check_cli(ns):
+    assert ns["header"] == "x,y,szz,sxz,syz,error"
+    _near(ns["carried"], 6.60569835671, 1e-8)  # measured 6.605698356705344
+    sand = raypile.Material(30)
+    heap = raypile.Heap.stockpile(raypile.FPA(sand), [(-1, 0), (1, 0)], 1.0, cells=48)
+    assert abs(ns["carried"] - heap.weight) <= 1e-9 * heap.weight
+
+
 CHECKS = {
     "index.rst": _check_index,
     "construction.rst": _check_construction,
@@ -140,6 +148,7 @@ CHECKS = {
     "nonlinear.rst": _check_nonlinear,
     "carved_cones.rst": _check_carved_cones,
     "fitting.rst": _check_fitting,
+    "cli.rst": _check_cli,
 }
 
 # the pages that must have examples (the tutorials moved here from the README)
