@@ -185,7 +185,7 @@ REFUSALS = [
     ("phi-nan", ["--path", "0,0", "--phi", "nan"], "must be finite"),
     ("rho-neg", ["--path", "0,0", "--rho-g", "-1"], "--rho-g -1 must be a positive"),
     ("cells-8", ["--path", "0,0", "--cells", "8"], "--cells = 8 must be between 16 and 4096"),
-    ("cells-huge", ["--path", "0,0", "--cells", "4096"], "use fewer --cells"),
+    ("cells-huge", ["--path", "0,0", "--cells", "4096"], "fewer cells"),
     ("cells-float", ["--path", "0,0", "--cells", "1.5"], "invalid int value"),
     (
         "unwritable-out",
