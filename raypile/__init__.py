@@ -45,7 +45,7 @@ from .core.errors import (
     SupportedRangeError,
     WeightBalanceError,
 )
-from .core.results import Force, Force3D
+from .core.results import Force, Force3D, LegacyConeForce, LegacyForce
 from .core.stress import ConeStress, HeapStress, Stress, StressField, psi, upsilon
 from .fabric.history import History, NonlinearHistory
 from .fit.fitting import FitResult, ModelComparison, compare_models, fit_profile
@@ -160,6 +160,8 @@ __all__ = [
     "SupportedRangeError",
     "WeightBalanceError",
     "Force",
+    "LegacyForce",
+    "LegacyConeForce",
     "Solver",
     "Heap",
     "Medium3D",

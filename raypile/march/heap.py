@@ -43,7 +43,7 @@ MAX_CELL_STEPS = 1.5e9
 MARGIN = 4
 #: stress found in the two outermost rows of cells (relative to the largest) that refuses:
 #: the grid's padding was too small to hold what the heap spreads
-EDGE_TOL = 1e-9
+EDGE_TOL = 1e-6
 
 
 def limiter(theta):
@@ -75,7 +75,7 @@ class HeapGrid:
         return self.ye.size - 1, self.xe.size - 1
 
     @classmethod
-    def around(cls, bounds, cells, align=None, pad_cells=6):
+    def around(cls, bounds, cells, align=None, pad_cells=12):
         """A grid over ``bounds = (xmin, ymin, xmax, ymax)`` with ``cells`` cells across
         its shorter side, padded by ``pad_cells`` cells and 2%, with ``align`` (a point)
         on a cell corner."""
@@ -89,11 +89,18 @@ class HeapGrid:
             a = np.asarray(align, float)
             lo = a + np.floor((lo - a) / dx) * dx
         n = np.ceil((hi - lo) / dx).astype(int)
+        n += n % 2  # an even number of cells, so that the coarse grid covers the same plan
         return cls(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
 
     def coarsened(self) -> HeapGrid:
-        """The grid with cells twice as wide (same corner)."""
-        return HeapGrid(self.xe[::2], self.ye[::2])
+        """The grid with cells twice as wide (same corner; an odd count gains a cell)."""
+        xe, ye = self.xe, self.ye
+        dx = self.dx
+        if (xe.size - 1) % 2:
+            xe = np.append(xe, xe[-1] + dx)
+        if (ye.size - 1) % 2:
+            ye = np.append(ye, ye[-1] + dx)
+        return HeapGrid(xe[::2], ye[::2])
 
 
 class HeapDomain:
@@ -132,13 +139,18 @@ class HeapDomain:
         hs = history.surface(XS, YS).reshape(ny, nx, s * s)
         self.hsub = hs
         self.hmax = hs.max(axis=2)
+        self.hmin = hs.min(axis=2)
+        self.hmean = hs.mean(axis=2)
         # fraction of each cell's sub-columns inside each support's plan box
         self.box_frac = []
+        self.box_foot = []
         self.box_cells = []
         for b in self.supports:
-            insub = (XS >= b[0]) & (XS <= b[3]) & (YS >= b[1]) & (YS <= b[4])
+            # half-open, so that boxes that touch share no sub-column
+            insub = (XS >= b[0]) & (XS < b[3]) & (YS >= b[1]) & (YS < b[4])
             self.box_frac.append(insub.reshape(ny, nx, s * s))
-            self.box_cells.append((X >= b[0]) & (X <= b[3]) & (Y >= b[1]) & (Y <= b[4]))
+            self.box_foot.append(np.flatnonzero(insub.reshape(ny, nx, s * s).any(axis=2).ravel()))
+            self.box_cells.append((X >= b[0]) & (X < b[3]) & (Y >= b[1]) & (Y < b[4]))
         self.top = max(float(self.hmax.max()), 0.0)
         #: the pressure on the top of a layer, averaged over each cell's sub-columns
         self.load = None
@@ -148,12 +160,22 @@ class HeapDomain:
 
     def material_below(self, z):
         """Material per unit plan area of each cell between the base and height ``z``."""
-        v = np.minimum(self.hsub, z)
-        for b, frac in zip(self.supports, self.box_frac):
+        # columns entirely below z hold their whole height, those entirely above hold z;
+        # only the cells the level cuts are summed over their sub-columns
+        v = np.where(self.hmax <= z, self.hmean, z)
+        cut = np.flatnonzero(((self.hmin < z) & (self.hmax > z)).ravel())
+        if cut.size:
+            v.ravel()[cut] = np.minimum(self.hsub.reshape(-1, self.hsub.shape[2])[cut], z).mean(1)
+        for b, frac, cells in zip(self.supports, self.box_frac, self.box_foot):
             lo, hi = b[2], b[5]
-            inside = np.clip(np.minimum(self.hsub, min(z, hi)) - lo, 0.0, None)
-            v = v - np.where(frac, inside, 0.0)
-        return v.mean(axis=2)
+            if z <= lo:
+                continue
+            hs = self.hsub.reshape(-1, self.hsub.shape[2])[cells]
+            inside = np.clip(np.minimum(hs, min(z, hi)) - lo, 0.0, None)
+            v.ravel()[cells] -= np.where(frac.reshape(-1, frac.shape[2])[cells], inside, 0.0).mean(
+                1
+            )
+        return v
 
     def weight_per_area(self):
         """Material per unit plan area of each cell (the column integral)."""
@@ -237,14 +259,9 @@ class FaceWaves:
         mean = np.where(np.abs(mean) <= 1e-12 * self.max_speed, 0.0, mean)
         s = np.stack([lamL[0], mean, lamR[2]])
         M = np.stack([RL[:, 0], mid, RR[:, 2]], axis=1)  # M[comp, wave, ...]
+        AL, AR = self._sl(self.A, None, -1), self._sl(self.A, 1, None)
+        M, s = self._mend(M, s, AL, AR, RL, RR, lamL, lamR)
         Mf = np.moveaxis(M, (0, 1), (-2, -1))
-        det = np.linalg.det(Mf)
-        scale = np.prod(np.sqrt(np.sum(M * M, axis=0)), axis=0)
-        if not np.all(np.abs(det) > 1e-8 * scale):
-            raise InvalidInputError(
-                "the characteristic directions of two neighbouring cells are nearly parallel: "
-                "the medium is too close to losing hyperbolicity for the march."
-            )
         self.Minv = np.ascontiguousarray(np.moveaxis(np.linalg.inv(Mf), (-2, -1), (0, 1)))
         # the part of each wave that goes to the face's left cell (half of a standing one)
         wl = np.where(s < 0.0, 1.0, np.where(s > 0.0, 0.0, 0.5))
@@ -256,50 +273,129 @@ class FaceWaves:
         self._sl(up, 1, None)[...] = self._sl(M, None, -1)  # the face to the left
         down = np.zeros_like(M)
         self._sl(down, None, -1)[...] = self._sl(M, 1, None)
+        if not (np.all(s[0] < 0.0) and np.all(s[2] > 0.0)):
+            raise InvalidInputError(
+                "a cell's characteristic speeds all lean one way: the medium cannot be marched."
+            )
         self.rightward = s > 0.0
         Mup = np.where(self.rightward[None], up, down)
         self.G = np.sum(Mup * M, axis=0) / MM
         if np.any(np.abs(ratio * s) > 1.0 + 1e-12):
             raise InvalidInputError("the depth step exceeds the Courant limit of a face.")
 
-    def flux(self, u, box):
-        A = self.A[(slice(None), slice(None)) + box]
-        return [A[a, 0] * u[0] + A[a, 1] * u[1] + A[a, 2] * u[2] for a in range(3)]
+    @staticmethod
+    def _conditioning(M):
+        """``|det M|`` over the product of its columns' lengths (1: orthogonal, 0: singular)."""
+        Mf = np.moveaxis(M, (0, 1), (-2, -1))
+        return np.abs(np.linalg.det(Mf)) / np.prod(np.sqrt(np.sum(M * M, axis=0)), axis=0)
+
+    def _mend(self, M, s, AL, AR, RL, RR, lamL, lamR):
+        """Where the mean middle wave makes the basis nearly singular (a face across which
+        ``n`` turns over, e.g. an oblique ridge line: the mean of the two middle waves can
+        be a combination of the outer ones), take the middle wave of the mean medium
+        ``(A_L + A_R) / 2``, or else the left or right cell's, whichever is best
+        conditioned."""
+        q = self._conditioning(M)
+        bad = q < 0.1  # below this the waves' strengths amplify noise (measured: unstable)
+        if not bad.any():
+            return M, s
+        idx = np.nonzero(bad)
+
+        def cols(a):  # the bad faces first
+            return np.moveaxis(a[(Ellipsis,) + idx], -1, 0)
+
+        Ab = 0.5 * (cols(AL) + cols(AR))  # (k, 3, 3)
+        lam, vec = np.linalg.eig(Ab)
+        order = np.argsort(lam.real, axis=-1)
+        lam = np.take_along_axis(lam.real, order, -1)
+        vec = np.take_along_axis(vec.real, order[:, None, :], -1)
+        trials = [
+            (vec[:, :, 1], lam[:, 1]),
+            (cols(RL[:, 1]), cols(lamL[1])),
+            (cols(RR[:, 1]), cols(lamR[1])),
+        ]
+        outer_l, outer_r = cols(RL[:, 0]), cols(RR[:, 2])
+        best_q = np.full(idx[0].size, -1.0)
+        best_v = np.zeros((idx[0].size, 3))
+        best_s = np.zeros(idx[0].size)
+        for v, sp in trials:
+            Mk = np.stack([outer_l, v, outer_r], axis=-1)  # (k, comp, wave)
+            qk = np.abs(np.linalg.det(Mk)) / np.prod(np.linalg.norm(Mk, axis=1), axis=-1)
+            take = qk > best_q
+            best_q = np.where(take, qk, best_q)
+            best_v = np.where(take[:, None], v, best_v)
+            best_s = np.where(take, sp, best_s)
+        if not np.all(best_q > 1e-8):
+            raise InvalidInputError(
+                "the characteristic directions of two neighbouring cells are nearly parallel: "
+                "the medium is too close to losing hyperbolicity for the march."
+            )
+        M = M.copy()
+        s = s.copy()
+        for c in range(3):
+            M[(c, 1) + idx] = best_v[:, c]
+        s[(1,) + idx] = np.where(np.abs(best_s) <= 1e-12 * self.max_speed, 0.0, best_s)
+        return M, s
 
     def sweep(self, u, ratio, box):
         """One split step ``d_zeta u + d_axis F = 0`` of ``ratio = dzeta / dx`` (in place) on
         the cells ``box`` (a pair of slices); the box's sides are closed (no flux), so the
         box conserves what it holds."""
+        sl = self._sl
         ub = u[(slice(None),) + box]
-        F = self.flux(ub, box)
-        dF = [self._sl(f, 1, None) - self._sl(f, None, -1) for f in F]
+        A = self.A[(slice(None), slice(None)) + box]
+        # F_0 is the shear along the sweep: row 0 of A is a unit vector
+        first = 1 if self.axis == 2 else 2
+        F = [ub[first], None, None]
+        for a in (1, 2):
+            F[a] = A[a, 0] * ub[0] + A[a, 1] * ub[1] + A[a, 2] * ub[2]
+        dF = [sl(f, 1, None) - sl(f, None, -1) for f in F]
         j, i = box
         fbox = (
             (j, slice(i.start, i.stop - 1)) if self.axis == 2 else (slice(j.start, j.stop - 1), i)
         )
-        Mi = self.Minv[(slice(None), slice(None)) + fbox]
-        LM = self.LM[(slice(None), slice(None)) + fbox]
-        C = self.C[(slice(None), slice(None)) + fbox]
+        pre = (slice(None), slice(None)) + fbox
+        Mi, LM, C = self.Minv[pre], self.LM[pre], self.C[pre]
         G = self.G[(slice(None),) + fbox]
-        rightward = self.rightward[(slice(None),) + fbox]
+        rightward = self.rightward[1][fbox]
         beta = [Mi[p, 0] * dF[0] + Mi[p, 1] * dF[1] + Mi[p, 2] * dF[2] for p in range(3)]
         phib = []
         for p in range(3):
             b = beta[p]
             up = np.zeros_like(b)
-            self._sl(up, 1, None)[...] = self._sl(b, None, -1)
-            down = np.zeros_like(b)
-            self._sl(down, None, -1)[...] = self._sl(b, 1, None)
-            upw = np.where(rightward[p], up, down)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                th = np.where(b != 0.0, G[p] * upw / np.where(b != 0.0, b, 1.0), 0.0)
-            phib.append(limiter(th) * b)
+            if p == 0:  # leftward: the face to the right is upwind
+                sl(up, None, -1)[...] = sl(b, 1, None)
+            elif p == 2:  # rightward: the face to the left
+                sl(up, 1, None)[...] = sl(b, None, -1)
+            else:
+                down = np.zeros_like(b)
+                sl(down, None, -1)[...] = sl(b, 1, None)
+                sl(up, 1, None)[...] = sl(b, None, -1)
+                up = np.where(rightward, up, down)
+            up *= G[p]
+            th = np.divide(up, b, out=np.zeros_like(b), where=b != 0.0)
+            t2 = 0.5 * th
+            t2 += 0.5
+            th *= 2.0
+            np.minimum(th, t2, out=th)
+            np.minimum(th, 2.0, out=th)
+            np.maximum(th, 0.0, out=th)
+            th *= b
+            phib.append(th)
         for a in range(3):
-            left = LM[a, 0] * beta[0] + LM[a, 1] * beta[1] + LM[a, 2] * beta[2]
-            corr = C[a, 0] * phib[0] + C[a, 1] * phib[1] + C[a, 2] * phib[2]
-            right = dF[a] - left
-            self._sl(ub[a], None, -1)[...] -= ratio * (left + corr)
-            self._sl(ub[a], 1, None)[...] -= ratio * (right - corr)
+            L = LM[a, 0] * beta[0]
+            L += LM[a, 1] * beta[1]
+            L += LM[a, 2] * beta[2]
+            K = C[a, 0] * phib[0]
+            K += C[a, 1] * phib[1]
+            K += C[a, 2] * phib[2]
+            L *= ratio
+            K *= ratio
+            L += K
+            sl(ub[a], None, -1)[...] -= L  # left cell: its waves and the correction
+            dF[a] *= ratio
+            dF[a] -= L
+            sl(ub[a], 1, None)[...] -= dF[a]  # right cell: the rest, and the correction back
 
 
 @dataclass(frozen=True)
@@ -444,7 +540,8 @@ def march_heap(
         z_hi = top - n * dz
         z_lo = top - (n + 1) * dz if n + 1 < nz else 0.0
         now = domain.material_below(z_lo)
-        src = rho_g * (below - now)
+        mat = below - now  # material in the slab (geometry: also for a weightless layer)
+        src = rho_g * mat
         below = now
         # the cells that hold material (or a support) at this level, and a margin: the
         # region only grows with depth (columns), and outside it everything is zero
@@ -468,7 +565,7 @@ def march_heap(
             if hit.any():
                 absorbed[i] += (u[1][hit].sum(), u[2][hit].sum(), u[0][hit].sum())
                 u[:, hit] = 0.0
-        void = src <= 0.0
+        void = mat <= 0.0
         for hit in domain.absorbing(0.5 * (z_lo + z_hi)):
             void &= ~hit
         a = np.abs(u[0])

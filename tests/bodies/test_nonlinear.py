@@ -72,7 +72,8 @@ def test_ife_normal_pile_reproduces_the_shooting_profile(phi):
 @pytest.mark.slow
 def test_ife_weight_is_carried():
     pile = rp.Pile.normal(rp.IFE(SAND), height=1.0)
-    fz, fx = pile.base_force()
+    force = pile.base_force()
+    fz, fx = force.fz, force.fx
     assert abs(fz / pile.weight - 1.0) < 1e-6
     assert abs(fx) < 1e-9 * pile.weight
 
@@ -93,8 +94,8 @@ def test_carved_ife_piles_carry_their_weight(phi, kind, t):
         "terraced": lambda: pile.terraced([0.3 * t, 0.6 * t], 0.1 * pile.material.c * t),
     }[kind]()
     r = part.march_solution(400)
-    assert abs(r.force()[0] / part.weight - 1.0) < 1e-6
-    assert abs(r.force()[1]) < 1e-9 * part.weight
+    assert abs(r.force().fz / part.weight - 1.0) < 1e-6
+    assert abs(r.force().fx) < 1e-9 * part.weight
     assert r.leaked < 1e-3
     b = part.base_stress(np.linspace(*part.polygon.bounds[::2], 50))
     assert b.method == "march" and np.all(np.isfinite(b.error))
@@ -190,7 +191,7 @@ def test_the_two_forms_differ_on_an_asymmetric_pile():
     # below the difference and 16x above that error
     assert _l1(absf.base_stress(x).szz, fixed.base_stress(x).szz) > 0.01
     for p in (fixed, absf):
-        assert abs(p.base_force()[0] / p.weight - 1) < 1e-6
+        assert abs(p.base_force().fz / p.weight - 1) < 1e-6
 
 
 def test_abs_form_closure_itself():
@@ -239,7 +240,7 @@ def test_a_users_closure_on_carved_piles_matches_the_rays(data):
         # measured 8.6e-4 (default examples), up to 3.0e-3 in HYPOTHESIS_PROFILE=dev runs (a
         # face nearly parallel to a ray, where a jump runs along it): 5x
         assert _l1(r.szz, rays.base_stress(r.x).szz) < 1.5e-2
-    assert abs(r.force()[0] / rays.weight - 1) < 1e-6
+    assert abs(r.force().fz / rays.weight - 1) < 1e-6
 
 
 # -------------------------------------------------------------- linear closures
