@@ -592,16 +592,7 @@ def test_a_pit_with_vertical_walls_cannot_stand():
     _refused(pit.base_force, E.InadmissibleShapeError, ["cannot stand", "wall_deg="])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="bug: at cells=48 the coarse march (the error estimate) refuses first, with "
-    "SupportedRangeError 'stress reached the edge of the march's grid' (its grid keeps half "
-    "the padding; see test_heap_properties.py::test_known_bug_valid_heaps_refused_by_the_"
-    "coarse_march), so the user is told to give the heap more room instead of that the "
-    "walls cannot stand (cells=64 says so).",
-)
-def test_known_bug_a_vertical_pit_on_a_small_grid_is_refused_for_the_wrong_reason():
+def test_fixed_a_vertical_pit_on_a_small_grid_is_refused_for_the_wrong_reason():
     pit = CONE.excavate([(-0.3, -0.3), (0.3, -0.3), (0.3, 0.3), (-0.3, 0.3)], depth=0.5)
     _refused(pit.base_force, E.InadmissibleShapeError, ["cannot stand"])
 
@@ -641,14 +632,7 @@ def test_known_bug_a_load_of_the_wrong_shape_crashes_outside_raypile():
     _refused(heap.base_force, E.InvalidInputError, ["load"])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=rp.InadmissibleShapeError,
-    reason="bug: a weightless layer (Heap.layer's default rho_g=0) adds no weight, so "
-    "march_heap counts every cell as void (src <= 0) and finds 100% of the stress "
-    "'outside the material': every loaded weightless layer is refused as 'cannot stand'.",
-)
-def test_known_bug_a_weightless_loaded_layer_is_refused():
+def test_fixed_a_weightless_loaded_layer_is_refused():
     heap = rp.Heap.layer(FPA, 0.5, LAYER, load=_bump, cells=48)
     # the base carries the load: its integral, pi * 0.02, to the cells' sampling of it
     assert heap.base_force().fz == pytest.approx(np.pi * 0.02, rel=1e-3)

@@ -234,10 +234,12 @@ def test_a_heap_symmetric_about_x_0_has_a_symmetric_field(name):
     b = heap.base_stress(X, Y)
     bm = heap.base_stress(-X, Y)
     scale = np.nanmax(b.szz)
-    # the same grid, the same heap: rounding only (measured 6e-14 of the peak)
+    # the same grid, the same heap: rounding only (measured 6e-14 of the peak, and 1.2e-12
+    # where a ridge line's faces take the middle wave of the mean medium, an eigenvector
+    # computed by LAPACK on each side)
     for got, want in ((bm.szz, b.szz), (-bm.sxz, b.sxz), (bm.syz, b.syz)):
         assert np.array_equal(np.isnan(got), np.isnan(want))
-        assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+        assert_allclose(got, want, rtol=0, atol=1e-10 * scale)
     f = heap.base_force()
     assert abs(f.fx) <= 1e-12 * heap.weight
 
@@ -358,15 +360,6 @@ def test_the_stress_on_the_base_is_the_base_stress_and_nan_outside():
 
 
 # ---------------------------------------------------------------------- known bugs
-@pytest.mark.xfail(
-    strict=True,
-    raises=rp.SupportedRangeError,
-    reason="bug: the coarse march (the error estimate, cells twice as wide) runs on "
-    "heap.grid.coarsened(), which keeps only half the padding (3 coarse cells + 1%) while "
-    "the march sweeps MARGIN = 4 cells around the material and refuses any stress in the "
-    "2 outermost rows (EDGE_TOL = 1e-9); the fine march is fine (its edge rows are 0). "
-    "Plain cones are refused for every cells < 48, and many stockpiles at 48-64.",
-)
 @pytest.mark.parametrize(
     "make",
     [
@@ -378,22 +371,11 @@ def test_the_stress_on_the_base_is_the_base_stress_and_nan_outside():
         lambda: rp.Heap.cone(FPA, 1.0, cells=48).cut((0.3, 0), (1, 0), face_deg=20),
     ],
 )
-def test_known_bug_valid_heaps_refused_by_the_coarse_march(make):
+def test_fixed_valid_heaps_refused_by_the_coarse_march(make):
     heap = make()
     assert heap.base_force().fz == pytest.approx(heap.weight, rel=1e-9)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=rp.InvalidInputError,
-    reason="bug: FaceWaves.set_owner (march/heap.py) builds the wave basis [left cell's "
-    "leftward wave, mean middle wave, right cell's rightward wave]; at a face between "
-    "mirror-image cells (n_R = -n_L, the two sides of a ridge) swept at more than about "
-    "60 degrees to n it is exactly singular, and the heap is refused as 'too close to "
-    "losing hyperbolicity'. Any straight ridge within about 20 degrees of a grid axis "
-    "(but not on it) is refused at every resolution; a ridge along x turned by 90 degrees "
-    "too (cos(pi/2) = 6e-17 tilts it, and the coarse grid has centres on it).",
-)
 @pytest.mark.parametrize(
     "make",
     [
@@ -402,7 +384,7 @@ def test_known_bug_valid_heaps_refused_by_the_coarse_march(make):
         lambda: rp.Heap.stockpile(FPA, [(1e-16, -2.0), (-1e-16, 2.0)], 1.0, cells=48),
     ],
 )
-def test_known_bug_ridges_near_a_grid_axis_are_refused(make):
+def test_fixed_ridges_near_a_grid_axis_are_refused(make):
     heap = make()
     assert heap.base_force().fz == pytest.approx(heap.weight, rel=1e-9)
 
