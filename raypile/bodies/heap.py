@@ -137,9 +137,10 @@ class Heap:
             self._add_support(s)
 
     # ---- construction ---------------------------------------------------------------------
-    @classmethod
-    def cone(cls, closure, height, at=(0.0, 0.0), secondary="D1", **kwargs) -> Heap:
-        """A conical heap poured from the point ``at`` to ``height`` (apex at ``at``)."""
+    @staticmethod
+    def _medium(closure, secondary, kwargs):
+        """The Medium3D of a constructor's closure (taking mu_tilde and kappa out of
+        ``kwargs``), with the angle of repose ``phi_deg`` if given."""
         medium = medium3d_of(
             closure,
             None if isinstance(closure, Medium3D) else secondary,
@@ -148,6 +149,12 @@ class Heap:
         )
         if kwargs.get("phi_deg") is not None:
             medium = Medium3D(medium.eta, medium.mu, medium.mu_t, medium.kappa, kwargs["phi_deg"])
+        return medium
+
+    @classmethod
+    def cone(cls, closure, height, at=(0.0, 0.0), secondary="D1", **kwargs) -> Heap:
+        """A conical heap poured from the point ``at`` to ``height`` (apex at ``at``)."""
+        medium = cls._medium(closure, secondary, kwargs)
         hist = PourHistory().pour(
             _point(at, "at"), _positive(height, "height"), tan_phi=medium.tan_phi
         )
@@ -164,14 +171,7 @@ class Heap:
                 "a stockpile's path needs at least two distinct points; for a point pour use "
                 "rp.Heap.cone(closure, height, at=(x, y))."
             )
-        medium = medium3d_of(
-            closure,
-            None if isinstance(closure, Medium3D) else secondary,
-            mu_tilde=kwargs.pop("mu_tilde", None),
-            kappa=kwargs.pop("kappa", None),
-        )
-        if kwargs.get("phi_deg") is not None:
-            medium = Medium3D(medium.eta, medium.mu, medium.mu_t, medium.kappa, kwargs["phi_deg"])
+        medium = cls._medium(closure, secondary, kwargs)
         hist = PourHistory().pour(src, _positive(height, "height"), tan_phi=medium.tan_phi)
         return cls(medium, hist, **kwargs)._with_closure(closure)
 
