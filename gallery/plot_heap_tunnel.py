@@ -13,9 +13,9 @@ of the ridge line, which is what one would use without a 3D model; and with the 
 overburden, the weight of the column of sand above the roof. Right, bottom: the load
 over the overburden.
 
-Under the ridge the 3D load is that of the 2D section to within 4%: 0.29 per unit length
-(0.30 by rays). That is 80% of the overburden (0.37): the ridge arches over the tunnel.
-Near the end of the path the load falls by 12% (to 0.26 at x = 1.75-2.0, where the base
+Under the ridge the 3D load is that of the 2D section: 0.304 per unit length, as by rays
+(8e-5 apart). That is 83% of the overburden (0.37): the ridge arches over the tunnel.
+Near the end of the path the load falls by 12% (to 0.27 at x = 1.75-2.0, where the base
 pressure has its deeper dip) while the overburden has not changed. It rises again where
 the ridge meets its conical end. In the conical end it falls off more slowly than the
 column above the roof, and from x = 2.4 on the tunnel carries more than its overburden,

@@ -45,11 +45,17 @@ Scheme, deliberately unlike a dimensionally split f-wave / wave-propagation meth
 * the four sides of the plan grid are mirror planes (the field is reflected there): no
   normal flux of ``s`` crosses them, so the base plus the supports carry the discrete weight
   to rounding. The extent must hold the heap, or be a symmetry plane of it;
-* rigid supports: every cell whose centre lies in a support's plan rectangle, in a step
-  whose depth interval meets the support's height range, is emptied after each stage; what
-  it held (``(tau_x, tau_y, s) dx dy``; the first stage's with weight 1/2, as it enters the
-  Heun average) is the support's force. No material inside the box: the weight skips the
-  sub-points in its rectangle and height range.
+* rigid supports: the supports' tops and bottoms are levels of the march, so that each
+  step lies wholly inside or outside a support's height range; every cell whose centre lies
+  in a support's plan rectangle, in a step inside its height range, is emptied at the
+  start of the step and after each stage; what it held (``(tau_x, tau_y, s) dx dy``; the
+  first stage's with weight 1/2, as it enters the Heun average) is the support's force.
+  At a face between a support's cell and a cell outside, the flux is not the central-upwind
+  one but the outside cell's characteristic flux into the support (``A- q`` or ``A+ q`` of
+  its face state, from the eigenvectors of its flux Jacobian): nothing comes out of a
+  support, and the standing family along a support's side, which the central-upwind
+  diffusion would carry into it, stays outside. No material inside the box: the weight
+  skips the sub-points in its rectangle and height range.
 
 Measured (tests/heaps/test_reference_solver.py): second order in L1 on smooth loaded slabs;
 order 1.0 to 1.9 on heaps, whose stresses have kinks (a ridge: 6.9e-3 at dx = 1/16; a cone:
@@ -149,7 +155,7 @@ class _Coefficients:
 
     def __init__(self, eta, mu, mu_t, kappa, n):
         M = closure_tensor(eta, mu, mu_t, kappa, n)  # (ny, nx, 2, 2, 2)
-        self.ce, self.lo, self.hi = [], [], []
+        self.ce, self.lo, self.hi, self.ap, self.am = [], [], [], [], []
         shape = M.shape[:-3]
         for e in (0, 1):
             self.ce.append(np.ascontiguousarray(np.moveaxis(M[..., :, e, :], (-2, -1), (0, 1))))
@@ -168,6 +174,15 @@ class _Coefficients:
             lam = np.sort(lam.real, axis=-1).reshape(*shape, 3)
             self.lo.append(lam[..., 0])
             self.hi.append(lam[..., 2])
+            # the parts of the Jacobian that go right (A+) and left (A-): at a face against
+            # a support only the characteristics leaving the material cross it
+            w, V = np.linalg.eig(J)
+            w, V = w.real, V.real
+            Vi = np.linalg.inv(V)
+            Ap = np.einsum("...ij,...j,...jk->...ik", V, np.maximum(w, 0.0), Vi)
+            Am = np.einsum("...ij,...j,...jk->...ik", V, np.minimum(w, 0.0), Vi)
+            self.ap.append(np.ascontiguousarray(np.moveaxis(Ap, (-2, -1), (0, 1))))
+            self.am.append(np.ascontiguousarray(np.moveaxis(Am, (-2, -1), (0, 1))))
 
     def speed_sum(self):
         """Largest ``max|lambda_x| + max|lambda_y|`` over the cells (for the step)."""
@@ -184,10 +199,12 @@ class _Direction:
         H = (a+ F(q_L) - a- F(q_R) + a+ a- (q_R - q_L)) / (a+ - a-)
     """
 
-    def __init__(self, ce, lo, hi, e):
+    def __init__(self, ce, lo, hi, e, ap, am):
         ax = -1 if e == 0 else -2
         self.e, self.axis = e, ax
         self.ce = np.moveaxis(ce, ax, -1)
+        self.ap = np.moveaxis(ap, ax, -1)  # (3, 3, ..., n): the rightward part
+        self.am = np.moveaxis(am, ax, -1)
         lo, hi = np.moveaxis(lo, ax, -1), np.moveaxis(hi, ax, -1)
         ap = np.maximum(np.maximum(hi[..., :-1], hi[..., 1:]), 0.0)
         am = np.minimum(np.minimum(lo[..., :-1], lo[..., 1:]), 0.0)
@@ -200,8 +217,8 @@ class _Direction:
         self.mirror[1 + e] = -1.0
 
 
-def _directions(ce, lo, hi):
-    return tuple(_Direction(ce[e], lo[e], hi[e], e) for e in (0, 1))
+def _directions(ce, lo, hi, ap, am):
+    return tuple(_Direction(ce[e], lo[e], hi[e], e, ap[e], am[e]) for e in (0, 1))
 
 
 class _Fabric:
@@ -215,13 +232,13 @@ class _Fabric:
         self.top_owner = top_owner
         self._stacks = {
             name: [np.stack([getattr(c, name)[e] for c in coefficients]) for e in (0, 1)]
-            for name in ("ce", "lo", "hi")
+            for name in ("ce", "lo", "hi", "ap", "am")
         }
         self._owner = None
         self._state = None
         if len(coefficients) == 1:
             c = coefficients[0]
-            self._state = _directions(c.ce, c.lo, c.hi)
+            self._state = _directions(c.ce, c.lo, c.hi, c.ap, c.am)
 
     def at(self, z):
         """The two ``_Direction``s for the grains at height ``z``."""
@@ -236,8 +253,10 @@ class _Fabric:
         def pick(P):
             return np.take_along_axis(P, owner.reshape((1,) * (P.ndim - 2) + owner.shape), 0)[0]
 
-        ce, lo, hi = ([pick(P) for P in self._stacks[name]] for name in ("ce", "lo", "hi"))
-        self._owner, self._state = owner, _directions(ce, lo, hi)
+        ce, lo, hi, ap, am = (
+            [pick(P) for P in self._stacks[name]] for name in ("ce", "lo", "hi", "ap", "am")
+        )
+        self._owner, self._state = owner, _directions(ce, lo, hi, ap, am)
         return self._state
 
 
@@ -264,8 +283,12 @@ def _flux(Q, ce, eta, e):
     return out
 
 
-def _divergence(q, D, eta, d, limiter):
-    """``-(H_{i+1/2} - H_{i-1/2}) / d`` along direction ``D.e``, mirror walls at both ends."""
+def _divergence(q, D, eta, d, limiter, boxed=None):
+    """``-(H_{i+1/2} - H_{i-1/2}) / d`` along direction ``D.e``, mirror walls at both ends.
+    ``boxed``: the cells inside a support at this step (or None); at a face between one of
+    them and a cell outside, the flux is the outside cell's characteristic flux into the
+    support (``A- q`` or ``A+ q`` of its reconstructed face state): nothing comes out of a
+    support."""
     e = D.e
     qv = np.moveaxis(q, D.axis, -1)
     n = qv.shape[-1]
@@ -284,11 +307,28 @@ def _divergence(q, D, eta, d, limiter):
     # a wall face (a cell against its image) carries no s and no tangential-shear flux
     H[1 + e, ..., 0] = Fm[1 + e, ..., 0] - D.a0 * qm[1 + e, ..., 0]
     H[1 + e, ..., -1] = Fp[1 + e, ..., -1] + D.a1 * qp[1 + e, ..., -1]
+    if boxed is not None:
+        b = np.moveaxis(boxed, D.axis, -1)  # (ny, nx): D.axis counts from the end
+        left = b[..., :-1] & ~b[..., 1:]  # support on the left of the face, material right
+        right = ~b[..., :-1] & b[..., 1:]
+        inner = H[..., 1:-1]
+        if left.any():
+            qR = qm[..., 1:]
+            am = D.am[..., 1:]
+            out = np.einsum("ij...,j...->i...", am, qR)
+            inner[:, left] = out[:, left]
+        if right.any():
+            qL = qp[..., :-1]
+            ap = D.ap[..., :-1]
+            out = np.einsum("ij...,j...->i...", ap, qL)
+            inner[:, right] = out[:, right]
     return np.moveaxis((H[..., :-1] - H[..., 1:]) / d, -1, D.axis)
 
 
-def _rhs(q, state, eta, d, limiter):
-    return _divergence(q, state[0], eta, d, limiter) + _divergence(q, state[1], eta, d, limiter)
+def _rhs(q, state, eta, d, limiter, boxed=None):
+    return _divergence(q, state[0], eta, d, limiter, boxed) + _divergence(
+        q, state[1], eta, d, limiter, boxed
+    )
 
 
 def _march(q, fabric, levels, d, limiter, eta, source=None, supports=()):
@@ -301,7 +341,16 @@ def _march(q, fabric, levels, d, limiter, eta, source=None, supports=()):
         dz = z0 - z1
         src = source(z0, z1) if source is not None else None
         hit = [k for k, (_, lo, hi) in enumerate(supports) if z1 < hi and z0 > lo]
-        q1 = q + dz * _rhs(q, fabric.at(z0), eta, d, limiter)
+        for k in hit:
+            # the step lies inside the support's height range (its top and bottom are
+            # levels): its cells are empty from the start, what reached its top is its load
+            m = supports[k][0]
+            absorbed[k] += q[(1, 2, 0), :][:, m].sum(axis=1)
+            q[:, m] = 0.0
+        boxed = None
+        for k in hit:
+            boxed = supports[k][0] if boxed is None else boxed | supports[k][0]
+        q1 = q + dz * _rhs(q, fabric.at(z0), eta, d, limiter, boxed)
         if src is not None:
             q1[0] += src
         for k in hit:
@@ -309,7 +358,7 @@ def _march(q, fabric, levels, d, limiter, eta, source=None, supports=()):
             m = supports[k][0]
             absorbed[k] += 0.5 * q1[(1, 2, 0), :][:, m].sum(axis=1)
             q1[:, m] = 0.0
-        q2 = q1 + dz * _rhs(q1, fabric.at(z1), eta, d, limiter)
+        q2 = q1 + dz * _rhs(q1, fabric.at(z1), eta, d, limiter, boxed)
         if src is not None:
             q2[0] += src
         q = 0.5 * (q + q2)
@@ -517,6 +566,10 @@ def reference_heap(
     steps = max(1, math.ceil(H * speed / (cfl * d)))
     levels = H * (1.0 - np.arange(steps + 1) / steps)
     levels[-1] = 0.0
+    # the supports' tops and bottoms are levels too: every step lies wholly inside or
+    # wholly outside a support's height range
+    cuts = [z for b in boxes for z in (b[2], b[5]) if 0.0 < z < H]
+    levels = np.unique(np.concatenate([levels, cuts]))[::-1]
     q = np.zeros((3, *X.shape))
     q, absorbed = _march(
         q, fabric, levels, d, _LIMITERS[limiter], float(eta), source, support_cells

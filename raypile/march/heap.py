@@ -35,7 +35,7 @@ from ..core.errors import InvalidInputError, SupportedRangeError
 from ..core.results import Force3D
 from ..core.validation import real_scalar
 
-__all__ = ["HeapGrid", "HeapDomain", "HeapMarchResult", "march_heap", "FaceWaves"]
+__all__ = ["HeapGrid", "HeapDomain", "HeapMarchResult", "march_heap", "FaceWaves", "depth_levels"]
 
 #: the march refuses to take more cell updates than this (about a minute on one core)
 MAX_CELL_STEPS = 1.5e9
@@ -533,6 +533,43 @@ def bilinear(grid, fields, X, Y):
     )
 
 
+def depth_levels(top, steps, supports=()):
+    """The heights the march steps through and each step's ``dzeta``: ``steps`` equal
+    steps from ``top`` down to 0, with the tops and bottoms of the ``supports`` (boxes
+    ``(xmin, ymin, zmin, xmax, ymax, zmax)``) inserted as levels, so that every step lies
+    wholly inside or wholly outside each support's height range. A support's level within
+    ``1e-9`` of a step of an existing level is that level.
+
+    Returns ``(levels, depths, dzeta)``: ``levels[0] = top > ... > levels[-1] = 0``, the
+    depths ``top - levels`` (``k top / steps`` at the equal steps' levels) and the
+    thickness of each step (exactly ``top / steps`` for a step no level splits)."""
+    dz = top / steps
+    levels = [top - k * dz for k in range(steps)] + [0.0]
+    depths = [k * dz for k in range(steps + 1)]
+    thick = [dz] * steps
+    tol = 1e-9 * dz
+    for z in sorted({float(v) for b in supports for v in (b[2], b[5])}, reverse=True):
+        if not tol < z < top - tol:
+            continue
+        k = int(np.argmin(np.abs(np.asarray(levels) - z)))
+        if abs(levels[k] - z) <= tol:
+            continue
+        k = int(np.searchsorted(-np.asarray(levels), -z))  # levels[k - 1] > z > levels[k]
+        levels.insert(k, z)
+        depths.insert(k, top - z)
+        thick[k - 1 : k] = [levels[k - 1] - z, z - levels[k + 1]]
+    return np.asarray(levels), np.asarray(depths), np.asarray(thick)
+
+
+def absorb(u, hits, absorbed):
+    """Move the content of the cells ``hits[i]`` (one mask per support) into
+    ``absorbed[i]`` as ``(sxz, syz, szz)`` sums, leaving them empty."""
+    for i, hit in enumerate(hits):
+        if hit.any():
+            absorbed[i] += (u[1][hit].sum(), u[2][hit].sum(), u[0][hit].sum())
+            u[:, hit] = 0.0
+
+
 def march_heap(
     domain: HeapDomain,
     *,
@@ -581,8 +618,8 @@ def march_heap(
             f"the march would take {nz} depth steps of {nx} x {ny} cells ({nz * nx * ny:.2g} "
             f"cell updates, more than {MAX_CELL_STEPS:.0e}). March on fewer cells."
         )
-    dz = top / nz
-    ratio = dz / dx
+    levels, depths, thick = depth_levels(top, nz, domain.supports)
+    nz = thick.size
     u = np.zeros((3, ny, nx))
     if load is None:
         load = domain.load
@@ -609,8 +646,8 @@ def march_heap(
         out = np.zeros((3, px.size))
         prev = u.copy()
     for n in range(nz):
-        z_hi = top - n * dz
-        z_lo = top - (n + 1) * dz if n + 1 < nz else 0.0
+        z_hi, z_lo = float(levels[n]), float(levels[n + 1])
+        ratio = float(thick[n]) / dx
         now = domain.material_below(z_lo)
         mat = below - now  # material in the slab (geometry: also for a weightless layer)
         src = rho_g * mat
@@ -626,6 +663,11 @@ def march_heap(
                 j0, j1, i0, i1 = a0, a1, b0, b1
             j0, j1, i0, i1 = min(j0, a0), max(j1, a1), min(i0, b0), max(i1, b1)
         box = (slice(j0, j1), slice(i0, i1))
+        hits = domain.absorbing(0.5 * (z_lo + z_hi))
+        # a support's cells are empty for the whole of each step inside its height range
+        # (the levels meet its top and bottom): what arrived at its top is absorbed before
+        # the step, what flows in through its sides after it
+        absorb(u, hits, absorbed)
         u[0] += 0.5 * src
         own = domain.owner(0.5 * (z_lo + z_hi))
         order = waves if n % 2 == 0 else waves[::-1]
@@ -633,12 +675,9 @@ def march_heap(
             w.set_owner(own, ratio)
             w.sweep(u, ratio, box)
         u[0] += 0.5 * src
-        for i, hit in enumerate(domain.absorbing(0.5 * (z_lo + z_hi))):
-            if hit.any():
-                absorbed[i] += (u[1][hit].sum(), u[2][hit].sum(), u[0][hit].sum())
-                u[:, hit] = 0.0
+        absorb(u, hits, absorbed)
         void = mat <= 0.0
-        for hit in domain.absorbing(0.5 * (z_lo + z_hi)):
+        for hit in hits:
             void &= ~hit
         a = np.abs(u[0])
         out_s = np.where(void, a, 0.0)
@@ -653,10 +692,10 @@ def march_heap(
                 k = np.unravel_index(np.argmax(out_s), out_s.shape)
                 leak_at = (float(grid.x[k[1]]), float(grid.y[k[0]]), float(z_lo))
         if probes is not None:
-            z0, z1 = n * dz, (n + 1) * dz
+            z0, z1 = depths[n], depths[n + 1]
             sel = np.flatnonzero((pzeta >= z0) & (pzeta <= z1))
             if sel.size:
-                t = (pzeta[sel] - z0) / dz
+                t = (pzeta[sel] - z0) / (z1 - z0)
                 a0 = bilinear(grid, prev, px[sel], py[sel])
                 a1 = bilinear(grid, u, px[sel], py[sel])
                 out[:, sel] = (1 - t) * a0 + t * a1

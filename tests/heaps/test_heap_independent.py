@@ -4,6 +4,8 @@
   ``tests/heap_reference.py`` (a different scheme, written without the production code);
 * a tunnel along a ridge: its middle section against the exact 2D pile with a culvert
   (rays);
+* a tunnel across a ridge: against the reference, and the exact route for a support whose
+  sides run along the fabric (a loaded layer, the 1D characteristics in closed form);
 * a weightless BCC layer under a smooth surface load: against Poisson's formula for the
   2+1 wave equation ``d2 s / d zeta2 = eta lap s`` (``heap_reference.poisson_bcc``,
   itself checked against d'Alembert, a closed form and a Hankel transform).
@@ -55,6 +57,28 @@ def test_tunnel_along_a_ridge_is_the_2d_culvert():
     assert b.fz + t.fz == pytest.approx(heap.weight, rel=1e-12)
 
 
+@pytest.mark.parametrize("cells", [64, 96])
+def test_the_load_on_a_tunnel_along_a_ridge_is_the_2d_culverts(cells):
+    """The middle part of a tunnel under the ridge line carries, per unit length, what the
+    same culvert carries under the 2D section (rays). The tunnel is a whole number of
+    cells wide (supports are resolved to whole cells) and cut at cell faces into three
+    boxes that touch; the middle one, 1 long, is read (the culvert's width is the grid's,
+    so the exact load differs between the two grids). Measured 2.4e-5 and 8e-5 apart
+    (6.5 % and 3.8 % too low when the box's cells emptied a step late)."""
+    heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=cells)
+    dx = heap.grid.dx
+    half = dx * round(0.25 / dx)
+    xe = heap.grid.xe
+    a, b = xe[np.argmin(np.abs(xe + 0.5))], xe[np.argmin(np.abs(xe - 0.5))]
+    boxes = [(-4.0, a), (a, b), (b, 4.0)]
+    buried = heap.with_supports(*(rp.Support3D((u, -half, 0.0, v, half, 0.2)) for u, v in boxes))
+    culvert = rp.Support(shapely.box(-half, 0.0, half, 0.2))
+    exact = rp.Pile.normal(FPA, 1.0).with_supports(culvert).support_force(0).fz
+    assert buried.support_force(1).fz / (b - a) == pytest.approx(exact, rel=5e-4)
+    total = buried.base_force().fz + sum(buried.support_force(i).fz for i in range(3))
+    assert total == pytest.approx(buried.weight, rel=1e-12)
+
+
 def test_bcc_layer_is_poissons_formula():
     bcc = rp.BCC(SAND)
     c = math.sqrt(bcc.right_medium.eta)
@@ -83,19 +107,32 @@ def test_bcc_layer_is_poissons_formula():
     assert math.log2(errs[0] / errs[1]) > 1.5
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open: for a tunnel running ACROSS a ridge the two independent solvers disagree "
-    "on its load at the resolutions a test can afford (0.753 on 64 cells against the "
-    "reference's 0.891 on 128). Refined (docs/heaps.rst, Checks), the march stays at "
-    "0.753-0.772 from 64 to 384 cells while the reference, not monotone, comes down from "
-    "0.891 (128) to 0.788-0.805 (384-768): 4.5% apart. The fabric runs along the tunnel's "
-    "sides, with a characteristic of zero speed across them, which the central-upwind "
-    "reference smears; a third, exact route must decide",
-)
+# A tunnel running ACROSS a ridge (fixed; it was a strict xfail). The fabric n = +-y runs
+# along the tunnel's sides, where the flux across them has a characteristic of zero speed
+# (eigenvalues 0 and +-sqrt(eta + kappa mu_t) of Medium3D.jacobians(0, 1)[0]). Three
+# things kept the two solvers 4.5 % apart: (1) both started or stopped absorbing a step
+# off the box's top (the march a step late, the reference a step early: first order in
+# the step); (2) the reference's central-upwind flux at the box's faces diffused the
+# standing family into the box (order 0.4 to 0.5 in dx); (3) the box's edges were not on
+# cell faces (supports are resolved to whole cells). Now the supports' tops and bottoms are
+# levels of both marches, the reference takes the characteristic flux into a support, and
+# the box below has its edges on faces at every resolution used. Measured, support load:
+# march 0.66483, 0.66571, 0.66579, 0.66579, 0.66567 on cells of 1/8 to 1/64 (48 to 384
+# across); reference 0.65916, 0.66436, 0.66492, 0.66523, 0.66541 on cells of 1/8 to 1/48.
+# The exact route is test_a_tunnel_under_a_layer_absorbs_eta_over_2c_through_each_side.
+ACROSS = (-0.25, -2.0, 0.0, 0.25, 2.0, 0.25)
+
+
+def _across(cells):
+    heap = rp.Heap.stockpile(
+        FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=cells, extent=(-5, 5, -3, 3)
+    )
+    return heap.with_supports(rp.Support3D(ACROSS))
+
+
+@pytest.mark.slow
 def test_tunnel_across_a_ridge_matches_the_reference_solver():
     m = rp.Medium3D.of(FPA)
-    box = (-0.3, -3.0, 0.0, 0.3, 3.0, 0.25)
     ref = reference_heap(
         m.eta,
         m.mu,
@@ -103,10 +140,61 @@ def test_tunnel_across_a_ridge_matches_the_reference_solver():
         m.kappa,
         m.tan_phi,
         [([(-2, 0), (2, 0)], 1.0)],
-        extent=(-4, 4, -2, 2),
-        cells=128,
-        supports=[box],
+        extent=(-5, 5, -3, 3),
+        cells=160,  # cells of 1/16, as the march's
+        supports=[ACROSS],
     )
-    heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=64)
-    heap = heap.with_supports(rp.Support3D(box))
-    assert heap.support_force(0).fz == pytest.approx(ref.support_forces[0][2], rel=0.05)
+    heap = _across(96)
+    assert heap.grid.dx == pytest.approx(1 / 16, rel=1e-12)
+    t = heap.support_force(0)
+    # measured 0.66571 against 0.66436 (2.0e-3 apart; 0.4 % with a box step off before)
+    assert t.fz == pytest.approx(ref.support_forces[0][2], rel=5e-3)
+    assert t.fx == pytest.approx(ref.support_forces[0][0], abs=1e-3 * t.fz)
+    assert t.fy == pytest.approx(ref.support_forces[0][1], abs=1e-3 * t.fz)
+    assert heap.base_force().fz + t.fz == pytest.approx(heap.weight, rel=1e-12)
+
+
+def test_a_tunnel_load_converges_when_its_top_is_not_a_level_of_the_march():
+    """The box's top z = 0.25 is not a level of the equal depth steps on either grid; its
+    load on cells of 1/8 and 1/16 was 0.6308 and 0.6483 when the box's cells emptied a step
+    late (first order); now 0.66483 and 0.66571."""
+    coarse, fine = (_across(c).support_force(0).fz for c in (48, 96))
+    assert coarse == pytest.approx(fine, rel=3e-3)
+
+
+@pytest.mark.parametrize("cells", [64, 128])
+def test_a_tunnel_under_a_layer_absorbs_eta_over_2c_through_each_side(cells):
+    """The exact route for a support whose sides run along the fabric. A weightless layer
+    with the fabric n = y everywhere, a uniform pressure 1 on its top over a wide area, and
+    a tunnel |x| < a, z < zb across all of it: near y = 0 nothing depends on y, and the
+    march in x is the 1D system u_zeta + A u_x = 0 with A the x-flux Jacobian, eigenvalues
+    0 and +-c, c = sqrt(eta + kappa mu_t). Above the tunnel s = 1, tau = 0. Below its top
+    the tunnel (rigid, absorbing) sends nothing out: the characteristic coming from it is
+    zero, the standing one carries no flux, and the one going into it keeps its amplitude.
+    Decomposing (1, 0, 0) on the eigenvectors r0 = (mu_t, 0, -eta), r+- = (1, +-c, kappa)
+    gives the amplitude alpha = eta / (2 c^2) on each moving family, so each side takes the
+    vertical flux c alpha = eta / (2 c) per unit depth: the material beside the tunnel is
+    short of exactly zb eta / (2 c) per unit length on each side, at the base."""
+    m = rp.Medium3D.of(FPA)
+    c = math.sqrt(m.eta + m.kappa * m.mu_t)
+    a, zb = 0.3, 0.25
+
+    def step(u):
+        return 0.5 * (1.0 + np.tanh(u / 0.3))
+
+    def load(x, y):
+        return step(3.5 - np.abs(x)) * step(3.5 - np.abs(y))
+
+    ext = (-6.5, 6.5, -6.5, 6.5)
+    free = rp.Heap.layer(FPA, 1.0, ext, load=load, direction=(0.0, 1.0), cells=cells)
+    tunnel = free.with_supports(rp.Support3D((-a, -6.5, 0.0, a, 6.5, zb)))
+    g = free.grid
+    x = g.x[(g.x > a) & (g.x < 1.0)]  # the cells beside the tunnel (a shadow c zb wide)
+    y = np.full_like(x, g.y[np.argmin(np.abs(g.y))])  # the row of cells nearest y = 0
+    short = np.sum(free.base_stress(x, y).szz - tunnel.base_stress(x, y).szz) * g.dx
+    # measured 1.5e-5 (64 cells) and 4e-6 (128) from exact, the load's far edges; it was
+    # 0.0796 and 0.0838 (-18 %, -13 %) when the box's cells emptied a step late
+    assert short == pytest.approx(zb * m.eta / (2.0 * c), rel=1e-4)
+    # the load is carried whole, by the base and the tunnel together
+    b, t = tunnel.base_force(), tunnel.support_force(0)
+    assert b.fz + t.fz == pytest.approx(free.base_force().fz, rel=1e-12)
