@@ -4,6 +4,7 @@
   rays);
 * a point pour is the cone (``Cone.normal``, the RSF ODE to ~1e-9) with the secondary
   closure D1 when ``mu_t = mu``, and D3(mu~) when ``mu_t = mu~``;
+* the ridge's interior (``Heap.stress``) is the 2D pile's interior (``Pile.stress``);
 * the weight is the heap's volume, and the base carries it;
 * the march converges at the order it claims (1.5 in L1 for the ridge, whose ridge line
   and foot are kinks of the field; about 2 for the cone).
@@ -54,6 +55,41 @@ def test_ridge_middle_section_is_the_2d_pile():
     assert l1s < 3e-3  # measured 1.3e-3: the shear's kink at the ridge line is sharper
     # the dip under the ridge line is there, as in the 2D pile
     assert b.szz[1000] < b.szz[1300]
+
+
+def test_ridge_interior_is_the_2d_piles_interior():
+    """``Heap.stress`` inside the ridge's middle section is the 2D pile's interior field
+    (``Pile.stress``, rays): szz, the section's shear (syz here, sxz there) and its
+    horizontal stress (syy here, sxx there); the shear along the ridge is zero. Measured
+    L1 (szz, shear, horizontal) at z = 0.3 and 0.6: 8.4e-3, 1.6e-2, 4.9e-3 and 1.9e-2,
+    3.7e-2, 1.1e-2 on 64 cells; 3.2e-3, 6.2e-3, 1.7e-3 and 6.8e-3, 1.3e-2, 3.9e-3 on 128
+    (order 1.4 to 1.5, as the base)."""
+    pile = rp.Pile.normal(FPA, 1.0)
+    errs = {}
+    for cells in (64, 128):
+        heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=cells)
+        for z in (0.3, 0.6):
+            y = np.linspace(-(1 - z) * R + 0.02, (1 - z) * R - 0.02, 200)
+            st = heap.stress(0 * y, y, z + 0 * y)
+            ex = pile.stress(y, z + 0 * y)
+
+            errs[cells, z] = tuple(
+                np.trapezoid(np.abs(a - b), y) / np.trapezoid(np.abs(b), y)
+                for a, b in ((st.szz, ex.szz), (st.syz, ex.sxz), (st.syy, ex.sxx))
+            )
+            assert np.all(st.sxz == 0.0)
+    for z in (0.3, 0.6):
+        assert max(errs[128, z]) < 2e-2
+        # it converges, at better than first order
+        assert all(c / f > 2.2 for c, f in zip(errs[64, z], errs[128, z]))
+
+
+def test_the_interior_field_at_the_base_is_the_base_field():
+    heap = rp.Heap.cone(FPA, height=1.0, cells=48).pour((1.1, 0.3), height=0.7)
+    x, y = np.meshgrid(np.linspace(-1.5, 2.5, 9), np.linspace(-1.5, 1.5, 7))
+    a, b = heap.stress(x, y, np.zeros_like(x)), heap.base_stress(x, y)
+    for name in ("szz", "sxz", "syz", "sxx", "syy", "sxy"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=0, atol=1e-12)
 
 
 @pytest.mark.slow
