@@ -122,6 +122,17 @@ class Heap:
     extent : (xmin, xmax, ymin, ymax), optional
         A fixed plan window for the grid instead of one around the pours; every pour's
         footprint must lie inside it.
+    align_grid : bool
+        Whether the march may turn its plan grid along the ridges (default True). With
+        ``kappa != 0`` the along-ridge shear gathers on a ridge line, which the march
+        resolves only on a line along a grid axis; so a heap whose ridge segments all run
+        in one direction (modulo 90 degrees) more than 1 degree off the axes, without
+        supports or layers, is marched turned so that they run along ``x``, on cells no
+        wider than its own grid's, and its results turned back
+        (:attr:`HeapMarchSolver.frame <raypile.solvers.HeapMarchSolver>` is the angle).
+        ``False`` marches it on its own grid as given (``docs/heaps.rst``, "Ridge lines
+        and the line of shear"), with an :class:`~raypile.AccuracyWarning` for oblique
+        ridges.
 
     Examples
     --------
@@ -154,6 +165,7 @@ class Heap:
         cells: int = DEFAULT_CELLS,
         extent=None,
         subsamples: int = 4,
+        align_grid: bool = True,
     ):
         medium = medium3d_of(closure, secondary, mu_tilde=mu_tilde, kappa=kappa)
         if phi_deg is not None:
@@ -172,6 +184,12 @@ class Heap:
         self.cells = integer(cells, "cells (across the heap's plan)", 16, 4096)
         self.subsamples = integer(subsamples, "subsamples", 1, 16)
         self.extent = None if extent is None else self._extent(extent)
+        if not isinstance(align_grid, (bool, np.bool_)):
+            raise InputTypeError(
+                f"align_grid must be True or False, got {type(align_grid).__name__} "
+                f"({align_grid!r:.40})."
+            )
+        self.align_grid = bool(align_grid)
         self.progress = None
         self.supports = ()
         self._solvers = {}

@@ -1,5 +1,9 @@
 """The solver of 3D heaps: the depth march of :mod:`raypile.march.heap` behind the
-:class:`~raypile.solvers.Solver` interface (``geometry = "3d"``)."""
+:class:`~raypile.solvers.Solver` interface (``geometry = "3d"``).
+
+The model is isotropic in plan, so a heap whose ridge segments all run in one direction
+(modulo 90 degrees) is marched in a frame turned so that its ridges run along a grid axis,
+and the results are turned back (docs/heaps.rst, "Ridge lines and the line of shear")."""
 
 from __future__ import annotations
 
@@ -10,10 +14,11 @@ import numpy as np
 
 from ..core.errors import AccuracyWarning, InadmissibleShapeError
 from ..core.results import Force3D
+from ..geometry.plan import rotation
 from ..march.heap import HeapDomain, march_heap
 from .base import Solver, register
 
-__all__ = ["HeapMarchSolver", "LEAK_CELLS"]
+__all__ = ["HeapMarchSolver", "LEAK_CELLS", "aligned_frame"]
 
 #: a march that finds more of the vertical stress than this many cell widths (relative to
 #: the heap's width) in cells without material refuses: a face cannot stand
@@ -42,6 +47,98 @@ def _callers_level() -> int:
 OBLIQUE_DEG = 1.0
 #: |kappa| below this fraction of |mu| (or of 1) counts as kappa = 0
 OBLIQUE_KAPPA_TOL = 1e-12
+#: ridge segments whose directions (modulo 90 degrees) differ by less than this many
+#: radians are parallel: one turned frame aligns them all
+PARALLEL_RAD = 1e-9
+#: the most cells across the turned heap's shorter side (Heap's own bound on ``cells``)
+MAX_FRAME_CELLS = 4096
+
+
+def _has_cross_coupling(medium) -> bool:
+    kappa = float(medium.kappa)
+    return abs(kappa) > OBLIQUE_KAPPA_TOL * max(abs(float(medium.mu)), 1.0)
+
+
+def _segment_angles(history):
+    """The direction (radians, reduced modulo pi/2 to (-pi/4, pi/4]) of every ridge
+    segment of every pour with a path source."""
+    out = []
+    for pour in history.pours:
+        source = getattr(pour, "source", None)
+        if source is None:
+            continue
+        v = np.asarray(source.vertices, dtype=float)
+        for dx, dy in np.diff(v, axis=0):
+            a = math.atan2(dy, dx)
+            a -= 0.5 * math.pi * round(a / (0.5 * math.pi))  # in [-pi/4, pi/4]
+            out.append(math.pi / 4 if a <= -math.pi / 4 else a)
+    return out
+
+
+def aligned_frame(heap):
+    """The angle (degrees, counter-clockwise) of the plan frame in which the march of
+    ``heap`` lays its ridge lines along a grid axis, and why it is 0 if it is.
+
+    The frame is turned (``theta != 0``) when all of these hold: the heap asks for it
+    (``align_grid=True``, the default), the cross coupling ``kappa`` is not 0 (without it
+    an oblique ridge line carries no concentrated shear and the march converges on it),
+    it has no supports (axis-aligned boxes) and no layers (neither can be turned), every
+    ridge segment of every pour has one direction modulo 90 degrees (to
+    :data:`PARALLEL_RAD`) and that direction is more than :data:`OBLIQUE_DEG` off the grid
+    axes. ``theta`` is then that direction, the smallest turn: in (-45, 45].
+
+    Returns
+    -------
+    theta : float
+        Degrees; 0 for the march on the user's grid.
+    reason : str or None
+        Why an oblique ridge is marched on the user's grid (None if there is none or it
+        is turned), for the :class:`~raypile.AccuracyWarning`.
+
+    Examples
+    --------
+    >>> import raypile as rp
+    >>> fpa = rp.FPA(rp.Material(30))
+    >>> ridge = rp.Heap.stockpile(fpa, [(0, 0), (2, 1)], 1.0, cells=32)
+    >>> theta, why = aligned_frame(ridge)
+    >>> round(theta, 6), why  # atan(1/2)
+    (26.565051, None)
+    >>> aligned_frame(rp.Heap.stockpile(fpa, [(0, 0), (2, 1), (3, 3)], 1.0, cells=32))[1]
+    'its ridge segments run in more than one direction (a bend or a curve)'
+    """
+    angles = _segment_angles(heap.history)
+    oblique = [a for a in angles if min(abs(a), math.pi / 2 - abs(a)) > math.radians(OBLIQUE_DEG)]
+    if not oblique or not _has_cross_coupling(heap.medium):
+        return 0.0, None
+    if not getattr(heap, "align_grid", True):
+        return 0.0, "align_grid=False asks for the march on the plan grid as given"
+    if heap.supports:
+        return 0.0, "its supports (axis-aligned boxes) cannot be turned with it"
+    if any(getattr(p, "source", None) is None for p in heap.history.pours):
+        return 0.0, "its layers cannot be turned with it"
+    first = angles[0]
+    for a in angles[1:]:
+        d = a - first
+        d -= 0.5 * math.pi * round(d / (0.5 * math.pi))
+        if abs(d) > PARALLEL_RAD:
+            return 0.0, "its ridge segments run in more than one direction (a bend or a curve)"
+    return math.degrees(first), None
+
+
+def _turned_heap(heap, theta):
+    """``heap`` turned by ``-theta`` degrees about the origin (its ridges along x), with
+    the fewest cells that keep its cells no wider than the untouched heap's; None if that
+    takes more than :data:`MAX_FRAME_CELLS`."""
+    dx0 = heap.grid.dx
+    turned = heap.rotated(-theta)
+    span = turned.grid.dx * turned.cells  # the shorter side the turned heap's cells divide
+    cells = max(16, math.ceil(span / dx0 * (1.0 - 1e-12)))
+    while cells <= MAX_FRAME_CELLS:
+        t = turned.with_resolution(cells)
+        if t.grid.dx <= dx0:
+            return t
+        cells += 1
+    return None
 
 
 @register
@@ -52,7 +149,24 @@ class HeapMarchSolver(Solver):
 
     The march is run once per heap and kept; :meth:`stress` marches again, recording the
     field at the points asked for on the way down (interior fields are not stored: a 512²
-    plan would need gigabytes)."""
+    plan would need gigabytes).
+
+    A heap whose ridge segments are all parallel (modulo 90 degrees) and oblique to the
+    grid, with ``kappa != 0`` and without supports or layers, is marched in a turned frame
+    (:func:`aligned_frame`): the heap turned by ``-frame`` degrees about the origin, on
+    cells no wider than those of its own grid, so that its ridge lines run along a grid
+    axis; every result is turned back. ``Heap(..., align_grid=False)`` keeps the march on
+    the heap's own grid.
+
+    Attributes
+    ----------
+    frame : float
+        The angle (degrees, counter-clockwise) of the frame the march runs in; 0 when it
+        runs on the heap's own grid (:meth:`domain`), and then everything is as without
+        the frame, bit for bit.
+    marched : Heap
+        The heap the march solves: the body itself, or the body turned by ``-frame``.
+    """
 
     name = "march"
     geometry = "3d"
@@ -64,27 +178,91 @@ class HeapMarchSolver(Solver):
         super().__init__(body)
         self._result = None
         self._coarse = None
+        self._frame_domain = None
+        self._frame = None
+
+    def _decide_frame(self):
+        """The frame angle, the heap it marches and why an oblique ridge is not turned
+        (decided once, when first needed)."""
+        if self._frame is None:
+            theta, why = aligned_frame(self.body)
+            turned = _turned_heap(self.body, theta) if theta != 0.0 else None
+            if theta != 0.0 and turned is None:
+                theta, why = 0.0, f"its turned grid would need more than {MAX_FRAME_CELLS} cells"
+            # user -> frame: p_f = m p; frame -> user: p = m.T p_f
+            self._frame = (theta, self.body if turned is None else turned, why, rotation(-theta))
+        return self._frame
+
+    @property
+    def frame(self) -> float:
+        return self._decide_frame()[0]
+
+    @property
+    def marched(self):
+        return self._decide_frame()[1]
+
+    @property
+    def _m(self):
+        return self._decide_frame()[3]
+
+    # ---- frames ---------------------------------------------------------------------------
+    def _to_frame(self, X, Y):
+        if self.frame == 0.0:
+            return X, Y
+        (a, b), (c, d) = self._m
+        X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
+        return a * X + b * Y, c * X + d * Y
+
+    def _to_user(self, u):
+        """``(szz, sxz, syz)`` stacked (first axis) from the frame to the user's: the shear
+        vector turned back."""
+        if self.frame == 0.0:
+            return u
+        (a, c), (b, d) = self._m  # the transpose
+        return np.stack([u[0], a * u[1] + b * u[2], c * u[1] + d * u[2]])
+
+    def _force_to_user(self, f: Force3D) -> Force3D:
+        if self.frame == 0.0:
+            return f
+        (a, c), (b, d) = self._m
+        return Force3D(a * f.fx + b * f.fy, c * f.fx + d * f.fy, f.fz)
+
+    # ---- domains --------------------------------------------------------------------------
+    @staticmethod
+    def _domain_of(heap, grid):
+        return HeapDomain(
+            heap.history,
+            heap.medium,
+            grid,
+            [s.box for s in heap.supports],
+            subsamples=heap.subsamples,
+            load=heap.load,
+        )
 
     def domain(self, grid=None):
-        """The march's view of the heap on its grid (or on ``grid``); the heap's own is
-        built once."""
-        b = self.body
+        """The march's view of the heap on its grid (or on ``grid``), in the heap's own
+        plan frame (the raw march there: ``march_heap(solver.domain())`` is the march
+        without a turned :attr:`frame`); the heap's own is built once."""
         if grid is None:
             if getattr(self, "_domain", None) is None:
-                self._domain = self.domain(b.grid)
+                self._domain = self._domain_of(self.body, self.body.grid)
             return self._domain
-        return HeapDomain(
-            b.history,
-            b.medium,
-            grid,
-            [s.box for s in b.supports],
-            subsamples=b.subsamples,
-            load=b.load,
-        )
+        return self._domain_of(self.body, grid)
+
+    def frame_domain(self, grid=None):
+        """The domain the march solves: :meth:`domain` if :attr:`frame` is 0, else that of
+        the turned heap :attr:`marched` (on its grid, or on ``grid``)."""
+        if self.frame == 0.0:
+            return self.domain(grid)
+        if grid is None:
+            if self._frame_domain is None:
+                self._frame_domain = self._domain_of(self.marched, self.marched.grid)
+            return self._frame_domain
+        return self._domain_of(self.marched, grid)
 
     def _march(self, grid=None, probes=None, progress=None):
         b = self.body
-        res = march_heap(self.domain(grid), rho_g=b.rho_g, probes=probes, progress=progress)
+        res = march_heap(self.frame_domain(grid), rho_g=b.rho_g, probes=probes, progress=progress)
         if probes is None:
             self._check_leak(res, self.coarse)
         return res
@@ -93,11 +271,14 @@ class HeapMarchSolver(Solver):
         """Stress outside the material that does not go away as the cells shrink means a
         characteristic leaves through a free face: the heap could not stand."""
         b = self.body
-        x0, y0, x1, y1 = b.bounds
+        x0, y0, x1, y1 = self.marched.bounds
         width = min(x1 - x0, y1 - y0)
         stays = res.leaked > LEAK_FLOOR and res.leaked > LEAK_RATIO * coarse.leaked
         if stays or res.leaked > LEAK_CELLS * res.grid.dx / width:
             where = res.leak_at
+            if where and self.frame != 0.0:
+                x, y = self._m.T @ np.array(where[:2], dtype=float)
+                where = (float(x), float(y), where[2])
             near = (
                 f" (most of it near ({where[0]:.4g}, {where[1]:.4g}, z = {where[2]:.4g}))"
                 if where
@@ -115,63 +296,65 @@ class HeapMarchSolver(Solver):
 
     @property
     def result(self):
-        """The march of the heap (computed once)."""
+        """The march of the heap (computed once), in the frame it runs in: on the grid of
+        :attr:`marched`, its shears along that grid's axes (the heap's own when
+        :attr:`frame` is 0). :meth:`base_fields` gives them in the heap's frame."""
         if self._result is None:
             self._result = self._march(progress=self.body.progress)
             self._warn_oblique_ridges()
         return self._result
 
     def _warn_oblique_ridges(self):
-        """Say so when a ridge line runs obliquely to the grid with kappa != 0: its line of
-        along-ridge shear is then not resolved near the ridge's ends (docs/heaps.rst,
-        "Ridge lines and the line of shear")."""
-        b = self.body
-        kappa = float(b.medium.kappa)
-        if abs(kappa) <= OBLIQUE_KAPPA_TOL * max(abs(float(b.medium.mu)), 1.0):
+        """Say so when a ridge line runs obliquely to the grid the march runs on, with
+        kappa != 0: its line of along-ridge shear is then not resolved near the ridge's
+        ends (docs/heaps.rst, "Ridge lines and the line of shear")."""
+        if self.frame != 0.0 or not _has_cross_coupling(self.body.medium):
             return
-        worst = 0.0
-        for pour in b.history.pours:
-            source = getattr(pour, "source", None)  # (a Layer has none: no ridge line)
-            if source is None:
-                continue
-            v = np.asarray(source.vertices, dtype=float)
-            for dx, dy in np.diff(v, axis=0):
-                angle = math.degrees(math.atan2(abs(dy), abs(dx)))  # in [0, 90]
-                worst = max(worst, min(angle, 90.0 - angle))
+        angles = _segment_angles(self.body.history)
+        worst = max((min(abs(a), math.pi / 2 - abs(a)) for a in angles), default=0.0)
+        worst = math.degrees(worst)
         if worst > OBLIQUE_DEG:
+            why = self._decide_frame()[2] or "it cannot be turned"
             warnings.warn(
                 f"a ridge line of this heap runs at {worst:.3g} degrees to the plan grid, and "
-                f"with kappa = {kappa:.4g} the along-ridge shear gathers on the ridge line, "
-                "which the march does not resolve on an oblique line: near the ridge's ends "
-                "and bends the base pressure is not converged and may show tension (growing "
-                "as the cells shrink; docs/heaps.rst, 'Ridge lines and the line of shear'). "
-                "The ridge's middle sections are right. Turn the heap so that its ridge runs "
-                "along x or y (Heap.rotated), or compare with Medium3D(..., kappa=0).",
+                f"with kappa = {float(self.body.medium.kappa):.4g} the along-ridge shear "
+                "gathers on the ridge line, which the march does not resolve on an oblique "
+                "line: near the ridge's ends and bends the base pressure is not converged "
+                "and may show tension (growing as the cells shrink; docs/heaps.rst, 'Ridge "
+                "lines and the line of shear'). The ridge's middle sections are right. A heap "
+                "whose ridges are all parallel is marched on a grid turned along them, but "
+                f"not this one: {why}. Keep straight ridges without supports, or turn the "
+                "heap so that its ridge runs along x or y (Heap.rotated), or compare with "
+                "Medium3D(..., kappa=0).",
                 AccuracyWarning,
                 stacklevel=_callers_level(),
             )
 
     @property
     def coarse(self):
-        """The same march on cells twice as wide (for the error estimate)."""
+        """The same march on cells twice as wide (for the error estimate), in the frame."""
         if self._coarse is None:
-            res = march_heap(self.domain(self.body.grid.coarsened()), rho_g=self.body.rho_g)
-            self._coarse = res
+            grid = self.marched.grid.coarsened()
+            self._coarse = march_heap(self.frame_domain(grid), rho_g=self.body.rho_g)
         return self._coarse
 
     def base_fields(self, X, Y, *, error=True):
-        """``(szz, sxz, syz)`` on the base at ``(X, Y)`` (bilinear), and the error of
-        ``szz`` (or ``None``)."""
-        fine = self.result.interpolate(X, Y)
+        """``(szz, sxz, syz)`` on the base at ``(X, Y)`` (bilinear between the cell centres
+        of the grid the march runs on), and the error of ``szz`` (or ``None``)."""
+        Xf, Yf = self._to_frame(X, Y)
+        fine = self._to_user(self.result.interpolate(Xf, Yf))
         err = None
         if error:
-            err = 2.0 * np.abs(fine[0] - self.coarse.interpolate(X, Y)[0])
+            err = 2.0 * np.abs(fine[0] - self.coarse.interpolate(Xf, Yf)[0])
         return fine, err
 
     def fields(self, X, Y, Z):
         """``(szz, sxz, syz)`` at points inside the heap (a march that records them)."""
-        res = self._march(probes=(X, Y, Z))
-        return res.probes.reshape((3,) + np.shape(X))
+        Xf, Yf = self._to_frame(X, Y)
+        if self.frame != 0.0:
+            Xf, Yf, Z = np.broadcast_arrays(Xf, Yf, Z)
+        res = self._march(probes=(Xf, Yf, Z))
+        return self._to_user(res.probes.reshape((3,) + np.shape(X)))
 
     def base_stress(self, X, Y):
         return self.base_fields(X, Y)[0]
@@ -180,14 +363,14 @@ class HeapMarchSolver(Solver):
         return self.fields(X, Y, Z)
 
     def base_force(self) -> Force3D:
-        return self.result.base_force()
+        return self._force_to_user(self.result.base_force())
 
     def support_force(self, i) -> Force3D:
-        return self.result.support_forces[i]
+        return self._force_to_user(self.result.support_forces[i])
 
     @property
     def weight(self) -> float:
         """``rho g`` times the material on the march's grid (what the base and supports
         carry): the surface sampled at the sub-columns of each cell."""
-        d = self.domain()
+        d = self.frame_domain()
         return self.body.rho_g * float(np.sum(d.weight_per_area())) * d.grid.dx**2
