@@ -881,7 +881,9 @@ def heap_command(args) -> dict:
             bar.close()
     grid = res.grid
     area = grid.dx**2
-    X, Y = np.meshgrid(grid.x, grid.y)
+    # the march's cells in the heap's frame (a straight oblique ridge is marched on a grid
+    # turned along it: its centres and shears turned back)
+    X, Y, szz, sxz, syz = solver.base_cells()
     footprint = ~np.isnan(heap.base_stress(X, Y).szz)
     error = solver.base_fields(X, Y)[1]
     weight = heap.weight
@@ -896,17 +898,23 @@ def heap_command(args) -> dict:
     # diffusion spreads stress: the sum over the rows needs them to give the base force
     # (cells with less than ROW_FLOOR of the peak pressure add nothing at the 1e-9 of the
     # balance check: left out)
-    floor = _ROW_FLOOR * float(np.max(res.szz))
-    rows = footprint | (np.maximum(np.abs(res.szz), np.hypot(res.sxz, res.syz)) > floor)
+    floor = _ROW_FLOOR * float(np.max(szz))
+    rows = footprint | (np.maximum(np.abs(szz), np.hypot(sxz, syz)) > floor)
     beyond = rows & ~footprint
-    j, i = np.unravel_index(np.argmax(res.szz), res.szz.shape)
-    peak = (float(grid.x[i]), float(grid.y[j]), float(res.szz[j, i]), float(error[j, i]))
+    j, i = np.unravel_index(np.argmax(szz), szz.shape)
+    peak = (float(X[j, i]), float(Y[j, i]), float(szz[j, i]), float(error[j, i]))
     ny, nx = grid.shape
+    turned = (
+        f" (in the frame turned by {solver.frame:.6g} degrees along the ridge)"
+        if solver.frame
+        else ""
+    )
     lines = [
         f"heap: {heap!r}",
         f"closure: {heap.closure!r} + {secondary}, rho_g {args.rho_g:g}",
         f"march: {nx} x {ny} cells of {grid.dx:.6g} over x [{grid.xe[0]:.6g}, "
-        f"{grid.xe[-1]:.6g}], y [{grid.ye[0]:.6g}, {grid.ye[-1]:.6g}]; {res.nz} depth steps",
+        f"{grid.xe[-1]:.6g}], y [{grid.ye[0]:.6g}, {grid.ye[-1]:.6g}]{turned}; {res.nz} "
+        "depth steps",
         f"weight: {weight:.12g}",
         f"base force: fx {base.fx:.6g}, fy {base.fy:.6g}, fz {base.fz:.12g}",
     ]
@@ -935,15 +943,15 @@ def heap_command(args) -> dict:
             buf.write(f"# support {k} ({box}): fx {f.fx:.12g}, fy {f.fy:.12g}, fz {f.fz:.12g}\n")
         buf.write(
             f"# {int(beyond.sum())} of the {int(rows.sum())} cells lie beyond the footprint "
-            f"(the march's spread at the toe: {np.sum(res.szz[beyond]) * area / weight:.2g} "
+            f"(the march's spread at the toe: {np.sum(szz[beyond]) * area / weight:.2g} "
             f"of the weight; cells below {_ROW_FLOOR:g} of the peak szz left out); error: "
             "the estimated error of szz\n"
         )
         buf.write("x,y,szz,sxz,syz,error\n")
-        cols = (X[rows], Y[rows], res.szz[rows], res.sxz[rows], res.syz[rows], error[rows])
+        cols = (X[rows], Y[rows], szz[rows], sxz[rows], syz[rows], error[rows])
         np.savetxt(buf, np.column_stack(cols), fmt="%.12g", delimiter=",")
         text = buf.getvalue()
-    figure = _heap_figure(heap, res, footprint, peak, secondary) if args.figure else None
+    figure = _heap_figure(heap, solver, footprint, peak, secondary) if args.figure else None
     _write(args, text, figure)
     sys.stdout.write(summary)
     return {
@@ -958,7 +966,7 @@ def heap_command(args) -> dict:
     }
 
 
-def _heap_figure(heap, res, footprint, peak, secondary) -> bytes:
+def _heap_figure(heap, solver, footprint, peak, secondary) -> bytes:
     """PNG bytes: a plan map of the base pressure with contours, the footprint's outline,
     the pours' sources and the supports."""
     import matplotlib
@@ -967,26 +975,31 @@ def _heap_figure(heap, res, footprint, peak, secondary) -> bytes:
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
+    res = solver.result
     g = res.grid
+    X, Y, szz = solver.base_cells()[:3]
+    XE, YE = solver.to_user(*np.meshgrid(g.xe, g.ye))  # the cells' corners
     m = heap.medium
     title = (
         f"base pressure: {heap.closure.name} + {secondary}, phi {m.phi_deg:g} deg; "
         f"{len(heap.history.pours)} pour(s), {len(heap.supports)} support(s)\n"
         f"march on {g.shape[1]} x {g.shape[0]} cells of {g.dx:.3g}, {res.nz} depth steps"
+        + (f" (grid turned by {solver.frame:.3g} deg)" if solver.frame else "")
     )
     fig, ax = plt.subplots(figsize=(7.5, 6), constrained_layout=True)
     try:
-        shown = np.where(footprint, res.szz, np.nan)
-        im = ax.pcolormesh(g.xe, g.ye, shown, cmap="viridis", shading="flat")
+        shown = np.where(footprint, szz, np.nan)
+        im = ax.pcolormesh(XE, YE, shown, cmap="viridis", shading="flat")
         levels = np.linspace(0.0, peak[2], 9)[1:-1]
-        cs = ax.contour(g.x, g.y, res.szz, levels=levels, colors="white", linewidths=0.7)
+        cs = ax.contour(X, Y, szz, levels=levels, colors="white", linewidths=0.7)
         ax.clabel(cs, fmt="%.3g", fontsize=7)
         # the footprint's outline, from the surface sampled finely enough that the contour
         # of h = 0+ shows no staircase
         n = max(600, 4 * max(g.shape))
-        step = max(g.xe[-1] - g.xe[0], g.ye[-1] - g.ye[0]) / n
-        xs = np.arange(g.xe[0], g.xe[-1] + step, step)
-        ys = np.arange(g.ye[0], g.ye[-1] + step, step)
+        x0, x1, y0, y1 = XE.min(), XE.max(), YE.min(), YE.max()
+        step = max(x1 - x0, y1 - y0) / n
+        xs = np.arange(x0, x1 + step, step)
+        ys = np.arange(y0, y1 + step, step)
         XS, YS = np.meshgrid(xs, ys)
         ax.contour(xs, ys, heap.surface(XS, YS), levels=[1e-9 * heap.top], colors="k")
         for k, pour in enumerate(heap.history.pours, 1):
@@ -1012,8 +1025,8 @@ def _heap_figure(heap, res, footprint, peak, secondary) -> bytes:
             )
         ax.plot(peak[0], peak[1], "*", color="white", mec="k", ms=11, label="max szz")
         ax.set(
-            xlim=(g.xe[0], g.xe[-1]),
-            ylim=(g.ye[0], g.ye[-1]),
+            xlim=(x0, x1),
+            ylim=(y0, y1),
             aspect="equal",
             xlabel="x",
             ylabel="y",

@@ -60,8 +60,12 @@ def _has_cross_coupling(medium) -> bool:
 
 
 def _segment_angles(history):
-    """The direction (radians, reduced modulo pi/2 to (-pi/4, pi/4]) of every ridge
-    segment of every pour with a path source."""
+    """The smallest turn (radians, in [-pi/4, pi/4]) that lays each ridge segment of each
+    pour with a path source along a grid axis.
+
+    A segment's direction ``d`` (modulo pi, in (-pi/2, pi/2]) turns onto x by ``d`` if
+    ``|d| <= pi/4``, else onto y by ``d -+ pi/2``. At ``|d| = pi/4`` both turns are
+    smallest; taking ``d`` keeps mirror images mirrored (a mirror maps ``d`` to ``-d``)."""
     out = []
     for pour in history.pours:
         source = getattr(pour, "source", None)
@@ -70,8 +74,10 @@ def _segment_angles(history):
         v = np.asarray(source.vertices, dtype=float)
         for dx, dy in np.diff(v, axis=0):
             a = math.atan2(dy, dx)
-            a -= 0.5 * math.pi * round(a / (0.5 * math.pi))  # in [-pi/4, pi/4]
-            out.append(math.pi / 4 if a <= -math.pi / 4 else a)
+            a -= math.pi * round(a / math.pi)  # in [-pi/2, pi/2]
+            if abs(a) > math.pi / 4:
+                a -= math.copysign(math.pi / 2, a)
+            out.append(a)
     return out
 
 
@@ -85,7 +91,9 @@ def aligned_frame(heap):
     it has no supports (axis-aligned boxes) and no layers (neither can be turned), every
     ridge segment of every pour has one direction modulo 90 degrees (to
     :data:`PARALLEL_RAD`) and that direction is more than :data:`OBLIQUE_DEG` off the grid
-    axes. ``theta`` is then that direction, the smallest turn: in (-45, 45].
+    axes. ``theta`` is then the smallest turn that lays the first segment along a grid
+    axis, in [-45, 45] (at 45 degrees exactly, the turn onto x: mirror images get mirrored
+    frames).
 
     Returns
     -------
@@ -107,7 +115,7 @@ def aligned_frame(heap):
     'its ridge segments run in more than one direction (a bend or a curve)'
     """
     angles = _segment_angles(heap.history)
-    oblique = [a for a in angles if min(abs(a), math.pi / 2 - abs(a)) > math.radians(OBLIQUE_DEG)]
+    oblique = [a for a in angles if abs(a) > math.radians(OBLIQUE_DEG)]
     if not oblique or not _has_cross_coupling(heap.medium):
         return 0.0, None
     if not getattr(heap, "align_grid", True):
@@ -311,7 +319,7 @@ class HeapMarchSolver(Solver):
         if self.frame != 0.0 or not _has_cross_coupling(self.body.medium):
             return
         angles = _segment_angles(self.body.history)
-        worst = max((min(abs(a), math.pi / 2 - abs(a)) for a in angles), default=0.0)
+        worst = max((abs(a) for a in angles), default=0.0)
         worst = math.degrees(worst)
         if worst > OBLIQUE_DEG:
             why = self._decide_frame()[2] or "it cannot be turned"
@@ -347,6 +355,27 @@ class HeapMarchSolver(Solver):
         if error:
             err = 2.0 * np.abs(fine[0] - self.coarse.interpolate(Xf, Yf)[0])
         return fine, err
+
+    def base_cells(self):
+        """The march's base cells in the heap's frame: ``(X, Y, szz, sxz, syz)``, arrays
+        of the shape of :attr:`result`'s fields, at the centres of the grid the march runs
+        on turned back (the heap's own grid's centres when :attr:`frame` is 0), the shears
+        turned back with them. Each cell has the width ``result.grid.dx``, so
+        ``szz.sum() * dx**2`` is the base's ``fz``."""
+        res = self.result
+        Xf, Yf = np.meshgrid(res.grid.x, res.grid.y)
+        u = np.stack([res.szz, res.sxz, res.syz])
+        if self.frame == 0.0:
+            return Xf, Yf, u[0], u[1], u[2]
+        X, Y = self.to_user(Xf, Yf)
+        u = self._to_user(u)
+        return X, Y, u[0], u[1], u[2]
+
+    def to_user(self, Xf, Yf):
+        """Plan points of the march's frame in the heap's frame (turned by :attr:`frame`)."""
+        (a, c), (b, d) = self._m  # the transpose of user -> frame
+        Xf, Yf = np.asarray(Xf, dtype=float), np.asarray(Yf, dtype=float)
+        return a * Xf + b * Yf, c * Xf + d * Yf
 
     def fields(self, X, Y, Z):
         """``(szz, sxz, syz)`` at points inside the heap (a march that records them)."""

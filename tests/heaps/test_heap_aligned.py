@@ -73,11 +73,11 @@ def test_fixed_an_oblique_stockpile_has_no_tension_under_its_ridge_ends():
     assert np.nanmax(szz) < 0.85
 
 
-@pytest.mark.parametrize("deg", [15.0, 30.0, 36.0, 45.0, -30.0, 120.0])
+@pytest.mark.parametrize("deg", [15.0, 30.0, 36.0, 45.0, -45.0, -30.0, 120.0, 135.0])
 def test_the_frame_is_the_ridges_direction_by_the_smallest_turn(deg):
     heap = _ridge(deg, 32)
     s = heap.solver()
-    want = (deg + 45.0) % 90.0 - 45.0 if deg != 45.0 else 45.0  # in (-45, 45]
+    want = (deg + 45.0) % 90.0 - 45.0 if abs(deg) != 45.0 else deg  # in [-45, 45]
     assert s.frame == pytest.approx(want, abs=1e-12)
     # the heap it marches: the ridge along x, cells no wider than the heap's own
     v = s.marched.history.pours[0].source.vertices

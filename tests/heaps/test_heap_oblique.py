@@ -13,8 +13,9 @@ What is pinned here (docs/heaps.rst, "Ridge lines and the line of shear"):
   the scheme: it is the same on an oblique ridge, and absent with ``kappa = 0``.
 * With ``kappa = 0`` (and for BCC) an oblique stockpile is compressive and its base
   pressure along the ridge line is the grid-aligned one: the scheme handles an oblique
-  ridge; what it cannot do is carry the line of shear on an oblique staircase of cells,
-  which the strict xfail in test_heap_properties.py pins.
+  ridge; what it cannot do is carry the line of shear on an oblique staircase of cells
+  (so a straight ridge is marched on a grid turned along it by default:
+  test_heap_aligned.py; the fields here are the raw march of the heap's own domain).
 
 Fields are read at the cell centres of the march's grid (``march_heap`` on the heap's own
 domain: no interpolation, no coarse march). The ridges run from ``-1.5 e`` to ``1.5 e``,
@@ -168,8 +169,9 @@ def test_an_oblique_ridge_with_kappa_says_its_ends_are_not_converged():
     fpa = rp.FPA(rp.Material(30))
     a = np.radians(30)
     path = [(-1.5 * np.cos(a), -1.5 * np.sin(a)), (1.5 * np.cos(a), 1.5 * np.sin(a))]
+    # the raw march (a straight ridge is turned by default: no warning, test_heap_aligned.py)
     with pytest.warns(rp.AccuracyWarning, match="30 degrees to the plan grid") as rec:
-        rp.Heap.stockpile(fpa, path=path, height=1.0, cells=32).base_force()
+        rp.Heap.stockpile(fpa, path=path, height=1.0, cells=32, align_grid=False).base_force()
     assert rec[0].filename == __file__  # at the user's line
     # aligned, or kappa = 0: no warning
     with warnings.catch_warnings():

@@ -330,10 +330,13 @@ def test_a_stockpile_turned_30_degrees_gives_the_rotated_field_to_the_grid_orien
     4.2e-2 and 2.6e-2 at 48, 3.6e-2 and 2.0e-2 at 64 (the shear along the ridge is small
     beside the one across it). The mask of the footprint agrees exactly at the cell
     centres here. (At more cells L1 levels off, about 6e-3 at 96 and 128: the unstable
-    ridge ends of test_known_bug_an_oblique_stockpile_has_tension_under_its_ridge_ends.)"""
+    ridge ends of the raw march, docs/heaps.rst "Ridge lines and the line of shear".)"""
     errs = []
     for cells in (48, 64):
-        heap = rp.Heap.stockpile(FPA, [(-2.0, 0.0), (2.0, 0.0)], 1.0, cells=cells)
+        # the raw march on the turned heap's own grid (align_grid=False, kept by rotated):
+        # the default would march the turned ridge on a grid turned along it
+        # (test_heap_aligned.py: the rotated field to rounding)
+        heap = rp.Heap.stockpile(FPA, [(-2.0, 0.0), (2.0, 0.0)], 1.0, cells=cells, align_grid=False)
         want, got = _rotated_fields(heap, 30)
         assert np.array_equal(np.isnan(got[0]), np.isnan(want[0]))
         errs.append(_l1(got[0], want[0]))
@@ -392,29 +395,9 @@ def test_fixed_ridges_near_a_grid_axis_are_refused(make):
     assert heap.base_force().fz == pytest.approx(heap.weight, rel=1e-9)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="bug: near the ends of an oblique ridge the march cannot carry the line of "
-    "along-ridge shear that the model puts on the ridge line (kappa = mu/2 < 0: that "
-    "shear's characteristics converge onto the line from both sides, a Dirac line in the "
-    "continuum, its integral across the ridge the same at 0 and 30 degrees; see "
-    "test_heap_oblique.py and docs/heaps.rst). Grid-aligned, it sits on cell faces and the "
-    "base pressure converges, compressive; on an oblique staircase of cells its fluxes do "
-    "not cancel and leak about 1/dx into szz: min szz / peak -0.13 at 36 degrees on 80 "
-    "cells; at 30 degrees -0.13, -0.26, -0.60 on 96, 128, 192 cells. Not the limiter "
-    "(first order grows too), the step (CFL 0.45 too) or the split order (x-y, y-x, "
-    "Strang too); none with kappa = 0 or BCC. Needs the ridge line's shear carried as a "
-    "line unknown of the march.",
-)
-def test_known_bug_an_oblique_stockpile_has_tension_under_its_ridge_ends():
-    t = np.radians(36.0)
-    heap = rp.Heap.stockpile(FPA, [(-np.cos(t), -np.sin(t)), (np.cos(t), np.sin(t))], 1.0, cells=80)
-    X, Y = _centres(heap)
-    szz = heap.base_stress(X, Y).szz
-    assert np.nanmin(szz) > 0.0
-    # the 2D section of the ridge peaks at 0.817; the ends (half cones) press less
-    assert np.nanmax(szz) < 0.85
+# fixed: an oblique stockpile had tension under its ridge ends (strict xfail until the
+# grid was turned along straight ridges: tests/heaps/test_heap_aligned.py, which holds the
+# test; reason kept there as "# fixed: ...").
 
 
 # fixed: Source.distance returned a unit vector (dx, dy)/d for any d > 0, so on a path

@@ -214,9 +214,10 @@ def test_bad_input_exits_with_status_2_and_one_line(tmp_path, capsys, monkeypatc
 
 
 def test_a_warning_is_one_named_line_on_stderr(tmp_path, capsys):
-    # an oblique ridge: the march warns that its ends are not converged
+    # an oblique bent ridge (no grid turned along it): the march warns that its ends are
+    # not converged
     out = tmp_path / "b.csv"
-    assert main(["heap", "--path", "0,0;2,1", "--cells", "32", "--out", str(out)]) == 0
+    assert main(["heap", "--path", "0,0;2,1;3,3", "--cells", "32", "--out", str(out)]) == 0
     err = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
     assert len(err) == 1
     assert err[0].startswith("raypile: warning (AccuracyWarning): a ridge line of this heap")
