@@ -15,7 +15,7 @@ import numpy as np
 from ..core.errors import AccuracyWarning, InadmissibleShapeError
 from ..core.results import Force3D
 from ..geometry.plan import rotation
-from ..march.heap import HeapDomain, march_heap
+from ..march.heap import HeapDomain, HeapGrid, march_heap
 from .base import Solver, register
 
 __all__ = ["HeapMarchSolver", "LEAK_CELLS", "aligned_frame"]
@@ -134,9 +134,11 @@ def aligned_frame(heap):
 
 
 def _turned_heap(heap, theta):
-    """``heap`` turned by ``-theta`` degrees about the origin (its ridges along x), with
-    the fewest cells that keep its cells no wider than the untouched heap's; None if that
-    takes more than :data:`MAX_FRAME_CELLS`."""
+    """``heap`` turned by ``-theta`` degrees about the origin (its ridges along a grid
+    axis), with the fewest cells that keep its cells no wider than the untouched heap's,
+    and its grid placed so that a vertex of its first ridge lies on a cell corner (so the
+    ridge line runs on cell faces); None if that takes more than
+    :data:`MAX_FRAME_CELLS`."""
     dx0 = heap.grid.dx
     turned = heap.rotated(-theta)
     span = turned.grid.dx * turned.cells  # the shorter side the turned heap's cells divide
@@ -144,9 +146,27 @@ def _turned_heap(heap, theta):
     while cells <= MAX_FRAME_CELLS:
         t = turned.with_resolution(cells)
         if t.grid.dx <= dx0:
-            return t
+            return t, _on_the_ridge(t)
         cells += 1
-    return None
+    return None, None
+
+
+def _on_the_ridge(heap):
+    """``heap.grid`` moved (by less than a cell, keeping its width and covering as much)
+    so that the first vertex of the first pour with a path source lies on a cell corner.
+    It is ``heap.grid`` itself when that pour is the first (its grid is aligned on it)."""
+    grid = heap.grid
+    first = next(p for p in heap.history.pours if len(p.source.vertices) > 1)
+    if first is heap.history.pours[0] and heap.extent is None:
+        return grid
+    a = np.asarray(first.source.vertices[0], dtype=float)
+    dx = grid.dx
+    lo = np.array([grid.xe[0], grid.ye[0]])
+    hi = np.array([grid.xe[-1], grid.ye[-1]])
+    lo = a + np.floor((lo - a) / dx) * dx
+    n = np.ceil((hi - lo) / dx * (1.0 - 1e-12)).astype(int)
+    n += n % 2  # an even number of cells, so that the coarse grid covers the same plan
+    return HeapGrid(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
 
 
 @register
@@ -174,6 +194,9 @@ class HeapMarchSolver(Solver):
         the frame, bit for bit.
     marched : Heap
         The heap the march solves: the body itself, or the body turned by ``-frame``.
+    frame_grid : HeapGrid
+        The grid the march runs on: the body's own, or the turned heap's placed with its
+        first ridge line on cell faces.
     """
 
     name = "march"
@@ -194,11 +217,17 @@ class HeapMarchSolver(Solver):
         (decided once, when first needed)."""
         if self._frame is None:
             theta, why = aligned_frame(self.body)
-            turned = _turned_heap(self.body, theta) if theta != 0.0 else None
+            turned, grid = _turned_heap(self.body, theta) if theta != 0.0 else (None, None)
             if theta != 0.0 and turned is None:
                 theta, why = 0.0, f"its turned grid would need more than {MAX_FRAME_CELLS} cells"
             # user -> frame: p_f = m p; frame -> user: p = m.T p_f
-            self._frame = (theta, self.body if turned is None else turned, why, rotation(-theta))
+            self._frame = (
+                theta,
+                self.body if turned is None else turned,
+                why,
+                rotation(-theta),
+                grid,
+            )
         return self._frame
 
     @property
@@ -208,6 +237,14 @@ class HeapMarchSolver(Solver):
     @property
     def marched(self):
         return self._decide_frame()[1]
+
+    @property
+    def frame_grid(self):
+        """The plan grid the march runs on (in the frame): the heap's own when
+        :attr:`frame` is 0, else the turned heap's, placed so that its first ridge line
+        runs on cell faces."""
+        grid = self._decide_frame()[4]
+        return self.body.grid if grid is None else grid
 
     @property
     def _m(self):
@@ -264,7 +301,7 @@ class HeapMarchSolver(Solver):
             return self.domain(grid)
         if grid is None:
             if self._frame_domain is None:
-                self._frame_domain = self._domain_of(self.marched, self.marched.grid)
+                self._frame_domain = self._domain_of(self.marched, self.frame_grid)
             return self._frame_domain
         return self._domain_of(self.marched, grid)
 
@@ -342,7 +379,7 @@ class HeapMarchSolver(Solver):
     def coarse(self):
         """The same march on cells twice as wide (for the error estimate), in the frame."""
         if self._coarse is None:
-            grid = self.marched.grid.coarsened()
+            grid = self.frame_grid.coarsened()
             self._coarse = march_heap(self.frame_domain(grid), rho_g=self.body.rho_g)
         return self._coarse
 

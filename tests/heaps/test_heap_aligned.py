@@ -332,3 +332,46 @@ def test_a_face_that_cannot_stand_is_named_in_the_users_frame():
     assert f"near ({x:.4g}, {y:.4g}, z = {z:.4g})" in text[0]
     assert np.hypot(x - xr, y - yr) < 2.0 * heaps[1].grid.dx
     assert abs(z - zr) < 2.0 * heaps[1].grid.dx
+
+
+# ---------------------------------------------------------------------- the grid's placement
+def _cone_then_ridge(deg, cells):
+    """A low cone poured first, then a ridge through the origin at ``deg`` degrees: the
+    heap's own grid is placed on the cone's apex, not on the ridge."""
+    m = rp.geometry.plan.rotation(deg)
+    apex, end = m @ np.array([-2.5, 1.03]), m @ np.array([1.5, 0.0])
+    return rp.Heap.cone(FPA, 0.5, at=tuple(apex), cells=cells).pour([tuple(-end), tuple(end)], 1.0)
+
+
+def test_the_turned_grid_puts_a_later_ridge_on_cell_faces():
+    """In the frame the grid is placed on the first ridge's vertex: the ridge line y = 0 of
+    the turned heap lies on cell faces, and the heap is compressive (measured max 0.814 on
+    128 cells of the frame, the lone ridge's 0.813)."""
+    heap = _cone_then_ridge(30.0, 192)
+    s = heap.solver()
+    assert s.frame == pytest.approx(30.0)
+    g = s.frame_grid
+    assert g.dx <= heap.grid.dx
+    k = (0.0 - g.ye[0]) / g.dx
+    assert abs(k - round(k)) < 1e-9
+    szz = s.result.szz
+    assert szz.min() >= -1e-9 * szz.max() and szz.max() < 0.83
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="bug (open, found here): a ridge along x whose line is not on cell faces (a "
+    "later pour: the grid is placed on the first pour's apex) has tension and overshoot "
+    "growing as the cells shrink, like an oblique ridge: min szz / max -0.30 and max 1.54 on "
+    "128 cells (ridge line 0.66 of a cell off a face), -0.52 and 2.42 on 192 (0.49 off). The "
+    "frame 0 march is kept bit for bit, so its grid is not moved; turned by 30 degrees the "
+    "same heap is placed on the ridge and compressive (above).",
+)
+def test_known_bug_a_ridge_along_x_off_the_cell_faces_has_tension():
+    heap = _cone_then_ridge(0.0, 128)
+    assert heap.solver().frame == 0.0
+    szz = heap.solver().result.szz
+    assert szz.min() >= -1e-9 * szz.max()
+    assert szz.max() < 0.83
