@@ -358,7 +358,6 @@ def test_the_turned_grid_puts_a_later_ridge_on_cell_faces():
     assert szz.min() >= -1e-9 * szz.max() and szz.max() < 0.83
 
 
-@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
     raises=AssertionError,
