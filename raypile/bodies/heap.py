@@ -480,15 +480,33 @@ class Heap:
                     "Enlarge the extent or move the source."
                 )
             w = min(x1 - x0, y1 - y0) / self.cells
+            ridge = self.ridge_vertex
+            if ridge is not None:
+                # the window's corner moved down by less than two cells, so that the first
+                # ridge line runs on cell faces (of the coarse grid too)
+                return self._checked(HeapGrid.placed((x0, y0), (x1, y1), w, ridge))
             return self._checked(
                 HeapGrid(
                     x0 + w * np.arange(int(round((x1 - x0) / w)) + 1),
                     y0 + w * np.arange(int(round((y1 - y0) / w)) + 1),
                 )
             )
-        first = self.history.pours[0]
-        align = first.source.vertices[0] if hasattr(first, "source") else None
+        align = self.ridge_vertex
+        if align is None:
+            first = self.history.pours[0]
+            align = first.source.vertices[0] if hasattr(first, "source") else None
         return self._checked(HeapGrid.around(self.history.bounds(), self.cells, align=align))
+
+    @property
+    def ridge_vertex(self):
+        """The first vertex of the first pour poured along a path (None if every pour is
+        a point or a layer): the grid has a cell corner there, so that a ridge line along
+        x or y through it runs on cell faces."""
+        for p in self.history.pours:
+            source = getattr(p, "source", None)
+            if source is not None and len(source.vertices) > 1:
+                return tuple(float(v) for v in source.vertices[0])
+        return None
 
     @staticmethod
     def _checked(grid):

@@ -83,13 +83,27 @@ class HeapGrid:
         w, h = x1 - x0, y1 - y0
         dx = min(w, h) / cells
         pad = 0.02 * max(w, h) + pad_cells * dx
-        lo = np.array([x0 - pad, y0 - pad])
-        hi = np.array([x1 + pad, y1 + pad])
+        return cls.placed((x0 - pad, y0 - pad), (x1 + pad, y1 + pad), dx, align)
+
+    @classmethod
+    def placed(cls, lo, hi, dx, align=None) -> HeapGrid:
+        """Square cells of width ``dx`` from the corner ``lo`` over ``hi`` (points), an
+        even number each way (so that the grid twice as coarse covers the same plan). With
+        ``align`` (a point) the first corner moves down by less than two cells so that
+        ``align`` is a corner of this grid and of the coarse one: a ridge line through it
+        along x or y then runs on the cell faces of both (docs/heaps.rst, "Ridge lines and
+        the line of shear"). A corner already placed stays bit for bit."""
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
         if align is not None:
-            a = np.asarray(align, float)
-            lo = a + np.floor((lo - a) / dx) * dx
-        n = np.ceil((hi - lo) / dx).astype(int)
-        n += n % 2  # an even number of cells, so that the coarse grid covers the same plan
+            a = np.asarray(align, dtype=float)
+            k = (lo - a) / dx
+            whole = np.abs(k - np.rint(k)) <= 1e-9
+            k = np.where(whole, np.rint(k), np.floor(k))
+            even = 2.0 * np.floor(k / 2.0)
+            lo = np.where(whole & (even == k), lo, a + even * dx)
+        n = np.ceil((hi - lo) / dx * (1.0 - 1e-12)).astype(int)
+        n += n % 2
         return cls(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
 
     def coarsened(self) -> HeapGrid:

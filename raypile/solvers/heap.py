@@ -15,7 +15,7 @@ import numpy as np
 from ..core.errors import AccuracyWarning, InadmissibleShapeError
 from ..core.results import Force3D
 from ..geometry.plan import rotation
-from ..march.heap import HeapDomain, HeapGrid, march_heap
+from ..march.heap import HeapDomain, march_heap
 from .base import Solver, register
 
 __all__ = ["HeapMarchSolver", "LEAK_CELLS", "aligned_frame"]
@@ -146,27 +146,9 @@ def _turned_heap(heap, theta):
     while cells <= MAX_FRAME_CELLS:
         t = turned.with_resolution(cells)
         if t.grid.dx <= dx0:
-            return t, _on_the_ridge(t)
+            return t, t.grid  # its first ridge vertex on a corner (Heap.ridge_vertex)
         cells += 1
     return None, None
-
-
-def _on_the_ridge(heap):
-    """``heap.grid`` moved (by less than a cell, keeping its width and covering as much)
-    so that the first vertex of the first pour with a path source lies on a cell corner.
-    It is ``heap.grid`` itself when that pour is the first (its grid is aligned on it)."""
-    grid = heap.grid
-    first = next(p for p in heap.history.pours if len(p.source.vertices) > 1)
-    if first is heap.history.pours[0] and heap.extent is None:
-        return grid
-    a = np.asarray(first.source.vertices[0], dtype=float)
-    dx = grid.dx
-    lo = np.array([grid.xe[0], grid.ye[0]])
-    hi = np.array([grid.xe[-1], grid.ye[-1]])
-    lo = a + np.floor((lo - a) / dx) * dx
-    n = np.ceil((hi - lo) / dx * (1.0 - 1e-12)).astype(int)
-    n += n % 2  # an even number of cells, so that the coarse grid covers the same plan
-    return HeapGrid(lo[0] + dx * np.arange(n[0] + 1), lo[1] + dx * np.arange(n[1] + 1))
 
 
 @register

@@ -358,19 +358,20 @@ def test_the_turned_grid_puts_a_later_ridge_on_cell_faces():
     assert szz.min() >= -1e-9 * szz.max() and szz.max() < 0.83
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="bug (open, found here): a ridge along x whose line is not on cell faces (a "
-    "later pour: the grid is placed on the first pour's apex) has tension and overshoot "
-    "growing as the cells shrink, like an oblique ridge: min szz / max -0.30 and max 1.54 on "
-    "128 cells (ridge line 0.66 of a cell off a face), -0.52 and 2.42 on 192 (0.49 off). The "
-    "frame 0 march is kept bit for bit, so its grid is not moved; turned by 30 degrees the "
-    "same heap is placed on the ridge and compressive (above).",
-)
-def test_known_bug_a_ridge_along_x_off_the_cell_faces_has_tension():
-    heap = _cone_then_ridge(0.0, 128)
+# fixed: a ridge along x whose line was not on cell faces (a later pour: the grid was
+# placed on the first pour's apex) had tension and overshoot growing as the cells shrink,
+# like an oblique ridge: min szz / max -0.30 and max 1.54 on 128 cells (ridge line 0.66 of
+# a cell off a face), -0.52 and 2.42 on 192 (0.49 off). The grid is now placed on the
+# first ridge's vertex (Heap.ridge_vertex, HeapGrid.placed), on the coarse grid's faces
+# too: measured min 0, max 0.8125 and 0.8180 (the lone ridge's 0.8132 and 0.8180).
+@pytest.mark.parametrize("cells", [128, 192])
+def test_fixed_a_later_ridge_along_x_runs_on_cell_faces(cells):
+    heap = _cone_then_ridge(0.0, cells)
     assert heap.solver().frame == 0.0
+    g = heap.grid
+    for grid in (g, g.coarsened()):
+        off = (0.0 - grid.ye[0]) / grid.dx
+        assert abs(off - round(off)) < 1e-9
     szz = heap.solver().result.szz
     assert szz.min() >= -1e-9 * szz.max()
     assert szz.max() < 0.83
