@@ -47,6 +47,10 @@ def _callers_level() -> int:
 OBLIQUE_DEG = 1.0
 #: |kappa| below this fraction of |mu| (or of 1) counts as kappa = 0
 OBLIQUE_KAPPA_TOL = 1e-12
+#: a heap under its own weight whose base has szz below -TENSION_TOL times its maximum is
+#: in tension, which the grains cannot carry: the march warns (rounding and the diffusion
+#: at a free foot stay far below it)
+TENSION_TOL = 1e-3
 #: ridge segments whose directions (modulo 90 degrees) differ by less than this many
 #: radians are parallel: one turned frame aligns them all
 PARALLEL_RAD = 1e-9
@@ -328,15 +332,48 @@ class HeapMarchSolver(Solver):
         :attr:`frame` is 0). :meth:`base_fields` gives them in the heap's frame."""
         if self._result is None:
             self._result = self._march(progress=self.body.progress)
-            self._warn_oblique_ridges()
+            if not self._warn_oblique_ridges():
+                self._warn_tension(self._result)
         return self._result
+
+    def _warn_tension(self, res):
+        """Say so when the base of a heap under its own weight is in tension: cohesionless
+        grains cannot carry it, and the march there has not converged (a line of
+        concentrated shear the grid does not resolve: docs/heaps.rst, "Ridge lines and the
+        line of shear"). Loaded layers are not checked: a BCC layer's response to a load
+        has tension that is the model's (the ring)."""
+        b = self.body
+        if b.load is not None or not b.rho_g > 0:
+            return False
+        szz = res.szz
+        top = float(szz.max())
+        k = int(np.argmin(szz))
+        low = float(szz.ravel()[k])
+        if not (top > 0 and low < -TENSION_TOL * top):
+            return False
+        j, i = np.unravel_index(k, szz.shape)
+        x, y = float(res.grid.x[i]), float(res.grid.y[j])
+        if self.frame != 0.0:
+            x, y = (float(v) for v in self.to_user(x, y))
+        warnings.warn(
+            f"the march finds tension on the base of this heap, szz = {low / top:.3g} of its "
+            f"maximum ({top:.4g}) near (x, y) = ({x:.4g}, {y:.4g}): cohesionless grains "
+            "cannot carry it, and the march has not converged there. With kappa = "
+            f"{float(b.medium.kappa):.4g} the model gathers shear on lines where the fabric "
+            "turns over (a ridge line, a seam between pours near an apex), which the grid "
+            "resolves only on cell faces (docs/heaps.rst, 'Ridge lines and the line of "
+            "shear'). Compare with a finer grid (cells=) or with Medium3D(..., kappa=0).",
+            AccuracyWarning,
+            stacklevel=_callers_level(),
+        )
+        return True
 
     def _warn_oblique_ridges(self):
         """Say so when a ridge line runs obliquely to the grid the march runs on, with
         kappa != 0: its line of along-ridge shear is then not resolved near the ridge's
         ends (docs/heaps.rst, "Ridge lines and the line of shear")."""
         if self.frame != 0.0 or not _has_cross_coupling(self.body.medium):
-            return
+            return False
         angles = _segment_angles(self.body.history)
         worst = max((abs(a) for a in angles), default=0.0)
         worst = math.degrees(worst)
@@ -356,6 +393,8 @@ class HeapMarchSolver(Solver):
                 AccuracyWarning,
                 stacklevel=_callers_level(),
             )
+            return True
+        return False
 
     @property
     def coarse(self):

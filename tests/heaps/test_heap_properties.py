@@ -20,7 +20,7 @@ other heap the engine accepts (see ``_solved``).
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from strategies import heaps
@@ -41,18 +41,8 @@ def _centres(heap):
 
 
 def _solved(heap):
-    """``heap.base_force()``, or skip the example if a known bug refuses this valid heap
-    (test_known_bug_* below): the coarse march's grid is too small, or a ridge near a grid
-    axis makes the wave basis singular."""
-    try:
-        return heap.base_force()
-    except rp.SupportedRangeError as exc:
-        if "reached the edge of the march's grid" not in str(exc):
-            raise
-    except rp.InvalidInputError as exc:
-        if "nearly parallel" not in str(exc):
-            raise
-    assume(False)
+    """``heap.base_force()`` (every random heap is solved: no example is skipped)."""
+    return heap.base_force()
 
 
 def _balance(heap):
