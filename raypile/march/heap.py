@@ -165,12 +165,64 @@ class HeapDomain:
             self.box_frac.append(insub.reshape(ny, nx, s * s))
             self.box_foot.append(np.flatnonzero(insub.reshape(ny, nx, s * s).any(axis=2).ravel()))
             self.box_cells.append((X >= b[0]) & (X < b[3]) & (Y >= b[1]) & (Y < b[4]))
+        #: the exact fraction of each cell's plan area inside each support's box (a box is
+        #: marched on the cells whose centres it holds; its load is taken by area)
+        self.box_cover = []
+        for b in self.supports:
+            ox = np.clip(np.minimum(grid.xe[1:], b[3]) - np.maximum(grid.xe[:-1], b[0]), 0, None)
+            oy = np.clip(np.minimum(grid.ye[1:], b[4]) - np.maximum(grid.ye[:-1], b[1]), 0, None)
+            self.box_cover.append(np.minimum(oy[:, None] * ox[None, :] / (dx * dx), 1.0))
+        self.box_moves = [self._moves(k) for k in range(len(self.supports))]
         self.top = max(float(self.hmax.max()), 0.0)
         #: the pressure on the top of a layer, averaged over each cell's sub-columns
         self.load = None
         if load is not None:
             p = np.asarray(load(XS, YS), dtype=float)
             self.load = np.broadcast_to(p, XS.shape).reshape(ny, nx, s * s).mean(axis=2)
+
+    def _moves(self, k):
+        """``(cells, to)``: the flat indices of the cells the march counts in support ``k``
+        (centre inside) that its box covers only in part, and of their neighbours beyond
+        the box's nearest edge (-1 where that neighbour is counted in a support too): what
+        lies in such a cell beside the box (its load at the box's top, the weight beside
+        it) is moved there, to pass down beside the box."""
+        g, b = self.grid, self.supports[k]
+        ny, nx = g.shape
+        counted = np.zeros((ny, nx), dtype=bool)
+        for cells in self.box_cells:
+            counted |= cells
+        part = self.box_cells[k] & (self.box_cover[k] < 1.0)
+        jj, ii = np.nonzero(part)
+        out = np.stack(
+            [
+                b[0] - g.xe[ii],  # beyond the left edge: to (j, i - 1)
+                g.xe[ii + 1] - b[3],  # right: (j, i + 1)
+                b[1] - g.ye[jj],  # below: (j - 1, i)
+                g.ye[jj + 1] - b[4],  # above: (j + 1, i)
+            ]
+        )
+        side = np.argmax(out, axis=0)
+        dj = np.array([0, 0, -1, 1])[side]
+        di = np.array([-1, 1, 0, 0])[side]
+        tj, ti = jj + dj, ii + di
+        ok = (tj >= 0) & (tj < ny) & (ti >= 0) & (ti < nx)
+        ok[ok] &= ~counted[tj[ok], ti[ok]]
+        to = np.where(ok, np.clip(tj, 0, ny - 1) * nx + np.clip(ti, 0, nx - 1), -1)
+        return jj * nx + ii, to
+
+    def move_beside(self, a, k):
+        """Move what the cells of :attr:`box_moves` of support ``k`` hold in ``a`` (one
+        field, (ny, nx)) to their neighbours beside the box; return what has nowhere to go
+        (neighbours counted in a support), which the support takes."""
+        cells, to = self.box_moves[k]
+        if cells.size == 0:
+            return 0.0
+        flat = a.reshape(-1)
+        v = flat[cells].copy()
+        flat[cells] = 0.0
+        free = to >= 0
+        np.add.at(flat, to[free], v[free])
+        return float(v[~free].sum())
 
     def material_below(self, z):
         """Material per unit plan area of each cell between the base and height ``z``."""
@@ -575,6 +627,30 @@ def depth_levels(top, steps, supports=()):
     return np.asarray(levels), np.asarray(depths), np.asarray(thick)
 
 
+def enter(u, domain, entering, absorbed):
+    """The load on the tops of the supports ``entering`` (indices) at the first step inside
+    their height range, taken by area: each takes the fraction of every cell's content that
+    its box covers (:attr:`HeapDomain.box_cover`). The rest of a cell that the march counts
+    in a support (its centre inside) but that the box covers only in part is moved to its
+    neighbour beyond the box's nearest edge (:meth:`HeapDomain.move_beside`), to pass down
+    beside the box; cells whose centres lie outside keep their rest. Conservative, and for
+    a box whose edges lie on cell faces the plain emptying of its cells."""
+    total = np.zeros(u.shape[1:])
+    for k in entering:
+        total += domain.box_cover[k]
+    touched = total > 0.0
+    if not touched.any():
+        return
+    u0 = u[:, touched]
+    for k in entering:
+        c = domain.box_cover[k][touched]
+        absorbed[k] += ((c * u0[1]).sum(), (c * u0[2]).sum(), (c * u0[0]).sum())
+    u[:, touched] = u0 * (1.0 - total[touched])
+    for k in entering:
+        for a, comp in ((1, 0), (2, 1), (0, 2)):
+            absorbed[k][comp] += domain.move_beside(u[a], k)
+
+
 def absorb(u, hits, absorbed):
     """Move the content of the cells ``hits[i]`` (one mask per support) into
     ``absorbed[i]`` as ``(sxz, syz, szz)`` sums, leaving them empty."""
@@ -651,6 +727,7 @@ def march_heap(
         rowtop[:] = coltop[:] = np.inf
     j0 = i0 = None
     absorbed = np.zeros((len(domain.supports), 3))
+    entered = [False] * len(domain.supports)
     total = lost = 0.0
     leak_at = None
     worst_leak = 0.0
@@ -680,8 +757,17 @@ def march_heap(
         hits = domain.absorbing(0.5 * (z_lo + z_hi))
         # a support's cells are empty for the whole of each step inside its height range
         # (the levels meet its top and bottom): what arrived at its top is absorbed before
-        # the step, what flows in through its sides after it
+        # the step (by area at its first step), what flows in through its sides after it
+        entering = [k for k, hit in enumerate(hits) if not entered[k] and hit.any()]
+        if entering:
+            enter(u, domain, entering, absorbed)
+            for k in entering:
+                entered[k] = True
         absorb(u, hits, absorbed)
+        for k, hit in enumerate(hits):
+            if hit.any() and domain.box_moves[k][0].size:
+                # the weight beside the box in its counted partial cells falls beside it
+                absorbed[k][2] += domain.move_beside(src, k)
         u[0] += 0.5 * src
         own = domain.owner(0.5 * (z_lo + z_hi))
         order = waves if n % 2 == 0 else waves[::-1]

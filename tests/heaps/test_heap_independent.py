@@ -79,6 +79,27 @@ def test_the_load_on_a_tunnel_along_a_ridge_is_the_2d_culverts(cells):
     assert total == pytest.approx(buried.weight, rel=1e-12)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("half", [0.2, 0.25, 0.33])
+def test_a_culvert_not_on_cell_faces_carries_the_2d_load_by_area(half):
+    """The same, for culverts whose width is not a whole number of cells (18.5, 14.8 and
+    24.4 cells of 1/37 on 128 cells across): the march counts a box's cells by their
+    centres, takes the load on its top by area and lets the weight beside it in the cells
+    it covers in part fall beside it. Measured -0.98 %, -0.42 %, -0.29 % (-2.4 % for 0.25
+    when the top's load was taken by whole cells, and up to 7 % before the levels met the
+    box's top); on 64, 96, 192 cells within 1.7 %, 1.6 %, 0.3 %."""
+    heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=128)
+    xe = heap.grid.xe
+    a, b = xe[np.argmin(np.abs(xe + 0.5))], xe[np.argmin(np.abs(xe - 0.5))]
+    boxes = [(-4.0, a), (a, b), (b, 4.0)]
+    buried = heap.with_supports(*(rp.Support3D((u, -half, 0.0, v, half, 0.2)) for u, v in boxes))
+    culvert = rp.Support(shapely.box(-half, 0.0, half, 0.2))
+    exact = rp.Pile.normal(FPA, 1.0).with_supports(culvert).support_force(0).fz
+    assert buried.support_force(1).fz / (b - a) == pytest.approx(exact, rel=1.5e-2)
+    total = buried.base_force().fz + sum(buried.support_force(i).fz for i in range(3))
+    assert total == pytest.approx(buried.weight, rel=1e-12)
+
+
 def test_bcc_layer_is_poissons_formula():
     bcc = rp.BCC(SAND)
     c = math.sqrt(bcc.right_medium.eta)
@@ -187,9 +208,10 @@ def test_a_tunnel_under_a_layer_absorbs_eta_over_2c_through_each_side(cells):
 
     ext = (-6.5, 6.5, -6.5, 6.5)
     free = rp.Heap.layer(FPA, 1.0, ext, load=load, direction=(0.0, 1.0), cells=cells)
-    tunnel = free.with_supports(rp.Support3D((-a, -6.5, 0.0, a, 6.5, zb)))
     g = free.grid
-    x = g.x[(g.x > a) & (g.x < 1.0)]  # the cells beside the tunnel (a shadow c zb wide)
+    lo, hi = (g.xe[np.argmin(np.abs(g.xe - v))] for v in (-a, a))  # its sides on faces
+    tunnel = free.with_supports(rp.Support3D((lo, -6.5, 0.0, hi, 6.5, zb)))
+    x = g.x[(g.x > hi) & (g.x < 1.0)]  # the cells beside the tunnel (a shadow c zb wide)
     y = np.full_like(x, g.y[np.argmin(np.abs(g.y))])  # the row of cells nearest y = 0
     short = np.sum(free.base_stress(x, y).szz - tunnel.base_stress(x, y).szz) * g.dx
     # measured 1.5e-5 (64 cells) and 4e-6 (128) from exact, the load's far edges; it was
