@@ -7,12 +7,12 @@ a half cone at each end, of FPA sand with a repose angle of 25 degrees (hoop clo
 Left: the base pressure szz over the plan from the 3D depth march, with the stacker's
 path dashed and two sections marked. The dip under the ridge line follows the curve. The
 flanks are not alike. On the inner flank the fabric (pointing away from the path)
-converges towards the pivot, and the line of maximum pressure carries 0.85, a little more
+converges towards the pivot, and the line of maximum pressure carries 0.84, a little more
 than the 0.83 of a straight ridge. On the outer flank the fabric fans out as on a cone,
-and the maximum is lower, 0.78 (a cone of this sand has 0.63 on its ring). Right: the
+and the maximum is lower, 0.77 (a cone of this sand has 0.63 on its ring). Right: the
 sections across the ridge at mid-arc and at 45 degrees against the exact 2D pile of the
 same height (``rp.Pile.normal``), with the inner flank on the left. The shading is the
-march's error estimate (0.04 at the two maxima). It is largest on the ridge line, where
+march's error estimate (0.03 to 0.06 at the maxima). It is largest on the ridge line, where
 the fabric flips from one side to the other across a staircase of cells, and at the ends
 of the path, where the curved ridge line meets the conical ends obliquely to the grid: there
 the march does not resolve the line of along-ridge shear that the cross coupling kappa puts

@@ -12,7 +12,7 @@ by rays) to within the march's error (mean difference 1e-3). Bottom right: along
 line the 2D value holds to about x = 1.1; nearer the end the dip deepens towards the
 cone's centre value (0.42 at x = 1.75; the exact cone has 0.38 on its axis): the conical
 end is felt about 0.9 H back along the ridge. A half cone is not a whole one: where
-the ridge meets its conical end the march finds a narrow spike (0.71), whose height grows
+the ridge meets its conical end the march finds a narrow spike (0.69), whose height grows
 slowly as the cells shrink, and the shaded band, the march's own error estimate, is widest
 there. Beyond x = 2.3 the profile is the exact cone (``rp.Cone.normal``, D1) on and outside
 its ring of maximum pressure.

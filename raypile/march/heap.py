@@ -224,6 +224,29 @@ class HeapDomain:
         np.add.at(flat, to[free], v[free])
         return float(v[~free].sum())
 
+    #: cells whose centres lie within this many cell widths of a source's vertex (a cone's
+    #: apex, a ridge's end or bend) take the local Lax-Friedrichs flux at their faces: with
+    #: kappa != 0 shear gathers there, and where the field around the vertex is not
+    #: symmetric the waves' split of it grew into a grid-scale oscillation with tension
+    #: (a cone with a tunnel beside it: min szz / max -0.17 and -0.38 on cells of 1/64 and
+    #: 1/80; now compressive, max 0.599-0.600 as without the tunnel)
+    VERTEX_CELLS = 1.0
+
+    def near_vertices(self):
+        """Cells within :attr:`VERTEX_CELLS` cell widths of a vertex of a pour's source
+        (None if the closure has no cross coupling: nothing gathers there)."""
+        if abs(float(self.medium.kappa)) <= 1e-12 * max(abs(float(self.medium.mu)), 1.0):
+            return None
+        r = self.VERTEX_CELLS
+        near = np.zeros(self.grid.shape, dtype=bool)
+        for p in self.history.pours:
+            source = getattr(p, "source", None)
+            if source is None:
+                continue
+            for vx, vy in np.asarray(source.vertices, dtype=float):
+                near |= np.hypot(self.X - vx, self.Y - vy) <= r * self.grid.dx
+        return near
+
     def material_below(self, z):
         """Material per unit plan area of each cell between the base and height ``z``."""
         # columns entirely below z hold their whole height, those entirely above hold z;
@@ -293,6 +316,9 @@ class FaceWaves:
         self.max_speed = float(np.max(np.abs(lam)))
         self.owner = None
         self.ratio = None
+        #: faces (bool, the layout of the faces along this axis) where the march takes the
+        #: local Lax-Friedrichs flux instead of the waves, or None
+        self.diffuse = None
 
     def _sl(self, a, lo, hi):
         # the direction is the last axis (x) or the one before it (y) of any array
@@ -520,6 +546,15 @@ class FaceWaves:
             np.maximum(th, 0.0, out=th)
             th *= b
             phib.append(th)
+        diffuse = None
+        if self.diffuse is not None:
+            diffuse = np.nonzero(self.diffuse[fbox])
+            if diffuse[0].size == 0:
+                diffuse = None
+            else:  # the cell right of each face
+                right = (
+                    (diffuse[0], diffuse[1] + 1) if self.axis == 2 else (diffuse[0] + 1, diffuse[1])
+                )
         for a in range(3):
             L = LM[a, 0] * beta[0]
             L += LM[a, 1] * beta[1]
@@ -530,6 +565,11 @@ class FaceWaves:
             L *= ratio
             K *= ratio
             L += K
+            if diffuse is not None:
+                # the local Lax-Friedrichs (Rusanov) flux at these faces: the left cell's
+                # fluctuation is dF / 2 - a du / 2
+                du = ub[a][right] - ub[a][diffuse]
+                L[diffuse] = ratio * (0.5 * dF[a][diffuse] - 0.5 * self.max_speed * du)
             sl(ub[a], None, -1)[...] -= L  # left cell: its waves and the correction
             dF[a] *= ratio
             dF[a] -= L
@@ -698,6 +738,10 @@ def march_heap(
     ny, nx = grid.shape
     dx = grid.dx
     waves = [FaceWaves(domain.medium, domain.n, 2), FaceWaves(domain.medium, domain.n, 1)]
+    near = domain.near_vertices()
+    if near is not None and near.any():
+        waves[0].diffuse = near[:, :-1] | near[:, 1:]
+        waves[1].diffuse = near[:-1, :] | near[1:, :]
     vmax = max(w.max_speed for w in waves)
     top = domain.top
     if top <= 0.0:

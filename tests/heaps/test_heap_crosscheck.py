@@ -10,27 +10,30 @@ weight on the same 4 x 4 sub-columns, so their weights agree to rounding, and ea
 is conservative: base plus supports carry it to 1e-12.
 
 Measured with cells of 1/16 and 1/32 (L1; the difference halves, as that of two schemes
-of order 1 to 2 at the kinks of a heap's field should):
+of order 1 to 2 at the kinks of a heap's field should; the supports' column is the largest
+difference of a force component over the support's fz):
 
-=====================  ========  ========  ===========================================
-case                   h = 1/16  h = 1/32  supports' fz, march / reference (1/16, 1/32)
-=====================  ========  ========  ===========================================
-three pours            5.44e-3   2.86e-3
-cone on ridge's flank  1.05e-2   5.24e-3
-L-shaped path          8.68e-3   4.86e-3
-truncated ridge        2.70e-3   1.28e-3
-two supports           9.84e-3   5.50e-3   .25898/.25858, .12611/.12697;
-                                           .26041/.26073, .12799/.12863
-buried box (zmin > 0)  4.94e-3   2.57e-3   .10754/.10694; .10847/.10872
-tunnel under a cone    7.00e-3   5.74e-3   .53487/.52958; .53459/.53265
-                                           (1/48: 4.31e-3, .53451/.53324)
-OSL ridge + cone       3.94e-3   1.96e-3
-BCC two cones          5.59e-3   2.16e-3
-D3(-0.5) two cones     4.70e-3   2.21e-3
-kappa = 0 L path       5.76e-3   2.66e-3
-ridge along y, tunnel  7.41e-3   3.37e-3   .63802/.63462; .63970/.63937
+=====================  ========  ========  ====================
+case                   h = 1/16  h = 1/32  supports, 1/16; 1/32
+=====================  ========  ========  ====================
+three pours            5.53e-3   2.87e-3
+cone on ridge's flank  1.03e-2   5.35e-3
+L-shaped path          8.31e-3   4.81e-3
+truncated ridge        2.68e-3   1.33e-3
+two supports           9.79e-3   5.37e-3   1.3e-2; 5.8e-3
+buried box (zmin > 0)  5.32e-3   2.64e-3   6.6e-3; 2.0e-3
+tunnel under a cone    7.26e-3   5.80e-3   1.0e-2; 3.7e-3
+OSL ridge + cone       3.76e-3   1.92e-3
+BCC two cones          5.23e-3   2.06e-3
+D3(-0.5) two cones     4.17e-3   2.13e-3
+kappa = 0 L path       5.83e-3   2.71e-3
+ridge along y, tunnel  7.29e-3   3.48e-3   5.3e-3; 5.2e-4
 along it, flat top
-=====================  ========  ========  ===========================================
+=====================  ========  ========  ====================
+
+(Measured with the supports' levels and top loads by area, the grid on the first ridge's
+vertex and the Lax-Friedrichs faces around the sources' vertices; before the last, on
+1/16: within 10 % of these.)
 
 The tests run at 1/16 and ask for 1.3 times the measured L1 (the grids, the pours and
 both schemes are deterministic: the margin is for rounding across platforms and small
@@ -40,15 +43,13 @@ near the axis, where the radial fabric runs along them (a standing family, as fo
 tunnel across a ridge), and it is the reference's support load that moves towards the
 march's (0.52958, 0.53265, 0.53324 against 0.5349, 0.5346, 0.5345).
 
-Not here, because the march is wrong there (reported to the integrator, with
-reproducers): with ``kappa != 0``, the four cells around a source point that lies on a
-cell corner (a cone's apex, a ridge's end, the vertex of a bent path) have diagonal
-fabric, and once the field around them is not mirror-symmetric (a support on one side,
-a pour on one flank) a grid-scale mode in those cells grows as the cells shrink: a cone
-with one box at ``0.5 < x < 1`` has max ``szz`` 0.599, 0.665, 0.844, 1.024 and min
--0.17, -0.38 on cells of 1/32 to 1/80, where the reference stays at 0.594, 0.600, 0.601
-(the two-support case below, at 1/16 to 1/48). At 1/16 the mode has not grown yet, so
-the cases below agree there; the L1 bounds would not catch it (four cells).
+Found here and fixed since (tests/heaps/test_heap_tension.py): with ``kappa != 0`` the
+cells around a source's vertex (a cone's apex, a ridge's end, the vertex of a bent path)
+went unstable once the field around them was not mirror-symmetric (a support on one side,
+a pour on one flank): a grid-scale mode grew as the cells shrank. A cone with one box at
+``0.5 < x < 1`` had max ``szz`` 0.599, 0.665, 0.844, 1.024 and min -0.17, -0.38 on cells
+of 1/32 to 1/80, where the reference stays at 0.594, 0.600, 0.601. Those cells' faces now
+take the local Lax-Friedrichs flux, and the cone keeps 0.599 to 0.600 with no tension.
 """
 
 import numpy as np
@@ -129,18 +130,18 @@ CASES = {
 
 # (L1 measured at h = 1/16, largest |support force difference| / support fz at 1/16)
 MEASURED = {
-    "three pours": (5.44e-3, None),
-    "cone on a ridge's flank": (1.05e-2, None),
-    "L-shaped path": (8.68e-3, None),
-    "truncated ridge": (2.70e-3, None),
-    "two supports": (9.84e-3, 1.3e-2),  # the second box's fx: 0.0083 against 0.0099
-    "buried box": (4.94e-3, 5.6e-3),
-    "tunnel under a cone": (7.00e-3, 1.0e-2),
-    "OSL ridge and cone": (3.94e-3, None),
-    "BCC two cones": (5.59e-3, None),
-    "D3 two cones": (4.70e-3, None),
-    "kappa = 0 L-shaped path": (5.76e-3, None),
-    "ridge along y, tunnel along it, flat top": (7.41e-3, 5.3e-3),
+    "three pours": (5.53e-3, None),
+    "cone on a ridge's flank": (1.03e-2, None),
+    "L-shaped path": (8.31e-3, None),
+    "truncated ridge": (2.68e-3, None),
+    "two supports": (9.79e-3, 1.3e-2),  # the second box's fx: 0.0083 against 0.0099
+    "buried box": (5.32e-3, 6.6e-3),
+    "tunnel under a cone": (7.26e-3, 1.03e-2),
+    "OSL ridge and cone": (3.76e-3, None),
+    "BCC two cones": (5.23e-3, None),
+    "D3 two cones": (4.17e-3, None),
+    "kappa = 0 L-shaped path": (5.83e-3, None),
+    "ridge along y, tunnel along it, flat top": (7.29e-3, 5.3e-3),
 }
 SLOW = {"three pours", "cone on a ridge's flank", "L-shaped path", "OSL ridge and cone"}  # > 2 s
 

@@ -95,7 +95,8 @@ def test_the_interior_field_at_the_base_is_the_base_field():
 @pytest.mark.slow
 @pytest.mark.parametrize("secondary, mu_tilde", [("D1", None), ("D3", -0.5)])
 def test_point_pour_is_the_cone(secondary, mu_tilde):
-    # measured 1.8e-4 (D1) and 2.3e-4 (D3) at the default resolution
+    # measured 2.4e-4 (D1) and 2.6e-4 (D3) at the default resolution (1.8e-4 and 2.3e-4
+    # before the faces around the apex took the local Lax-Friedrichs flux)
     l1, heap = cone_l1(256, secondary, mu_tilde)
     assert l1 < 1e-3
     assert heap.medium.mu_t == (FPA.mu if mu_tilde is None else mu_tilde)
