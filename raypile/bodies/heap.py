@@ -417,8 +417,11 @@ class Heap:
         with it (the bounding box of the turned window)."""
         a = real_scalar(angle_deg, "angle_deg")
         c = np.asarray(_point(about, "about"))
+        quarter = abs(a / 90.0 - round(a / 90.0)) < 1e-12
         m = rotation(a)
-        return self._transformed(m, c - m @ c, quarter=abs(a / 90.0 - round(a / 90.0)) < 1e-12)
+        if quarter:  # exactly: boxes that touch keep touching, not overlapping by an ulp
+            m = np.rint(m)
+        return self._transformed(m, c - m @ c, quarter=quarter)
 
     def mirrored(self, axis: str = "x") -> Heap:
         """The heap mirrored in the plane ``x = 0`` (``axis='x'``: x -> -x) or ``y = 0``

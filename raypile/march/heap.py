@@ -172,6 +172,13 @@ class HeapDomain:
             ox = np.clip(np.minimum(grid.xe[1:], b[3]) - np.maximum(grid.xe[:-1], b[0]), 0, None)
             oy = np.clip(np.minimum(grid.ye[1:], b[4]) - np.maximum(grid.ye[:-1], b[1]), 0, None)
             self.box_cover.append(np.minimum(oy[:, None] * ox[None, :] / (dx * dx), 1.0))
+        for k, cells in enumerate(self.box_cells):
+            if not cells.any():
+                # a box thinner than a cell that holds no cell centre is marched in the
+                # cells it covers most (else it would carry nothing)
+                c = self.box_cover[k]
+                if c.max() > 0.0:
+                    self.box_cells[k] = c >= c.max() * (1.0 - 1e-9)
         self.box_moves = [self._moves(k) for k in range(len(self.supports))]
         self.top = max(float(self.hmax.max()), 0.0)
         #: the pressure on the top of a layer, averaged over each cell's sub-columns
@@ -181,11 +188,13 @@ class HeapDomain:
             self.load = np.broadcast_to(p, XS.shape).reshape(ny, nx, s * s).mean(axis=2)
 
     def _moves(self, k):
-        """``(cells, to)``: the flat indices of the cells the march counts in support ``k``
-        (centre inside) that its box covers only in part, and of their neighbours beyond
-        the box's nearest edge (-1 where that neighbour is counted in a support too): what
-        lies in such a cell beside the box (its load at the box's top, the weight beside
-        it) is moved there, to pass down beside the box."""
+        """``(cells, to, share)``: the flat indices of the cells the march counts in support
+        ``k`` that its box covers only in part, of their four neighbours (``(4, n)``: left,
+        right, below, above; -1 where that neighbour is off the grid or counted in a
+        support too) and the share of the cell's part beside the box beyond each of those
+        edges (by area: the strips beyond the box's edges). What lies in such a cell beside
+        the box (its load at the box's top, the weight beside it) is moved there, to pass
+        down beside the box."""
         g, b = self.grid, self.supports[k]
         ny, nx = g.shape
         counted = np.zeros((ny, nx), dtype=bool)
@@ -195,34 +204,37 @@ class HeapDomain:
         jj, ii = np.nonzero(part)
         out = np.stack(
             [
-                b[0] - g.xe[ii],  # beyond the left edge: to (j, i - 1)
-                g.xe[ii + 1] - b[3],  # right: (j, i + 1)
-                b[1] - g.ye[jj],  # below: (j - 1, i)
-                g.ye[jj + 1] - b[4],  # above: (j + 1, i)
+                np.clip(b[0] - g.xe[ii], 0.0, None),  # beyond the left edge: to (j, i - 1)
+                np.clip(g.xe[ii + 1] - b[3], 0.0, None),  # right: (j, i + 1)
+                np.clip(b[1] - g.ye[jj], 0.0, None),  # below: (j - 1, i)
+                np.clip(g.ye[jj + 1] - b[4], 0.0, None),  # above: (j + 1, i)
             ]
         )
-        side = np.argmax(out, axis=0)
-        dj = np.array([0, 0, -1, 1])[side]
-        di = np.array([-1, 1, 0, 0])[side]
-        tj, ti = jj + dj, ii + di
+        total = out.sum(axis=0)
+        share = np.divide(out, total, out=np.zeros_like(out), where=total > 0)
+        tj = jj[None] + np.array([0, 0, -1, 1])[:, None]
+        ti = ii[None] + np.array([-1, 1, 0, 0])[:, None]
         ok = (tj >= 0) & (tj < ny) & (ti >= 0) & (ti < nx)
         ok[ok] &= ~counted[tj[ok], ti[ok]]
         to = np.where(ok, np.clip(tj, 0, ny - 1) * nx + np.clip(ti, 0, nx - 1), -1)
-        return jj * nx + ii, to
+        return jj * nx + ii, to, share
 
     def move_beside(self, a, k):
         """Move what the cells of :attr:`box_moves` of support ``k`` hold in ``a`` (one
-        field, (ny, nx)) to their neighbours beside the box; return what has nowhere to go
-        (neighbours counted in a support), which the support takes."""
-        cells, to = self.box_moves[k]
+        field, (ny, nx)) to their neighbours beside the box, by the shares of the strips
+        beyond its edges; return what has nowhere to go (neighbours off the grid or counted
+        in a support), which the support takes."""
+        cells, to, share = self.box_moves[k]
         if cells.size == 0:
             return 0.0
         flat = a.reshape(-1)
         v = flat[cells].copy()
         flat[cells] = 0.0
+        part = share * v[None]
         free = to >= 0
-        np.add.at(flat, to[free], v[free])
-        return float(v[~free].sum())
+        np.add.at(flat, to[free], part[free])
+        # (a cell with no strip beyond an edge, by rounding: the support takes it whole)
+        return float(part[~free].sum() + np.sum(v - part.sum(axis=0)))
 
     #: cells whose centres lie within this many cell widths of a source's vertex (a cone's
     #: apex, a ridge's end or bend) take the local Lax-Friedrichs flux at their faces: with

@@ -358,7 +358,8 @@ class HeapMarchSolver(Solver):
         warnings.warn(
             f"the march finds tension on the base of this heap, szz = {low / top:.3g} of its "
             f"maximum ({top:.4g}) near (x, y) = ({x:.4g}, {y:.4g}): cohesionless grains "
-            "cannot carry it, and the march has not converged there. With kappa = "
+            "cannot carry it. Either the march has not converged there, or the model asks "
+            "for it (beside a tall support even the 2D rays can). With kappa = "
             f"{float(b.medium.kappa):.4g} the model gathers shear on lines where the fabric "
             "turns over (a ridge line, a seam between pours near an apex), which the grid "
             "resolves only on cell faces (docs/heaps.rst, 'Ridge lines and the line of "
@@ -436,7 +437,10 @@ class HeapMarchSolver(Solver):
         return a * Xf + b * Yf, c * Xf + d * Yf
 
     def fields(self, X, Y, Z):
-        """``(szz, sxz, syz)`` at points inside the heap (a march that records them)."""
+        """``(szz, sxz, syz)`` at points inside the heap (a march that records them). The
+        heap's own march runs first (once): a heap that cannot stand is refused and the
+        warnings are given, as for the base."""
+        self.result  # noqa: B018 (the refusal and the warnings)
         Xf, Yf = self._to_frame(X, Y)
         if self.frame != 0.0:
             Xf, Yf, Z = np.broadcast_arrays(Xf, Yf, Z)

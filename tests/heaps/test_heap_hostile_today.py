@@ -163,16 +163,13 @@ def test_the_load_grows_smoothly_as_a_box_edge_crosses_a_cell_centre():
 
 
 # ------------------------------------------------------------------ boxes under a cell
-@pytest.mark.xfail(
-    strict=True,
-    reason="a box less than a cell wide that holds no cell centre carries nothing: a box "
-    "0.9 of a cell wide (x), 0.8 long, 0.2 high beside the apex of a cone on cells of 0.1 "
-    "takes fz = 0.0 centred on a cell face and 0.0885 moved by 0.05 of a cell (0.0908 "
-    "centred on a cell centre). HeapDomain.box_cells (march/heap.py) is empty, so "
-    "march_heap's `hits` never fire and `enter` never takes its top's load by area, while "
-    "material_below still removes its weight. Fix: count such a box in the cells of largest "
-    "cover (or refuse it, naming the cell width).",
-)
+# bug found by the hostile pass: a box less than a cell wide that holds no cell centre
+# carries nothing: a box 0.9 of a cell wide (x), 0.8 long, 0.2 high beside the apex of a
+# cone on cells of 0.1 takes fz = 0.0 centred on a cell face and 0.0885 moved by 0.05 of a
+# cell (0.0908 centred on a cell centre). HeapDomain.box_cells (march/heap.py) is empty,
+# so march_heap's `hits` never fire and `enter` never takes its top's load by area, while
+# material_below still removes its weight. fixed: such a box is marched in the cells it
+# covers most.
 def test_a_box_between_cell_centres_carries_its_load():
     cone = _symmetric_cone()
     dx = cone.grid.dx
@@ -184,16 +181,13 @@ def test_a_box_between_cell_centres_carries_its_load():
     assert loads[0] == pytest.approx(loads[1], rel=0.1)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a box thinner than a cell centred on a cell centre of a symmetric heap breaks "
-    "the symmetry: 0.2 of a cell wide on the axis of a cone (cells of 0.1), the box's fx is "
-    "7.8e-3 (fz 0.081; 0 by symmetry) and szz at -dx, +dx is 0.148 and 0.0995. "
-    "HeapDomain._moves (march/heap.py) sends the part of a counted cell beside the box to "
-    "ONE neighbour, np.argmax over (left, right, below, above): on a tie (or a rounding "
-    "residue) always the left one. So mirror images are not mirrored either. Fix: move "
-    "the part beyond each edge to the neighbour beyond that edge, by its share of the area.",
-)
+# bug found by the hostile pass: a box thinner than a cell centred on a cell centre of a
+# symmetric heap breaks the symmetry: 0.2 of a cell wide on the axis of a cone (cells of
+# 0.1), the box's fx is 7.8e-3 (fz 0.081; 0 by symmetry) and szz at -dx, +dx is 0.148 and
+# 0.0995. HeapDomain._moves (march/heap.py) sends the part of a counted cell beside the
+# box to ONE neighbour, np.argmax over (left, right, below, above): on a tie (or a
+# rounding residue) always the left one. So mirror images are not mirrored either. fixed:
+# the part beyond each edge goes to the neighbour beyond it, by the area of its strip.
 def test_a_thin_box_on_a_symmetric_heap_has_a_symmetric_field():
     cone = _symmetric_cone()
     dx = cone.grid.dx
@@ -234,16 +228,13 @@ def test_a_quarter_turn_of_a_heap_with_supports_turns_the_loads_to_the_splitting
     assert abs(_balance(r)[0]) < 1e-12
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=rp.InvalidInputError,
-    reason="rotated(90), (180), (270), (450) of a heap with two boxes that touch (x = 0.1 "
-    "shared) is refused as 'support 1 ... overlaps support 0': bodies/heap.py rotated uses "
-    "rotation(a) (cos 90 = 6e-17, sin 180 = 1.2e-16), so the turned corners differ by an "
-    "ulp and Support3D.overlaps sees an overlap. Touching boxes are the documented way to "
-    "read a tunnel's middle. Fix: for quarter turns use np.rint(m) in rotated.",
-)
-@pytest.mark.parametrize("deg", [90, 180])
+# bug found by the hostile pass: rotated(90), (180), (270), (450) of a heap with two boxes
+# that touch (x = 0.1 shared) is refused as 'support 1 ... overlaps support 0':
+# bodies/heap.py rotated uses rotation(a) (cos 90 = 6e-17, sin 180 = 1.2e-16), so the
+# turned corners differ by an ulp and Support3D.overlaps sees an overlap. Touching boxes
+# are the documented way to read a tunnel's middle. fixed: quarter turns use the exact
+# matrix (np.rint).
+@pytest.mark.parametrize("deg", [90, 180, 270, 450])
 def test_a_heap_with_touching_boxes_turns_by_quarter_turns(deg):
     heap = _ridge().with_supports(
         rp.Support3D((-0.5, -0.2, 0.0, 0.1, 0.2, 0.2)),
@@ -253,15 +244,12 @@ def test_a_heap_with_touching_boxes_turns_by_quarter_turns(deg):
 
 
 # --------------------------------------------------------------- refusals and frames
-@pytest.mark.xfail(
-    strict=True,
-    reason="Heap.stress (and upsilon with z) on a heap with a vertical cut returns numbers "
-    "(szz 0.286 at (0, 0, 0.2), cells=48) where base_force refuses it with "
-    "InadmissibleShapeError: HeapMarchSolver._march (solvers/heap.py) runs _check_leak "
-    "only when probes is None, and fields() marches with probes without ever computing "
-    "result, so neither the refusal nor the AccuracyWarnings come. Fix: in fields(), touch "
-    "self.result first (it checks, warns once, and is cached).",
-)
+# bug found by the hostile pass: Heap.stress (and upsilon with z) on a heap with a
+# vertical cut returns numbers (szz 0.286 at (0, 0, 0.2), cells=48) where base_force
+# refuses it with InadmissibleShapeError: HeapMarchSolver._march (solvers/heap.py) runs
+# _check_leak only when probes is None, and fields() marches with probes without ever
+# computing result, so neither the refusal nor the AccuracyWarnings come. fixed: fields()
+# runs the heap's own march (with its checks) first.
 def test_stress_inside_a_heap_that_cannot_stand_is_refused():
     cut = rp.Heap.cone(FPA, 1.0, cells=48).cut((0.3, 0.0), (1.0, 0.0))
     with pytest.raises(rp.InadmissibleShapeError):
