@@ -14,10 +14,10 @@ sections across the ridge at mid-arc and at 45 degrees against the exact 2D pile
 same height (``rp.Pile.normal``), with the inner flank on the left. The shading is the
 march's error estimate (0.03 to 0.06 at the maxima). It is largest on the ridge line, where
 the fabric flips from one side to the other across a staircase of cells, and at the ends
-of the path, where the curved ridge line meets the conical ends obliquely to the grid: there
-the march does not resolve the line of along-ridge shear that the cross coupling kappa puts
-on the ridge line, and it warns so (an AccuracyWarning; see the heaps guide, "Ridge lines
-and the line of shear").
+of the path, where the curved ridge line meets the conical ends obliquely to the grid. No
+grid lies along a curved ridge line, so the march takes the Lax-Friedrichs flux at the
+faces along it, first order there, and says so (an AccuracyWarning; see the heaps guide,
+"Ridge lines and the line of shear").
 """
 
 # %%

@@ -244,19 +244,32 @@ class HeapDomain:
     #: 1/80; now compressive, max 0.599-0.600 as without the tunnel)
     VERTEX_CELLS = 1.0
 
+    #: and so do those within this many cell widths of a ridge segment whose line does not
+    #: run on cell faces (oblique, or along an axis but between faces)
+    LINE_CELLS = 1.0
+
     def near_vertices(self):
         """Cells within :attr:`VERTEX_CELLS` cell widths of a vertex of a pour's source
         (None if the closure has no cross coupling: nothing gathers there)."""
         if abs(float(self.medium.kappa)) <= 1e-12 * max(abs(float(self.medium.mu)), 1.0):
             return None
         r = self.VERTEX_CELLS
-        near = np.zeros(self.grid.shape, dtype=bool)
+        g, dx = self.grid, self.grid.dx
+        near = np.zeros(g.shape, dtype=bool)
         for p in self.history.pours:
             source = getattr(p, "source", None)
             if source is None:
                 continue
-            for vx, vy in np.asarray(source.vertices, dtype=float):
-                near |= np.hypot(self.X - vx, self.Y - vy) <= r * self.grid.dx
+            v = np.asarray(source.vertices, dtype=float)
+            for vx, vy in v:
+                near |= np.hypot(self.X - vx, self.Y - vy) <= r * dx
+            for (x0, y0), (x1, y1) in zip(v[:-1], v[1:]):
+                if not self.LINE_CELLS or on_faces(g, x0, y0, x1, y1):
+                    continue
+                ex, ey = x1 - x0, y1 - y0
+                t = np.clip(((self.X - x0) * ex + (self.Y - y0) * ey) / (ex * ex + ey * ey), 0, 1)
+                d = np.hypot(self.X - x0 - t * ex, self.Y - y0 - t * ey)
+                near |= d <= self.LINE_CELLS * dx
         return near
 
     def material_below(self, z):
@@ -649,6 +662,20 @@ def bilinear(grid, fields, X, Y):
     return (1 - ty) * ((1 - tx) * pad[:, j, i] + tx * pad[:, j, i + 1]) + ty * (
         (1 - tx) * pad[:, j + 1, i] + tx * pad[:, j + 1, i + 1]
     )
+
+
+def on_faces(grid, x0, y0, x1, y1, tol=1e-9) -> bool:
+    """Whether the segment from ``(x0, y0)`` to ``(x1, y1)`` runs along x or y on a line of
+    cell faces of ``grid``."""
+    dx = grid.dx
+    length = math.hypot(x1 - x0, y1 - y0)
+    if abs(y1 - y0) <= tol * length:
+        k = (y0 - grid.ye[0]) / dx
+        return abs(k - round(k)) <= tol * max(1.0, abs(k))
+    if abs(x1 - x0) <= tol * length:
+        k = (x0 - grid.xe[0]) / dx
+        return abs(k - round(k)) <= tol * max(1.0, abs(k))
+    return False
 
 
 def depth_levels(top, steps, supports=()):

@@ -383,14 +383,14 @@ class HeapMarchSolver(Solver):
             warnings.warn(
                 f"a ridge line of this heap runs at {worst:.3g} degrees to the plan grid, and "
                 f"with kappa = {float(self.body.medium.kappa):.4g} the along-ridge shear "
-                "gathers on the ridge line, which the march does not resolve on an oblique "
-                "line: near the ridge's ends and bends the base pressure is not converged "
-                "and may show tension (growing as the cells shrink; docs/heaps.rst, 'Ridge "
-                "lines and the line of shear'). The ridge's middle sections are right. A heap "
-                "whose ridges are all parallel is marched on a grid turned along them, but "
-                f"not this one: {why}. Keep straight ridges without supports, or turn the "
-                "heap so that its ridge runs along x or y (Heap.rotated), or compare with "
-                "Medium3D(..., kappa=0).",
+                "gathers on the ridge line, which an oblique line of cells cannot hold: the "
+                "march takes the Lax-Friedrichs flux at the faces along it, first order there "
+                "(an oblique straight ridge's base is 1.8e-3 in L1 from the one marched along "
+                "its ridge on 256 cells; docs/heaps.rst, 'Ridge lines and the line of "
+                "shear'). A heap whose ridges are all parallel is marched on a grid turned "
+                f"along them, but not this one: {why}. For the best accuracy keep straight "
+                "ridges without supports, or turn the heap so that its ridge runs along x or "
+                "y (Heap.rotated).",
                 AccuracyWarning,
                 stacklevel=_callers_level(),
             )

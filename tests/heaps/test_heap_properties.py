@@ -315,12 +315,12 @@ def test_a_quarter_turn_of_two_pours_gives_the_rotated_field_in_l1():
 
 def test_a_stockpile_turned_30_degrees_gives_the_rotated_field_to_the_grid_orientation():
     """Turned by 30 degrees, the ridge crosses the cells obliquely: the grid orientation
-    error. Measured L1 (szz) 1.10e-2 at 48 cells and 8.4e-3 at 64 (first order: the ridge
-    and the foot are kinks of the field); the shears relative to their own L1 norms
-    4.2e-2 and 2.6e-2 at 48, 3.6e-2 and 2.0e-2 at 64 (the shear along the ridge is small
-    beside the one across it). The mask of the footprint agrees exactly at the cell
-    centres here. (At more cells L1 levels off, about 6e-3 at 96 and 128: the unstable
-    ridge ends of the raw march, docs/heaps.rst "Ridge lines and the line of shear".)"""
+    error. Measured L1 (szz) 2.08e-2, 1.31e-2, 7.0e-3, 4.6e-3 on 48, 64, 96, 128 cells
+    (order 1.5: the ridge and the foot are kinks of the field; the faces along the oblique
+    ridge line take the Lax-Friedrichs flux); the shears relative to their own L1 norms
+    6.1e-2 and 3.6e-2 at 48. (Before those faces did, L1 was 1.10e-2 and 8.4e-3 at 48 and
+    64 but levelled off at about 6e-3 from 96 cells: the unstable ridge ends of the raw
+    march, docs/heaps.rst "Ridge lines and the line of shear".)"""
     errs = []
     for cells in (48, 64):
         # the raw march on the turned heap's own grid (align_grid=False, kept by rotated):
@@ -331,7 +331,7 @@ def test_a_stockpile_turned_30_degrees_gives_the_rotated_field_to_the_grid_orien
         assert np.array_equal(np.isnan(got[0]), np.isnan(want[0]))
         errs.append(_l1(got[0], want[0]))
         assert _l1(got[1], want[1]) < 8e-2 and _l1(got[2], want[2]) < 5e-2
-    assert errs[0] < 2e-2 and errs[1] < 0.9 * errs[0]
+    assert errs[0] < 2.5e-2 and errs[1] < 0.75 * errs[0]
 
 
 # ---------------------------------------------------------------------- stress inside
