@@ -57,6 +57,21 @@ def test_tunnel_along_a_ridge_is_the_2d_culvert():
     assert b.fz + t.fz == pytest.approx(heap.weight, rel=1e-12)
 
 
+def _culvert_load(heap, half, roof=0.2):
+    """A culvert ``|y| < half``, ``z < roof`` under the whole ridge of ``heap``, cut at cell
+    faces into three boxes that touch: the middle one's load per unit length (1 long),
+    the same culvert's under the 2D section (rays), and what the base and the boxes
+    carry together over the weight."""
+    xe = heap.grid.xe
+    a, b = xe[np.argmin(np.abs(xe + 0.5))], xe[np.argmin(np.abs(xe - 0.5))]
+    boxes = [(-4.0, a), (a, b), (b, 4.0)]
+    buried = heap.with_supports(*(rp.Support3D((u, -half, 0.0, v, half, roof)) for u, v in boxes))
+    culvert = rp.Support(shapely.box(-half, 0.0, half, roof))
+    exact = rp.Pile.normal(FPA, 1.0).with_supports(culvert).support_force(0).fz
+    total = buried.base_force().fz + sum(buried.support_force(i).fz for i in range(3))
+    return buried.support_force(1).fz / (b - a), exact, total / buried.weight
+
+
 @pytest.mark.parametrize("cells", [64, 96])
 def test_the_load_on_a_tunnel_along_a_ridge_is_the_2d_culverts(cells):
     """The middle part of a tunnel under the ridge line carries, per unit length, what the
@@ -68,15 +83,9 @@ def test_the_load_on_a_tunnel_along_a_ridge_is_the_2d_culverts(cells):
     heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=cells)
     dx = heap.grid.dx
     half = dx * round(0.25 / dx)
-    xe = heap.grid.xe
-    a, b = xe[np.argmin(np.abs(xe + 0.5))], xe[np.argmin(np.abs(xe - 0.5))]
-    boxes = [(-4.0, a), (a, b), (b, 4.0)]
-    buried = heap.with_supports(*(rp.Support3D((u, -half, 0.0, v, half, 0.2)) for u, v in boxes))
-    culvert = rp.Support(shapely.box(-half, 0.0, half, 0.2))
-    exact = rp.Pile.normal(FPA, 1.0).with_supports(culvert).support_force(0).fz
-    assert buried.support_force(1).fz / (b - a) == pytest.approx(exact, rel=5e-4)
-    total = buried.base_force().fz + sum(buried.support_force(i).fz for i in range(3))
-    assert total == pytest.approx(buried.weight, rel=1e-12)
+    load, exact, carried = _culvert_load(heap, half)
+    assert load == pytest.approx(exact, rel=5e-4)
+    assert carried == pytest.approx(1.0, rel=1e-12)
 
 
 @pytest.mark.slow
@@ -89,15 +98,9 @@ def test_a_culvert_not_on_cell_faces_carries_the_2d_load_by_area(half):
     when the top's load was taken by whole cells, and up to 7 % before the levels met the
     box's top); on 64, 96, 192 cells within 1.7 %, 1.6 %, 0.3 %."""
     heap = rp.Heap.stockpile(FPA, path=[(-2, 0), (2, 0)], height=1.0, cells=128)
-    xe = heap.grid.xe
-    a, b = xe[np.argmin(np.abs(xe + 0.5))], xe[np.argmin(np.abs(xe - 0.5))]
-    boxes = [(-4.0, a), (a, b), (b, 4.0)]
-    buried = heap.with_supports(*(rp.Support3D((u, -half, 0.0, v, half, 0.2)) for u, v in boxes))
-    culvert = rp.Support(shapely.box(-half, 0.0, half, 0.2))
-    exact = rp.Pile.normal(FPA, 1.0).with_supports(culvert).support_force(0).fz
-    assert buried.support_force(1).fz / (b - a) == pytest.approx(exact, rel=1.5e-2)
-    total = buried.base_force().fz + sum(buried.support_force(i).fz for i in range(3))
-    assert total == pytest.approx(buried.weight, rel=1e-12)
+    load, exact, carried = _culvert_load(heap, half)
+    assert load == pytest.approx(exact, rel=1.5e-2)
+    assert carried == pytest.approx(1.0, rel=1e-12)
 
 
 def test_bcc_layer_is_poissons_formula():
