@@ -136,6 +136,10 @@ def arc(center, radius, start_deg, end_deg, segments=48):
     """Vertices of a circular arc (a kidney stockpile's stacker path), counter-clockwise
     from ``start_deg`` to ``end_deg`` (degrees from +x), ``segments`` straight pieces.
 
+    Each kink of the polyline fans the fabric outside it and makes a crease inside: for a
+    heap, keep the pieces no longer than a cell or two of the march's grid (docs/heaps.rst,
+    "Ridge lines and the line of shear").
+
     Examples
     --------
     >>> import raypile as rp
