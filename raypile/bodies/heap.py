@@ -26,7 +26,7 @@ from ..core.results import Force3D
 from ..core.stress import HeapStress
 from ..core.validation import integer, real_array, real_scalar
 from ..fabric.pours import PourHistory
-from ..geometry.plan import Source, rotation
+from ..geometry.plan import Source, plan_point, rotation
 from ..geometry.supports import Support3D
 from ..march.heap import HeapGrid
 from ..solvers.base import resolve
@@ -49,15 +49,9 @@ def _positive(value, name):
 
 
 def _point(value, name):
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputTypeError(f"{name} must be a point (x, y), got {value!r:.40}.") from None
-    if v.shape != (2,):
-        raise InvalidInputError(f"{name} must be a finite point (x, y), got {value!r:.40}.")
-    if not np.all(np.isfinite(v)):
-        raise NonFiniteInputError(f"{name} must be a finite point (x, y), got {value!r:.40}.")
-    return float(v[0]), float(v[1])
+    """``value`` as a finite plan point, a pair of floats (:func:`plan_point` checks it)."""
+    x, y = plan_point(value, name)
+    return float(x), float(y)
 
 
 class _CheckedLoad:

@@ -222,6 +222,13 @@ class Medium3D:
         return float(lam[:, 0].min()), float(lam[:, 2].max())
 
     @property
+    def cross_coupled(self) -> bool:
+        """Whether ``kappa`` is not 0 (beyond ``1e-12`` of ``|mu|``, or of 1): then shear
+        gathers on lines where the fabric turns over (docs/heaps.rst, "Ridge lines and the
+        line of shear")."""
+        return abs(float(self.kappa)) > 1e-12 * max(abs(float(self.mu)), 1.0)
+
+    @property
     def max_speed(self) -> float:
         """The largest ``|d x_k / d zeta|`` over all horizontal directions."""
         return max(-self.speeds[0], self.speeds[1])

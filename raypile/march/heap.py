@@ -248,10 +248,12 @@ class HeapDomain:
     #: run on cell faces (oblique, or along an axis but between faces)
     LINE_CELLS = 1.0
 
-    def near_vertices(self):
-        """Cells within :attr:`VERTEX_CELLS` cell widths of a vertex of a pour's source
-        (None if the closure has no cross coupling: nothing gathers there)."""
-        if abs(float(self.medium.kappa)) <= 1e-12 * max(abs(float(self.medium.mu)), 1.0):
+    def diffused_cells(self):
+        """The cells whose faces take the local Lax-Friedrichs flux: within
+        :attr:`VERTEX_CELLS` cell widths of a vertex of a pour's source, or within
+        :attr:`LINE_CELLS` of a ridge segment off the cell faces (:func:`on_faces`); None if
+        the closure has no cross coupling (nothing gathers there)."""
+        if not self.medium.cross_coupled:
             return None
         r = self.VERTEX_CELLS
         g, dx = self.grid, self.grid.dx
@@ -777,7 +779,7 @@ def march_heap(
     ny, nx = grid.shape
     dx = grid.dx
     waves = [FaceWaves(domain.medium, domain.n, 2), FaceWaves(domain.medium, domain.n, 1)]
-    near = domain.near_vertices()
+    near = domain.diffused_cells()
     if near is not None and near.any():
         waves[0].diffuse = near[:, :-1] | near[:, 1:]
         waves[1].diffuse = near[:-1, :] | near[1:, :]

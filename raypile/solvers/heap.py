@@ -45,8 +45,6 @@ def _callers_level() -> int:
 
 #: a ridge segment more than this many degrees off both grid axes is oblique
 OBLIQUE_DEG = 1.0
-#: |kappa| below this fraction of |mu| (or of 1) counts as kappa = 0
-OBLIQUE_KAPPA_TOL = 1e-12
 #: a heap under its own weight whose base has szz below -TENSION_TOL times its maximum is
 #: in tension, which the grains cannot carry: the march warns (rounding and the diffusion
 #: at a free foot stay far below it)
@@ -56,11 +54,6 @@ TENSION_TOL = 1e-3
 PARALLEL_RAD = 1e-9
 #: the most cells across the turned heap's shorter side (Heap's own bound on ``cells``)
 MAX_FRAME_CELLS = 4096
-
-
-def _has_cross_coupling(medium) -> bool:
-    kappa = float(medium.kappa)
-    return abs(kappa) > OBLIQUE_KAPPA_TOL * max(abs(float(medium.mu)), 1.0)
 
 
 def _segment_angles(history):
@@ -120,7 +113,7 @@ def aligned_frame(heap):
     """
     angles = _segment_angles(heap.history)
     oblique = [a for a in angles if abs(a) > math.radians(OBLIQUE_DEG)]
-    if not oblique or not _has_cross_coupling(heap.medium):
+    if not oblique or not heap.medium.cross_coupled:
         return 0.0, None
     if not getattr(heap, "align_grid", True):
         return 0.0, "align_grid=False asks for the march on the plan grid as given"
@@ -150,9 +143,9 @@ def _turned_heap(heap, theta):
     while cells <= MAX_FRAME_CELLS:
         t = turned.with_resolution(cells)
         if t.grid.dx <= dx0:
-            return t, t.grid  # its first ridge vertex on a corner (Heap.ridge_vertex)
+            return t  # its grid has a corner on its first ridge vertex (Heap.ridge_vertex)
         cells += 1
-    return None, None
+    return None
 
 
 @register
@@ -203,7 +196,7 @@ class HeapMarchSolver(Solver):
         (decided once, when first needed)."""
         if self._frame is None:
             theta, why = aligned_frame(self.body)
-            turned, grid = _turned_heap(self.body, theta) if theta != 0.0 else (None, None)
+            turned = _turned_heap(self.body, theta) if theta != 0.0 else None
             if theta != 0.0 and turned is None:
                 theta, why = 0.0, f"its turned grid would need more than {MAX_FRAME_CELLS} cells"
             # user -> frame: p_f = m p; frame -> user: p = m.T p_f
@@ -212,7 +205,6 @@ class HeapMarchSolver(Solver):
                 self.body if turned is None else turned,
                 why,
                 rotation(-theta),
-                grid,
             )
         return self._frame
 
@@ -229,8 +221,7 @@ class HeapMarchSolver(Solver):
         """The plan grid the march runs on (in the frame): the heap's own when
         :attr:`frame` is 0, else the turned heap's, placed so that its first ridge line
         runs on cell faces."""
-        grid = self._decide_frame()[4]
-        return self.body.grid if grid is None else grid
+        return self.marched.grid
 
     @property
     def _m(self):
@@ -373,7 +364,7 @@ class HeapMarchSolver(Solver):
         """Say so when a ridge line runs obliquely to the grid the march runs on, with
         kappa != 0: its line of along-ridge shear is then not resolved near the ridge's
         ends (docs/heaps.rst, "Ridge lines and the line of shear")."""
-        if self.frame != 0.0 or not _has_cross_coupling(self.body.medium):
+        if self.frame != 0.0 or not self.body.medium.cross_coupled:
             return False
         angles = _segment_angles(self.body.history)
         worst = max((abs(a) for a in angles), default=0.0)
